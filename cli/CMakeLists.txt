@@ -1,5 +1,5 @@
 add_executable(lsys main.cpp common.cpp language.cpp geometry.cpp compare.cpp scan.cpp)
 target_link_libraries(lsys PRIVATE lsys::compiler lsys::derive lsys::turtle lsys::mesh
-  lsys::export lsys::render lsys::skeleton lsys::scan CLI11::CLI11 fmt::fmt lsys_warnings)
+  lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor CLI11::CLI11 fmt::fmt lsys_warnings)
 target_compile_definitions(lsys PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 set_target_properties(lsys PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

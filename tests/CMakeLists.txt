@@ -16,9 +16,13 @@ add_executable(lsys_tests
   export/export_malformed_test.cpp
   render/render_test.cpp
   skeleton/skeleton_test.cpp
-  scan/scan_test.cpp)
+  scan/scan_test.cpp
+  extractor/io_test.cpp
+  extractor/topology_test.cpp
+  extractor/emit_test.cpp
+  extractor/skeletonize_test.cpp)
 target_link_libraries(lsys_tests PRIVATE lsys::compiler lsys::derive lsys::grammar lsys::turtle
-  lsys::mesh lsys::export lsys::render lsys::skeleton lsys::scan doctest::doctest fmt::fmt lsys_warnings)
+  lsys::mesh lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor doctest::doctest fmt::fmt lsys_warnings)
 target_include_directories(lsys_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(lsys_tests PRIVATE
   LSYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

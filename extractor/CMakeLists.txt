@@ -1,0 +1,11 @@
+add_library(lsys_extractor
+  io/read.cpp
+  src/topology.cpp
+  src/tables.cpp
+  src/emit_exact.cpp
+  src/emit_compact.cpp
+  src/skeletonize.cpp)
+add_library(lsys::extractor ALIAS lsys_extractor)
+target_include_directories(lsys_extractor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lsys_extractor PUBLIC lsys::compiler lsys::ir Eigen3::Eigen
+  PRIVATE fmt::fmt Threads::Threads lsys_warnings)

@@ -1,0 +1,49 @@
+// Point clouds as the extractor reads them: XYZ/TXT/CSV/ASC, PTS, PTX, PLY and LAS. The
+// coordinates are kept as floats relative to a double-precision origin, so that UTM-sized
+// offsets lose nothing (12 bytes a point), and are turned so that Z is up.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lsys/ir/error.hpp"
+
+namespace lsys::extract {
+
+// Which axis of the file points up. The extractor works with Z up; `Up::Y` and `Up::X` files
+// are turned by a proper rotation (no mirror) on reading, and turned back on writing.
+enum class Up : std::uint8_t { X, Y, Z };
+
+// A malformed or unsupported cloud. Messages read `path:line: what` for text formats and
+// `path: point N: what` (or `path: header: what`) for binary ones.
+struct CloudError : InputError {
+  using InputError::InputError;
+};
+
+struct Cloud {
+  // File coordinates = origin + rotate_back(point). The origin is a point near the cloud
+  // (for LAS, its header offset; else the first point, rounded to a metre).
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Up up = Up::Z;
+  std::vector<Eigen::Vector3f> points;  // Z up, relative to origin
+  std::size_t skipped = 0;              // invalid points dropped by skip_invalid
+};
+
+struct ReadOptions {
+  Up up = Up::Z;
+  bool skip_invalid = false;  // drop NaN/infinite points (counted in Cloud::skipped)
+};
+
+// Reads a cloud, choosing the format by extension (.xyz .txt .csv .asc .pts .ptx .ply .las;
+// .laz and .e57 are refused with a message saying how to convert them). Throws CloudError.
+Cloud read_cloud(const std::string& path, const ReadOptions& options = {});
+
+// A point of the working frame (Z up, relative to the origin) in the file's frame, and back.
+Eigen::Vector3d to_file_frame(const Cloud& c, const Eigen::Vector3d& p);
+Eigen::Vector3d from_file_frame(const Cloud& c, const Eigen::Vector3d& file_point);
+
+}  // namespace lsys::extract

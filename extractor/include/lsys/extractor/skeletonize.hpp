@@ -1,0 +1,40 @@
+// The topology extraction of the paper's Steps 1-6 and beyond: a cloud → the fine skeleton
+// of Tree (cross-sections fitted per layer, linked across layers, forks, pruned and
+// smoothed). Tree::nodes and segments are then filled by build_topology.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "lsys/extractor/cloud.hpp"
+#include "lsys/extractor/tree.hpp"
+
+namespace lsys::extract {
+
+enum class Slicing { Geodesic, Height };
+
+struct Options {
+  Slicing slicing = Slicing::Geodesic;
+  double interval = 0;   // layer interval; 0 picks one from the cloud
+  double thickness = 0;  // height slicing: layer thickness; 0 means the interval
+  double voxel = 0;      // downsampling voxel; 0 picks one from the interval
+  unsigned threads = 0;  // 0: all cores
+  // Called now and then with a stage name and the fraction of the work done.
+  std::function<void(const std::string& stage, double fraction)> progress;
+};
+
+// What the extraction measured on the way, for the report.
+struct Stats {
+  double interval = 0, voxel = 0;
+  std::size_t points = 0, kept = 0;  // points after downsampling and noise removal
+  std::size_t noise = 0;             // points removed as noise
+  std::size_t layers = 0;            // slices
+  std::size_t sections = 0;          // cross-sections fitted
+  std::size_t closed = 0;            // of which closed contours (the rest circle fits)
+  std::size_t pruned = 0;            // spurious twigs removed
+};
+
+// Throws CloudError when there is no tree to extract (too few points, no stem).
+Tree skeletonize(const Cloud& cloud, const Options& options, Stats* stats = nullptr);
+
+}  // namespace lsys::extract
