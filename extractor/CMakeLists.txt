@@ -1,9 +1,14 @@
 add_library(lsys_extractor
   io/read.cpp
+  io/text.cpp
+  io/ply.cpp
+  io/las.cpp
   src/topology.cpp
   src/tables.cpp
   src/emit_exact.cpp
   src/emit_compact.cpp
+  src/section.cpp
+  src/refine.cpp
   src/skeletonize.cpp)
 add_library(lsys::extractor ALIAS lsys_extractor)
 target_include_directories(lsys_extractor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

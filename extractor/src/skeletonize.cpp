@@ -1,1 +1,525 @@
-// (in progress)
+// The skeletonizer: voxel downsampling → neighbourhood graph → noise removal (isolated points
+// and fragments that no short gap joins to the tree) → root (the largest cluster of the
+// lowest layer) → distance from the root (geodesic over the graph, or height) → layers →
+// clusters per layer (cross-sections) → a tree over the clusters → fitted sections →
+// pruning of spurious twigs, fork placement and smoothing.
+#include "lsys/extractor/skeletonize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <tuple>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "grid.hpp"
+#include "refine.hpp"
+#include "section.hpp"
+
+namespace lsys::extract {
+namespace {
+
+using Vec = Eigen::Vector3d;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+// The downsampled cloud: one point per occupied voxel (the centroid of its points), with the
+// original points of each voxel (order[first[v] .. first[v + 1]]).
+struct Voxels {
+  std::vector<Vec> centers;
+  std::vector<std::uint32_t> first, order;
+};
+
+Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
+  const std::size_t n = cloud.points.size();
+  Eigen::Vector3f min = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+  for (const auto& p : cloud.points) min = min.cwiseMin(p);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  bool too_large = false;
+  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Eigen::Vector3d c = ((cloud.points[i] - min).cast<double>() / size).array().floor();
+      if ((c.array() >= (1 << Grid::kBits)).any()) too_large = true;
+      const Eigen::Vector3i k = c.cwiseMin((1 << Grid::kBits) - 1).cast<int>();
+      keyed[i] = {(static_cast<std::uint64_t>(k.x()) << (2 * Grid::kBits)) |
+                      (static_cast<std::uint64_t>(k.y()) << Grid::kBits) |
+                      static_cast<std::uint64_t>(k.z()),
+                  static_cast<std::uint32_t>(i)};
+    }
+  });
+  if (too_large)
+    throw CloudError(fmt::format("the cloud spans more than 2^21 voxels of {} across", size));
+  std::sort(keyed.begin(), keyed.end());
+  Voxels v;
+  v.order.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    v.order[i] = keyed[i].second;
+    if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+      v.first.push_back(static_cast<std::uint32_t>(i));
+      v.centers.push_back(Vec::Zero());
+    }
+    v.centers.back() += cloud.points[keyed[i].second].cast<double>();
+  }
+  v.first.push_back(static_cast<std::uint32_t>(n));
+  for (std::size_t i = 0; i < v.centers.size(); ++i)
+    v.centers[i] /= static_cast<double>(v.first[i + 1] - v.first[i]);
+  return v;
+}
+
+// The median distance from a point to its nearest neighbour, estimated on a subsample of
+// at most 100 000 points and scaled back to the whole cloud as for a surface.
+double point_spacing(const Cloud& cloud) {
+  const std::size_t n = cloud.points.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / 100000);
+  std::vector<Vec> sample;
+  for (std::size_t i = 0; i < n; i += stride) sample.push_back(cloud.points[i].cast<double>());
+  Eigen::Vector3d lo = sample[0], hi = sample[0];
+  for (const auto& p : sample) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  double cell = std::max((hi - lo).norm() / 2000, 1e-6);
+  for (int attempt = 0; attempt < 20; ++attempt, cell *= 2) {
+    const Grid grid(sample, cell);
+    std::vector<double> nearest;
+    for (std::size_t i = 0; i < sample.size(); i += 7) {
+      double best = kInf;
+      grid.within(sample[i], cell, [&](std::uint32_t j, double d2) {
+        if (j != i && d2 > 0) best = std::min(best, d2);
+      });
+      if (best < kInf) nearest.push_back(std::sqrt(best));
+    }
+    if (nearest.size() * 4 < (sample.size() + 6) / 7 * 3) continue;
+    std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+    return nearest[nearest.size() / 2] / std::sqrt(static_cast<double>(stride));
+  }
+  return cell;
+}
+
+// The neighbourhood graph (CSR) of the voxel centers: every pair within radius r, and for
+// points with fewer than kSparse such neighbours (thin twigs, far from the scanner) their
+// kSparse nearest within `reach`, both ways.
+struct Graph {
+  std::vector<std::uint32_t> begin, to;
+  std::vector<float> weight;
+  std::size_t degree(std::size_t i) const { return begin[i + 1] - begin[i]; }
+};
+
+constexpr std::size_t kSparse = 4;
+
+Graph neighbourhood(const std::vector<Vec>& pts, double r, double reach, unsigned threads) {
+  using List = std::vector<std::pair<std::uint32_t, float>>;
+  std::vector<List> lists(pts.size());
+  {
+    const Grid grid(pts, r);
+    parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i)
+        grid.within(pts[i], r, [&](std::uint32_t j, double d2) {
+          if (j != i) lists[i].emplace_back(j, static_cast<float>(std::sqrt(d2)));
+        });
+    });
+  }
+  if (reach > r) {
+    const Grid grid(pts, reach);
+    std::vector<List> extra(pts.size());
+    parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        if (lists[i].size() >= kSparse) continue;
+        List& near = extra[i];
+        grid.within(pts[i], reach, [&](std::uint32_t j, double d2) {
+          if (j != i) near.emplace_back(j, static_cast<float>(std::sqrt(d2)));
+        });
+        const std::size_t k = std::min(kSparse, near.size());
+        std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end(),
+                          [](const auto& x, const auto& y) { return std::tie(x.second, x.first) < std::tie(y.second, y.first); });
+        near.resize(k);
+      }
+    });
+    for (std::uint32_t i = 0; i < pts.size(); ++i)
+      for (auto [j, w] : extra[i]) lists[i].emplace_back(j, w), lists[j].emplace_back(i, w);
+  }
+  Graph g;
+  g.begin.assign(pts.size() + 1, 0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    std::sort(lists[i].begin(), lists[i].end());
+    lists[i].erase(std::unique(lists[i].begin(), lists[i].end()), lists[i].end());
+    g.begin[i + 1] = g.begin[i] + static_cast<std::uint32_t>(lists[i].size());
+  }
+  g.to.reserve(g.begin.back());
+  g.weight.reserve(g.begin.back());
+  for (auto& l : lists)
+    for (auto [j, w] : l) g.to.push_back(j), g.weight.push_back(w);
+  return g;
+}
+
+// Shortest-path distances over the graph (plus extra bridge edges) from `sources`, which
+// start at `start` each.
+std::vector<double> dijkstra(const Graph& g,
+                             const std::vector<std::vector<std::pair<std::uint32_t, double>>>& bridges,
+                             const std::vector<std::pair<std::uint32_t, double>>& sources,
+                             const std::vector<char>& removed) {
+  std::vector<double> dist(g.begin.size() - 1, kInf);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (auto [s, d] : sources)
+    if (d < dist[s]) dist[s] = d, queue.emplace(d, s);
+  auto relax = [&](std::uint32_t j, double d) {
+    if (!removed[j] && d < dist[j]) dist[j] = d, queue.emplace(d, j);
+  };
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > dist[i]) continue;
+    for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) relax(g.to[k], d + g.weight[k]);
+    for (auto [j, w] : bridges[i]) relax(j, d + w);
+  }
+  return dist;
+}
+
+struct Cluster {
+  int layer = 0;
+  std::vector<std::uint32_t> voxels;
+  Vec centroid = Vec::Zero();
+  std::uint32_t parent = kNone;
+  std::vector<std::uint32_t> children;
+};
+
+class Skeletonizer {
+ public:
+  Skeletonizer(const Cloud& cloud, const Options& o, Stats& st)
+      : cloud_(cloud), o_(o), st_(st),
+        threads_(o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency())) {}
+
+  Tree run() {
+    st_.points = cloud_.points.size();
+    if (cloud_.points.size() < 10)
+      throw CloudError(fmt::format("{} points are too few to extract a tree from",
+                                   cloud_.points.size()));
+    choose_scales();
+    progress("downsampling", 0.05);
+    vox_ = voxelize(cloud_, st_.voxel, threads_);
+    progress("neighbourhood graph", 0.15);
+    graph_ = neighbourhood(vox_.centers, radius_, st_.interval * 1.5, threads_);
+    removed_.assign(vox_.centers.size(), 0);
+    for (std::size_t i = 0; i < vox_.centers.size(); ++i) removed_[i] = graph_.degree(i) < 2;
+    progress("distances", 0.3);
+    distances();
+    progress("layers", 0.5);
+    cluster_layers();
+    link_clusters();
+    progress("cross-sections", 0.7);
+    Tree tree = fit_sections();
+    progress("pruning", 0.9);
+    postprocess(tree);
+    progress("done", 1.0);
+    return tree;
+  }
+
+ private:
+  void progress(const std::string& stage, double f) const {
+    if (o_.progress) o_.progress(stage, f);
+  }
+
+  void choose_scales() {
+    Eigen::Vector3f lo = cloud_.points[0], hi = lo;
+    for (const auto& p : cloud_.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const double height = hi.z() - lo.z(), size = (hi - lo).cast<double>().norm();
+    if (!(size > 0)) throw CloudError("all points are at the same position");
+    spacing_ = st_.spacing = point_spacing(cloud_);
+    st_.interval = o_.interval > 0 ? o_.interval
+                                   : std::max(5 * spacing_, std::max(height, size / 2) / 300);
+    st_.voxel = o_.voxel > 0 ? o_.voxel : std::max(st_.interval / 4, spacing_ / 2);
+    radius_ = std::max(2 * st_.voxel, 2.5 * spacing_);
+    radius_ = std::min(radius_, std::max(st_.interval, 2 * st_.voxel));
+    thickness_ = o_.thickness > 0 ? std::min(o_.thickness, st_.interval) : st_.interval;
+  }
+
+  double weight(std::uint32_t v) const { return vox_.first[v + 1] - vox_.first[v]; }
+
+  // The root: the largest connected cluster of the lowest layer. Then distances from it,
+  // joining fragments across gaps of up to a few layers (occlusion), nearest first.
+  void distances() {
+    const std::size_t n = vox_.centers.size();
+    double zmin = kInf;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!removed_[i]) zmin = std::min(zmin, vox_.centers[i].z());
+    if (zmin == kInf) throw CloudError("no point has a neighbour: the cloud is only noise");
+    zmin_ = zmin;
+    UnionFind base(n);
+    auto in_base = [&](std::size_t i) {
+      return !removed_[i] && vox_.centers[i].z() < zmin + st_.interval;
+    };
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (in_base(i))
+        for (std::uint32_t k = graph_.begin[i]; k < graph_.begin[i + 1]; ++k)
+          if (in_base(graph_.to[k])) base.unite(i, graph_.to[k]);
+    std::vector<double> mass(n, 0);
+    std::uint32_t root = kNone;
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (in_base(i)) {
+        const std::uint32_t r = base.find(i);
+        mass[r] += weight(i);
+        if (root == kNone || mass[r] > mass[root]) root = r;
+      }
+    std::vector<std::pair<std::uint32_t, double>> sources;
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (in_base(i) && base.find(i) == root)
+        sources.emplace_back(i, o_.slicing == Slicing::Height ? 0.0 : vox_.centers[i].z() - zmin);
+    bridges_.assign(n, {});
+    const double gap = 4 * st_.interval;
+    for (int round = 0; round < 16; ++round) {
+      dist_ = dijkstra(graph_, bridges_, sources, removed_);
+      std::vector<Vec> reached;
+      std::vector<std::uint32_t> reached_id;
+      for (std::uint32_t i = 0; i < n; ++i)
+        if (dist_[i] < kInf) reached.push_back(vox_.centers[i]), reached_id.push_back(i);
+      const Grid grid(reached, gap);
+      // The nearest reached voxel of every unreached fragment.
+      UnionFind frag(n);
+      for (std::uint32_t i = 0; i < n; ++i)
+        if (!removed_[i] && dist_[i] == kInf)
+          for (std::uint32_t k = graph_.begin[i]; k < graph_.begin[i + 1]; ++k)
+            if (!removed_[graph_.to[k]]) frag.unite(i, graph_.to[k]);
+      std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> best(n, {kInf, 0, 0});
+      for (std::uint32_t i = 0; i < n; ++i) {
+        if (removed_[i] || dist_[i] < kInf) continue;
+        auto& b = best[frag.find(i)];
+        grid.within(vox_.centers[i], gap, [&](std::uint32_t j, double d2) {
+          if (d2 < std::get<0>(b)) b = {d2, i, reached_id[j]};
+        });
+      }
+      bool joined = false;
+      for (const auto& [d2, from, to] : best)
+        if (d2 < kInf) {
+          const double d = std::sqrt(d2);
+          bridges_[from].emplace_back(to, d);
+          bridges_[to].emplace_back(from, d);
+          joined = true;
+        }
+      if (!joined) break;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (dist_[i] == kInf && !removed_[i]) removed_[i] = 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (removed_[i]) st_.noise += static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
+      else st_.kept += static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
+    }
+  }
+
+  double level(std::uint32_t i) const {
+    return o_.slicing == Slicing::Height ? vox_.centers[i].z() - zmin_ : dist_[i];
+  }
+
+  // Clusters: connected parts of each layer (graph and bridge edges within the layer).
+  void cluster_layers() {
+    const std::size_t n = vox_.centers.size();
+    layer_.assign(n, -1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!removed_[i])
+        layer_[i] = static_cast<int>(std::floor(level(static_cast<std::uint32_t>(i)) / st_.interval));
+    UnionFind uf(n);
+    auto each_edge = [&](std::uint32_t i, auto&& f) {
+      for (std::uint32_t k = graph_.begin[i]; k < graph_.begin[i + 1]; ++k) f(graph_.to[k]);
+      for (auto [j, w] : bridges_[i]) f(j);
+    };
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (layer_[i] >= 0)
+        each_edge(i, [&](std::uint32_t j) {
+          if (layer_[j] == layer_[i]) uf.unite(i, j);
+        });
+    cluster_of_.assign(n, kNone);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (layer_[i] < 0) continue;
+      const std::uint32_t r = uf.find(i);
+      if (cluster_of_[r] == kNone) {
+        cluster_of_[r] = static_cast<std::uint32_t>(clusters_.size());
+        clusters_.push_back({layer_[i], {}, Vec::Zero(), kNone, {}});
+      }
+      cluster_of_[i] = cluster_of_[r];
+      clusters_[cluster_of_[i]].voxels.push_back(i);
+    }
+    for (auto& c : clusters_) {
+      double w = 0;
+      for (std::uint32_t v : c.voxels) c.centroid += weight(v) * vox_.centers[v], w += weight(v);
+      c.centroid /= w;
+    }
+    int layers = 0;
+    for (const auto& c : clusters_) layers = std::max(layers, c.layer + 1);
+    st_.layers = static_cast<std::size_t>(layers);
+    // Edges between clusters, for linking.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (layer_[i] >= 0)
+        each_edge(i, [&](std::uint32_t j) {
+          if (layer_[j] >= 0 && cluster_of_[j] != cluster_of_[i])
+            pairs.emplace_back(cluster_of_[i], cluster_of_[j]);
+        });
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    adjacent_.assign(clusters_.size(), {});
+    for (auto [a, b] : pairs) adjacent_[a].push_back(b);
+  }
+
+  // A tree over the clusters: shortest paths between centroids from the root's cluster.
+  void link_clusters() {
+    root_cluster_ = kNone;
+    double best = kInf;
+    for (std::uint32_t c = 0; c < clusters_.size(); ++c)
+      for (std::uint32_t v : clusters_[c].voxels)
+        if (level(v) < best) best = level(v), root_cluster_ = c;
+    std::vector<double> d(clusters_.size(), kInf);
+    using Item = std::pair<double, std::uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    d[root_cluster_] = 0;
+    queue.emplace(0, root_cluster_);
+    while (!queue.empty()) {
+      const auto [dc, c] = queue.top();
+      queue.pop();
+      if (dc > d[c]) continue;
+      for (std::uint32_t a : adjacent_[c]) {
+        const double nd = dc + (clusters_[a].centroid - clusters_[c].centroid).norm();
+        if (nd < d[a]) d[a] = nd, clusters_[a].parent = c, queue.emplace(nd, a);
+      }
+    }
+    for (std::uint32_t c = 0; c < clusters_.size(); ++c)
+      if (clusters_[c].parent != kNone) clusters_[clusters_[c].parent].children.push_back(c);
+  }
+
+  // The unit axis at cluster c: from its parent's centroid to its children's mean.
+  Vec axis(const Cluster& c) const {
+    Vec from = c.parent != kNone ? clusters_[c.parent].centroid : c.centroid;
+    Vec to = c.centroid;
+    if (!c.children.empty()) {
+      to = Vec::Zero();
+      for (std::uint32_t k : c.children) to += clusters_[k].centroid;
+      to /= static_cast<double>(c.children.size());
+    }
+    Vec a = to - from;
+    return a.norm() > 0 ? a.normalized() : Vec::UnitZ();
+  }
+
+  // The points of cluster c (at most 4096, evenly strided; the slab part for height slicing).
+  void points_of(const Cluster& c, std::vector<Vec>& pts) const {
+    std::size_t total = 0;
+    for (std::uint32_t v : c.voxels) total += vox_.first[v + 1] - vox_.first[v];
+    const std::size_t stride = std::max<std::size_t>(1, total / 4096);
+    std::size_t seen = 0;
+    for (std::uint32_t v : c.voxels)
+      for (std::uint32_t q = vox_.first[v]; q < vox_.first[v + 1]; ++q, ++seen)
+        if (seen % stride == 0 && in_slab(v))
+          pts.push_back(cloud_.points[vox_.order[q]].cast<double>());
+  }
+
+  // Every cluster reached from the root becomes a skeleton node (root first, breadth first),
+  // at its fitted section. A first fit of each cluster alone gives the axes; the second fits
+  // each cluster with its parent and child where the branch is unbranched (a short cylinder
+  // of three layers), across the axis through the first fits' centers.
+  Tree fit_sections() {
+    std::vector<std::uint32_t> order{root_cluster_};
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (std::uint32_t c : clusters_[order[k]].children) order.push_back(c);
+    std::vector<std::uint32_t> index(clusters_.size(), kNone);
+    for (std::size_t k = 0; k < order.size(); ++k) index[order[k]] = static_cast<std::uint32_t>(k);
+    std::vector<Section> first(clusters_.size()), sections(order.size());
+    parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
+      std::vector<Vec> pts;
+      for (std::size_t k = b; k < e; ++k) {
+        const Cluster& c = clusters_[order[k]];
+        pts.clear();
+        points_of(c, pts);
+        if (pts.size() < 3)
+          for (std::uint32_t v : c.voxels) pts.push_back(vox_.centers[v]);
+        first[order[k]] = fit_section(pts, axis(c));
+      }
+    });
+    parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
+      std::vector<Vec> pts;
+      for (std::size_t k = b; k < e; ++k) {
+        const Cluster& c = clusters_[order[k]];
+        if (c.children.size() != 1 || c.parent == kNone ||
+            clusters_[c.parent].children.size() != 1) {
+          sections[k] = first[order[k]];
+          continue;
+        }
+        pts.clear();
+        points_of(c, pts);
+        points_of(clusters_[c.parent], pts);
+        points_of(clusters_[c.children.front()], pts);
+        const Vec a = first[c.children.front()].center - first[c.parent].center;
+        sections[k] = a.norm() > 0 ? fit_section(pts, a.normalized()) : first[order[k]];
+      }
+    });
+    Tree tree;
+    tree.skeleton.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const Cluster& c = clusters_[order[k]];
+      SkeletonNode& node = tree.skeleton[k];
+      node.position = sections[k].center;
+      node.radius = sections[k].radius;
+      node.parent = c.parent == kNone ? -1 : static_cast<std::ptrdiff_t>(index[c.parent]);
+      node.slice = c.layer;
+      st_.closed += sections[k].closed;
+    }
+    st_.sections = sections.size();
+    return tree;
+  }
+
+  bool in_slab(std::uint32_t v) const {
+    return level(v) - layer_[v] * st_.interval <= thickness_;
+  }
+
+  void postprocess(Tree& tree);
+
+  const Cloud& cloud_;
+  const Options& o_;
+  Stats& st_;
+  unsigned threads_;
+  double spacing_ = 0, radius_ = 0, thickness_ = 0, zmin_ = 0;
+  Voxels vox_;
+  Graph graph_;
+  std::vector<char> removed_;
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> bridges_;
+  std::vector<double> dist_;
+  std::vector<int> layer_;
+  std::vector<std::uint32_t> cluster_of_;
+  std::vector<Cluster> clusters_;
+  std::vector<std::vector<std::uint32_t>> adjacent_;
+  std::uint32_t root_cluster_ = kNone;
+};
+
+void Skeletonizer::postprocess(Tree& tree) {
+  auto& s = tree.skeleton;
+  // The root goes down its axis to the lowest point of the stem.
+  if (s.size() > 1) {
+    const auto kids = child_lists(s);
+    const Vec a = (s[kids[0].empty() ? 0 : kids[0].front()].position - s[0].position).normalized();
+    if (a.z() > 0.3) s[0].position -= a * ((s[0].position.z() - zmin_) / a.z());
+  }
+  st_.pruned = prune_twigs(s, 0.8 * st_.interval);
+  place_forks(s, 4, 2 * st_.interval);
+  smooth(s, 3);
+}
+
+}  // namespace
+
+Tree skeletonize(const Cloud& cloud, const Options& options, Stats* stats) {
+  Stats local;
+  Stats& st = stats ? *stats : local;
+  st = Stats{};
+  return Skeletonizer(cloud, options, st).run();
+}
+
+}  // namespace lsys::extract

@@ -25,6 +25,7 @@ struct Options {
 
 // What the extraction measured on the way, for the report.
 struct Stats {
+  double spacing = 0;  // median distance between neighbouring points
   double interval = 0, voxel = 0;
   std::size_t points = 0, kept = 0;  // points after downsampling and noise removal
   std::size_t noise = 0;             // points removed as noise

@@ -1,0 +1,185 @@
+// Skeleton refinement (see refine.hpp).
+#include "refine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace lsys::extract {
+namespace {
+
+using Vec = Eigen::Vector3d;
+
+// Keeps the nodes not removed, renumbered in order; a kept node's parent is its nearest kept
+// ancestor.
+void compact(std::vector<SkeletonNode>& s, const std::vector<char>& removed) {
+  std::vector<std::ptrdiff_t> index(s.size(), -1);
+  std::vector<SkeletonNode> out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (removed[i]) continue;
+    std::ptrdiff_t p = s[i].parent;
+    while (p >= 0 && removed[static_cast<std::size_t>(p)]) p = s[static_cast<std::size_t>(p)].parent;
+    index[i] = static_cast<std::ptrdiff_t>(out.size());
+    out.push_back(s[i]);
+    out.back().parent = p < 0 ? -1 : index[static_cast<std::size_t>(p)];
+  }
+  s = std::move(out);
+}
+
+std::size_t parent_of(const std::vector<SkeletonNode>& s, std::size_t i) {
+  return static_cast<std::size_t>(s[i].parent);
+}
+
+// The unit direction of a line fitted (principal axis) through the points, oriented from
+// the first to the last.
+Vec line_direction(const std::vector<Vec>& pts, Vec& mean) {
+  mean = Vec::Zero();
+  for (const Vec& p : pts) mean += p;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec& p : pts) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Vec d = eig.eigenvectors().col(2);
+  if (d.dot(pts.back() - pts.front()) < 0) d = -d;
+  return d;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::size_t>> child_lists(const std::vector<SkeletonNode>& s) {
+  std::vector<std::vector<std::size_t>> c(s.size());
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (s[i].parent >= 0) c[parent_of(s, i)].push_back(i);
+  return c;
+}
+
+std::size_t prune_twigs(std::vector<SkeletonNode>& s, double min_length) {
+  std::size_t pruned = 0;
+  for (bool again = true; again;) {
+    again = false;
+    const auto children = child_lists(s);
+    std::vector<char> removed(s.size(), 0);
+    for (std::size_t tip = 1; tip < s.size(); ++tip) {
+      if (!children[tip].empty()) continue;
+      std::vector<std::size_t> chain{tip};
+      double length = 0;
+      std::size_t i = tip;
+      while (s[i].parent >= 0 && children[parent_of(s, i)].size() == 1) {
+        length += (s[i].position - s[parent_of(s, i)].position).norm();
+        i = parent_of(s, i);
+        chain.push_back(i);
+      }
+      if (s[i].parent < 0) continue;  // the chain reaches the root: the tree's only axis
+      const std::size_t fork = parent_of(s, i);
+      length += (s[i].position - s[fork].position).norm();
+      if (length >= min_length + s[fork].radius) continue;
+      for (std::size_t k : chain) removed[k] = 1;
+      ++pruned;
+      again = true;
+    }
+    // A fork whose every child chain was removed keeps its first one.
+    if (again) {
+      for (std::size_t f = 0; f < s.size(); ++f) {
+        if (children[f].size() < 2 || removed[f]) continue;
+        if (std::none_of(children[f].begin(), children[f].end(),
+                         [&](std::size_t c) { return removed[c] == 0; })) {
+          --pruned;
+          for (std::size_t k = children[f].front();; k = children[k].front()) {
+            removed[k] = 0;
+            if (children[k].empty()) break;
+          }
+        }
+      }
+      compact(s, removed);
+    }
+  }
+  return pruned;
+}
+
+void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shift) {
+  const auto children = child_lists(s);
+  std::vector<char> removed(s.size(), 0);
+  for (std::size_t f = 1; f < s.size(); ++f) {
+    if (children[f].size() < 2) continue;
+    // The parent chain up to `span` nodes, nearest first, stopping at a fork or the root.
+    std::vector<std::size_t> up{f};
+    for (std::size_t i = f; up.size() <= span && s[i].parent >= 0;) {
+      i = parent_of(s, i);
+      up.push_back(i);
+      if (children[i].size() != 1) break;
+    }
+    if (up.size() < 3) continue;
+    Eigen::Matrix3d A = Eigen::Matrix3d::Identity() * 1e-3;
+    Eigen::Vector3d b = s[f].position * 1e-3;
+    auto add_line = [&](const std::vector<Vec>& pts) {
+      Vec mean;
+      const Vec d = line_direction(pts, mean);
+      const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - d * d.transpose();
+      A += P;
+      b += P * mean;
+      return d;
+    };
+    std::vector<Vec> parent_pts;
+    for (auto it = up.rbegin() + 0; it != up.rend(); ++it) parent_pts.push_back(s[*it].position);
+    parent_pts.pop_back();  // the fork itself mixes the arms
+    if (parent_pts.size() < 2) continue;
+    const Vec parent_dir = add_line(parent_pts);
+    std::size_t lines = 0;
+    for (std::size_t c : children[f]) {
+      std::vector<Vec> pts;
+      for (std::size_t i = c; pts.size() < span; i = children[i].front()) {
+        pts.push_back(s[i].position);
+        if (children[i].size() != 1) break;
+      }
+      if (pts.size() < 2) continue;
+      add_line(pts);
+      ++lines;
+    }
+    if (lines == 0) continue;
+    Vec x = A.ldlt().solve(b);
+    if (!x.allFinite()) continue;
+    if ((x - s[f].position).norm() > max_shift)
+      x = s[f].position + (x - s[f].position).normalized() * max_shift;
+    s[f].position = x;
+    for (std::size_t k = 1; k + 1 < up.size(); ++k)
+      if ((s[up[k]].position - x).dot(parent_dir) > 0) removed[up[k]] = 1;
+  }
+  compact(s, removed);
+}
+
+void smooth(std::vector<SkeletonNode>& s, int iterations) {
+  const auto children = child_lists(s);
+  auto interior = [&](std::size_t i) { return i > 0 && children[i].size() == 1; };
+  for (int it = 0; it < iterations; ++it) {
+    std::vector<Vec> next(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i)
+      next[i] = interior(i) ? (s[parent_of(s, i)].position + 2 * s[i].position +
+                               s[children[i].front()].position) / 4
+                            : s[i].position;
+    for (std::size_t i = 0; i < s.size(); ++i) s[i].position = next[i];
+  }
+  // Radii: the median of the node's and its neighbours' along the chain, `reach` each way.
+  constexpr int reach = 3;
+  std::vector<double> radius(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    std::vector<double> window{s[i].radius};
+    std::size_t a = i, b = i;
+    for (int k = 0; k < reach; ++k) {
+      if (s[a].parent >= 0 && children[parent_of(s, a)].size() == 1) {
+        a = parent_of(s, a);
+        window.push_back(s[a].radius);
+      }
+      if (children[b].size() == 1) {
+        b = children[b].front();
+        window.push_back(s[b].radius);
+      }
+    }
+    auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
+    std::nth_element(window.begin(), mid, window.end());
+    radius[i] = *mid;
+  }
+  for (std::size_t i = 0; i < s.size(); ++i) s[i].radius = radius[i];
+}
+
+}  // namespace lsys::extract

@@ -1,0 +1,137 @@
+// Cross-section fitting (see section.hpp).
+#include "section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Dense>
+
+namespace lsys::extract {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+// The largest angular gap (radians) of the points around c.
+double largest_gap(const std::vector<Vec2>& p, const Vec2& c) {
+  std::vector<double> a(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) a[i] = std::atan2(p[i].y() - c.y(), p[i].x() - c.x());
+  std::sort(a.begin(), a.end());
+  double gap = a.front() + 2 * std::numbers::pi - a.back();
+  for (std::size_t i = 1; i < a.size(); ++i) gap = std::max(gap, a[i] - a[i - 1]);
+  return gap;
+}
+
+// The closed contour: in each of k equal sectors around c, the point at the sector's median
+// distance and mean angle (robust to range noise, unlike a hull); empty when a sector is
+// empty.
+std::vector<Vec2> contour(const std::vector<Vec2>& p, const Vec2& c) {
+  const std::size_t k = std::clamp<std::size_t>(p.size() / 6, 8, 36);
+  std::vector<std::vector<double>> dist(k);
+  std::vector<Vec2> dir(k, Vec2::Zero());
+  for (const Vec2& q : p) {
+    const Vec2 d = q - c;
+    const double a = std::atan2(d.y(), d.x()) + std::numbers::pi;
+    const auto i = std::min(k - 1, static_cast<std::size_t>(a / (2 * std::numbers::pi) *
+                                                            static_cast<double>(k)));
+    dist[i].push_back(d.norm());
+    dir[i] += d.normalized();
+  }
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < k; ++i) {
+    if (dist[i].empty()) return {};
+    auto mid = dist[i].begin() + static_cast<std::ptrdiff_t>(dist[i].size() / 2);
+    std::nth_element(dist[i].begin(), mid, dist[i].end());
+    out.push_back(c + dir[i].normalized() * *mid);
+  }
+  return out;
+}
+
+// Kasa's algebraic circle, refined by Gauss-Newton on the geometric distances.
+bool fit_circle(const std::vector<Vec2>& p, Vec2& c, double& r) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (const Vec2& q : p) {
+    const Eigen::Vector3d row(q.x(), q.y(), 1);
+    A += row * row.transpose();
+    b += row * q.squaredNorm();
+  }
+  const Eigen::Vector3d s = A.ldlt().solve(b);
+  if (!s.allFinite()) return false;
+  c = Vec2(s.x() / 2, s.y() / 2);
+  r = std::sqrt(std::max(0.0, s.z() + c.squaredNorm()));
+  for (int it = 0; it < 10; ++it) {
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (const Vec2& q : p) {
+      const Vec2 d = q - c;
+      const double n = d.norm();
+      if (n == 0) continue;
+      const Eigen::Vector3d row(-d.x() / n, -d.y() / n, -1);
+      J += row * row.transpose();
+      g += row * (n - r);
+    }
+    const Eigen::Vector3d step = J.ldlt().solve(-g);
+    if (!step.allFinite()) return false;
+    c += step.head<2>();
+    r += step.z();
+    if (step.norm() < 1e-9 * (1 + r)) break;
+  }
+  return std::isfinite(r) && r > 0;
+}
+
+}  // namespace
+
+Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis) {
+  Section s;
+  if (points.empty()) return s;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& q : points) centroid += q;
+  centroid /= static_cast<double>(points.size());
+  s.center = centroid;
+  const Eigen::Vector3d helper =
+      std::abs(axis.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d e1 = axis.cross(helper).normalized(), e2 = axis.cross(e1);
+  std::vector<Vec2> p(points.size());
+  double spread = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d d = points[i] - centroid;
+    p[i] = Vec2(d.dot(e1), d.dot(e2));
+    spread = std::max(spread, p[i].norm());
+  }
+  auto lift = [&](const Vec2& c) { return centroid + c.x() * e1 + c.y() * e2; };
+  double mean = 0;
+  for (const Vec2& q : p) mean += q.norm();
+  s.radius = mean / static_cast<double>(p.size());
+  if (p.size() < 6 || spread == 0) return s;
+  Vec2 c;
+  double r = 0;
+  const bool circle = fit_circle(p, c, r) && r < 2 * spread && c.norm() < 2 * spread;
+  const double gap = largest_gap(p, circle ? c : Vec2::Zero());
+  if (gap < std::numbers::pi / 3) {
+    const std::vector<Vec2> h = contour(p, circle ? c : Vec2::Zero());
+    double perimeter = 0, area = 0;
+    Vec2 moment = Vec2::Zero();
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      const Vec2 &a = h[i], &b = h[(i + 1) % h.size()];
+      perimeter += (b - a).norm();
+      const double w = a.x() * b.y() - b.x() * a.y();
+      area += w / 2;
+      moment += (a + b) * w / 6;
+    }
+    if (h.size() >= 3 && area > 0) {
+      s.center = lift(moment / area);
+      s.radius = perimeter / (2 * std::numbers::pi);
+      s.closed = s.fitted = true;
+      return s;
+    }
+  }
+  if (circle) {
+    s.center = lift(c);
+    s.radius = r;
+    s.fitted = true;
+  }
+  return s;
+}
+
+}  // namespace lsys::extract

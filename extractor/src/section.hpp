@@ -1,0 +1,24 @@
+// Fitting one branch cross-section: points of a layer's cluster projected on the plane across
+// the branch axis. A complete arc gives a closed contour (per-sector median distances, robust
+// to range noise): barycenter by Pappus-Guldin (the polygon's centroid) and r = C / 2 pi, as
+// the paper does. A partial arc, as real scans give, is fitted with a least-squares circle
+// (algebraic, then geometric).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace lsys::extract {
+
+struct Section {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0;
+  bool closed = false;  // the closed-contour fit (else a circle fit or the fallback)
+  bool fitted = false;  // false: too few points or a degenerate arc; center is the centroid
+};
+
+// `points` of one cross-section; `axis` a unit vector along the branch.
+Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis);
+
+}  // namespace lsys::extract
