@@ -68,6 +68,7 @@ int run_scan(const ScanCommand& c);
 struct CompareCommand {
   std::string truth, other;
   double tolerance = 0.02;
+  double min_diameter = 0;
 };
 int run_compare(const CompareCommand& c);
 

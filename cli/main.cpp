@@ -127,6 +127,10 @@ int main(int argc, char** argv) {
   compare->add_option("other", cmp.other, "The skeleton to judge")->required();
   compare->add_option("--tol", cmp.tolerance, "Match distance, in the files' units (default 0.02)")
       ->check(CLI::PositiveNumber);
+  compare->add_option("--min-diameter", cmp.min_diameter,
+                      "Also measure recall and fork recall over the truth's branches at least "
+                      "this thick (\"thick\" in the JSON; default 0)")
+      ->check(CLI::NonNegativeNumber);
   compare->footer(kExitStatus);
 
   std::string demo_output = "lsys-demo.png";

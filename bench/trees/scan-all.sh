@@ -17,7 +17,7 @@ for f in "$DIR"/*.lsys; do
       coarse)   opts=(--noise 0.005 --angular-step 0.08 --dropout 0.1) ;;
     esac
     t0=$(date +%s.%N)
-    if ! msg=$("$LSYS" scan "$f" -o "$OUT/$name-$level.ply" --truth "$OUT/$name.csv" "${opts[@]}" 2>&1); then
+    if ! msg=$("$LSYS" scan "$f" -o "$OUT/$name-$level.ply" --truth "$OUT/$name.csv" --tube-sides 24 "${opts[@]}" 2>&1); then
       echo "$msg" >&2; exit 1
     fi
     t1=$(date +%s.%N)

@@ -227,15 +227,34 @@ std::size_t diameter_class(double diameter) {
 struct Fork {
   Eigen::Vector3d position;
   ForkType type;
+  double radius;
+  bool thick;  // at least two child edges of diameter >= the comparison's min_diameter
 };
 
-std::vector<Fork> fork_list(const Skeleton& s) {
+std::vector<Fork> fork_list(const Skeleton& s, double min_diameter) {
   std::vector<std::vector<std::size_t>> c = children(s);
   std::vector<Fork> f;
   for (std::size_t i = 0; i < c.size(); ++i) {
-    if (c[i].size() >= 2) f.push_back({s.nodes[i].position, fork_type(c[i].size())});
+    if (c[i].size() < 2) continue;
+    const auto thick = std::count_if(c[i].begin(), c[i].end(), [&](std::size_t k) {
+      return 2 * s.nodes[k].radius >= min_diameter;
+    });
+    f.push_back({s.nodes[i].position, fork_type(c[i].size()), s.nodes[i].radius, thick >= 2});
   }
   return f;
+}
+
+// The length-weighted median radius of the samples.
+double median_radius(const std::vector<Sample>& samples) {
+  std::vector<std::pair<double, double>> r;
+  double total = 0;
+  for (const Sample& s : samples)
+    if (s.length > 0) r.emplace_back(s.radius, s.length), total += s.length;
+  std::sort(r.begin(), r.end());
+  double acc = 0;
+  for (auto [radius, length] : r)
+    if ((acc += length) >= total / 2) return radius;
+  return 0;
 }
 
 }  // namespace
@@ -246,9 +265,13 @@ ForkType fork_type(std::size_t children) {
   return ForkType::N;
 }
 
-Comparison compare(const Skeleton& truth, const Skeleton& other, double tol) {
+Comparison compare(const Skeleton& truth, const Skeleton& other, double tol,
+                   double min_diameter) {
   if (!(tol > 0) || !std::isfinite(tol)) {
     throw SkeletonError(fmt::format("comparison tolerance {} is not a positive number", tol));
+  }
+  if (!(min_diameter >= 0) || !std::isfinite(min_diameter)) {
+    throw SkeletonError(fmt::format("minimum diameter {} is not a number >= 0", min_diameter));
   }
   Comparison c;
   c.tolerance = tol;
@@ -265,28 +288,39 @@ Comparison compare(const Skeleton& truth, const Skeleton& other, double tol) {
   c.chamfer = (to_other.mean + to_truth.mean) / 2;
   c.hausdorff = std::max(to_other.max, to_truth.max);
 
-  std::vector<double> all;
+  std::vector<double> all, thicker;
   std::array<std::vector<double>, 5> classes;
+  const double half = median_radius(t.samples);
+  double thick_length = 0, thick_near = 0;
   for (std::size_t i = 0; i < t.samples.size(); ++i) {
     const Sample& s = t.samples[i];
+    if (2 * s.radius >= min_diameter) {
+      thick_length += s.length;
+      if (to_other.distance[i] <= tol) thick_near += s.length;
+    }
     if (s.length == 0 || s.radius <= 0 || !(to_other.distance[i] <= tol)) continue;
     double e = std::abs(to_other.radius[i] - s.radius) / s.radius;
     all.push_back(e);
+    if (s.radius >= half) thicker.push_back(e);
     classes[diameter_class(2 * s.radius)].push_back(e);
   }
+  c.min_diameter = min_diameter;
+  c.thick_recall = thick_length > 0 ? thick_near / thick_length : 1.0;
   c.radius_median = median(std::move(all));
+  c.radius_median_thicker_half = median(std::move(thicker));
   for (std::size_t k = 0; k < classes.size(); ++k) {
     c.by_diameter[k] = {kDiameterNames[k], classes[k].size(), median(std::move(classes[k]))};
   }
 
-  // Forks: all pairs within tol, nearest first, each fork used once.
-  std::vector<Fork> tf = fork_list(truth), of = fork_list(other);
+  // Forks: all pairs within tol (or the truth fork's radius, when larger: a fork on a thick
+  // axis is a region that wide), nearest first, each fork used once.
+  std::vector<Fork> tf = fork_list(truth, min_diameter), of = fork_list(other, 0);
   std::vector<Eigen::Vector3d> op(of.size());
   for (std::size_t j = 0; j < of.size(); ++j) op[j] = of[j].position;
   KdTree ot(op);
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
   for (std::size_t i = 0; i < tf.size(); ++i) {
-    ot.within(tf[i].position, tol, [&](std::size_t j) {
+    ot.within(tf[i].position, std::max(tol, tf[i].radius), [&](std::size_t j) {
       pairs.emplace_back((tf[i].position - of[j].position).norm(), i, j);
     });
   }
@@ -299,6 +333,12 @@ Comparison compare(const Skeleton& truth, const Skeleton& other, double tol) {
     ++c.fork_confusion[static_cast<std::size_t>(tf[i].type)][static_cast<std::size_t>(of[j].type)];
   }
   c.truth_forks = tf.size();
+  std::size_t thick_matched = 0;
+  for (std::size_t i = 0; i < tf.size(); ++i)
+    if (tf[i].thick) ++c.thick_truth_forks, thick_matched += tused[i];
+  c.thick_fork_recall = c.thick_truth_forks == 0 ? 1.0
+                                                 : static_cast<double>(thick_matched) /
+                                                       static_cast<double>(c.thick_truth_forks);
   c.other_forks = of.size();
   c.fork_recall =
       tf.empty() ? 1.0 : static_cast<double>(c.matched_forks) / static_cast<double>(tf.size());
@@ -326,7 +366,9 @@ std::string to_json(const Comparison& c) {
   for (const DiameterClass& d : c.by_diameter) {
     classes.push_back({{"class", d.name}, {"count", d.count}, {"median", optional(d.median)}});
   }
-  j["radius_error"] = {{"median", optional(c.radius_median)}, {"by_diameter", classes}};
+  j["radius_error"] = {{"median", optional(c.radius_median)},
+                       {"thicker_half", optional(c.radius_median_thicker_half)},
+                       {"by_diameter", classes}};
   j["fork_recall"] = number(c.fork_recall);
   j["fork_precision"] = number(c.fork_precision);
   Json confusion = Json::object();
@@ -336,6 +378,10 @@ std::string to_json(const Comparison& c) {
     confusion[kForkTypeNames[r]] = row;
   }
   j["fork_confusion"] = confusion;
+  j["thick"] = {{"min_diameter", number(c.min_diameter)},
+                {"recall", number(c.thick_recall)},
+                {"fork_recall", number(c.thick_fork_recall)},
+                {"truth_forks", c.thick_truth_forks}};
   j["length_ratio"] = number(c.length_ratio);
   j["nodes"] = {{"truth", c.truth_nodes}, {"other", c.other_nodes}};
   return j.dump(2);

@@ -36,7 +36,8 @@ struct Comparison {
   // taken as metres).
   std::optional<double> radius_median;
   std::array<DiameterClass, 5> by_diameter;
-  // Forks matched one to one (greedily, nearest pairs first) within tolerance. 1 when the
+  // Forks matched one to one (greedily, nearest pairs first) within tolerance, or within the
+  // truth fork's radius where that is larger (the fork of a thick axis is a region as wide). 1 when the
   // side measured has no forks.
   double fork_recall = 0;
   double fork_precision = 0;
@@ -45,18 +46,30 @@ struct Comparison {
   std::size_t matched_forks = 0;
   // fork_confusion[truth type][other type] over matched pairs.
   std::array<std::array<std::size_t, 3>, 3> fork_confusion{};
+  // The median radius error over the truth samples at least as thick as the length-weighted
+  // median truth radius (the thicker half of the tree by length).
+  std::optional<double> radius_median_thicker_half;
+  // The same recall and fork recall restricted to the truth's thick branches: samples of
+  // edges with a diameter of at least min_diameter, and forks with at least two such child
+  // edges. Equal to recall and fork_recall when min_diameter is 0.
+  double min_diameter = 0;
+  double thick_recall = 0;
+  double thick_fork_recall = 0;
+  std::size_t thick_truth_forks = 0;
   double length_ratio = 0;  // total length other / truth (infinite when truth has none)
   std::size_t truth_nodes = 0;
   std::size_t other_nodes = 0;
 };
 
 // Throws SkeletonError when tol is not a positive number, or on an invalid skeleton.
-Comparison compare(const Skeleton& truth, const Skeleton& other, double tol);
+Comparison compare(const Skeleton& truth, const Skeleton& other, double tol,
+                   double min_diameter = 0);
 
 // {"tolerance", "recall", "precision", "chamfer", "hausdorff", "radius_error": {"median",
-// "by_diameter": [{"class", "count", "median"}]}, "fork_recall", "fork_precision",
-// "fork_confusion": {"Y": {"Y", "K", "N"}, ...}, "length_ratio", "nodes": {"truth",
-// "other"}}; missing medians and non-finite numbers are null.
+// "thicker_half", "by_diameter": [{"class", "count", "median"}]}, "fork_recall",
+// "fork_precision", "fork_confusion": {"Y": {"Y", "K", "N"}, ...}, "thick": {"min_diameter",
+// "recall", "fork_recall", "truth_forks"}, "length_ratio", "nodes": {"truth", "other"}};
+// missing medians and non-finite numbers are null.
 std::string to_json(const Comparison& c);
 
 ForkType fork_type(std::size_t children);
