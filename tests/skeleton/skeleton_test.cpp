@@ -324,12 +324,43 @@ TEST_CASE("skeleton: a K fork against a Y fork") {
   k.nodes.push_back(node(6, 1, 0, 0, 2, 0.05));
   c = compare(k, y, 0.01);
   CHECK(c.fork_confusion[2][0] == 1);
-  // Forks farther apart than tol do not match.
+  // Forks match within the truth fork's radius (0.05) when it is larger than tol, and not
+  // farther.
   Skeleton moved = y;
+  for (Node& n : moved.nodes) n.position.x() += 0.04;
+  c = compare(y, moved, 0.01);
+  CHECK(c.matched_forks == 1);
   for (Node& n : moved.nodes) n.position.x() += 0.02;
   c = compare(y, moved, 0.01);
   CHECK(c.matched_forks == 0);
   CHECK(c.fork_recall == 0);
+}
+
+TEST_CASE("skeleton: thick-branch recall and the thicker half's radius error") {
+  // A trunk of radius 0.05 with a thick arm (0.05) and a thin one (0.005); the other side
+  // finds the trunk and the thick arm, with radii 10% too large on the thick parts.
+  Skeleton truth;
+  truth.nodes.push_back(node(0, -1, 0, 0, 0, 0.05));
+  truth.nodes.push_back(node(1, 0, 0, 0, 1, 0.05));
+  truth.nodes.push_back(node(2, 1, 1, 0, 1, 0.05));
+  truth.nodes.push_back(node(3, 1, 0, 0, 2, 0.005));
+  Skeleton other;
+  other.nodes.push_back(node(0, -1, 0, 0, 0, 0.055));
+  other.nodes.push_back(node(1, 0, 0, 0, 1, 0.055));
+  other.nodes.push_back(node(2, 1, 1, 0, 1, 0.055));
+  Comparison c = compare(truth, other, 0.01, 0.05);
+  CHECK(c.recall == doctest::Approx(2.01 / 3).epsilon(0.01));
+  CHECK(c.thick_recall == doctest::Approx(1));
+  // The fork has one thick child only: no thick forks, so a thick fork recall of 1.
+  CHECK(c.thick_truth_forks == 0);
+  CHECK(c.thick_fork_recall == 1);
+  REQUIRE(c.radius_median_thicker_half.has_value());
+  CHECK(*c.radius_median_thicker_half == doctest::Approx(0.1));
+  // At 5 mm both arms are thick: a thick fork, which the other side (no fork) misses.
+  c = compare(truth, other, 0.01, 0.005);
+  CHECK(c.thick_truth_forks == 1);
+  CHECK(c.thick_fork_recall == 0);
+  CHECK_THROWS_AS(compare(truth, other, 0.01, -1), SkeletonError);
 }
 
 TEST_CASE("skeleton: JSON report") {
@@ -339,7 +370,9 @@ TEST_CASE("skeleton: JSON report") {
   for (auto it = j.begin(); it != j.end(); ++it) keys.insert(it.key());
   CHECK(keys == std::set<std::string>{"tolerance", "recall", "precision", "chamfer", "hausdorff",
                                       "radius_error", "fork_recall", "fork_precision",
-                                      "fork_confusion", "length_ratio", "nodes"});
+                                      "fork_confusion", "thick", "length_ratio", "nodes"});
+  CHECK(j["thick"]["min_diameter"] == 0);
+  CHECK(j["thick"]["recall"] == j["recall"]);
   CHECK(j["tolerance"] == 0.01);
   CHECK(j["recall"].get<double>() == doctest::Approx(2.01 / 3));
   CHECK(j["radius_error"]["median"].get<double>() == doctest::Approx(0).scale(1));
