@@ -15,3 +15,6 @@ target_compile_definitions(mesh_bench PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURC
 add_executable(scan_bench scan_bench.cpp)
 target_link_libraries(scan_bench PRIVATE lsys::scan lsys::mesh lsys::compiler lsys::turtle fmt::fmt lsys_warnings)
 target_compile_definitions(scan_bench PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+add_executable(read_bench read_bench.cpp)
+target_link_libraries(read_bench PRIVATE lsys::extractor fmt::fmt lsys_warnings)

@@ -1,1 +1,165 @@
-// (in progress)
+// read_cloud: the format chosen by extension, the file mapped into memory, the points gathered
+// relative to an origin and turned Z up; and the frame conversions.
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "readers.hpp"
+
+namespace lsys::extract {
+namespace io {
+
+void fail(const std::string& message) {
+  throw CloudError(message);
+}
+
+MappedFile::MappedFile(const std::string& path) : path_(path) {
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    fail(fmt::format("{}: cannot open: not a regular file", path));
+  }
+  size_ = static_cast<std::size_t>(st.st_size);
+  if (size_ > 0) {
+    void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+    int error = errno;
+    ::close(fd);
+    if (m == MAP_FAILED) fail(fmt::format("{}: cannot open: {}", path, std::strerror(error)));
+    ::madvise(m, size_, MADV_SEQUENTIAL);
+    data_ = static_cast<const char*>(m);
+  } else {
+    ::close(fd);
+  }
+}
+
+MappedFile::~MappedFile() {
+  if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+}
+
+void MappedFile::release(std::size_t offset) {
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  std::size_t end = std::min(offset, size_) / page * page;
+  if (end <= released_) return;
+  ::madvise(const_cast<char*>(data_) + released_, end - released_, MADV_DONTNEED);
+  released_ = end;
+}
+
+const char* parse_number_slow(const char* first, const char* last, double& value) {
+  std::string token(first, last);
+  value = std::strtod(token.c_str(), nullptr);
+  return last;
+}
+
+Eigen::Vector3d nearest_metre(const Eigen::Vector3d& p) {
+  auto round = [](double v) { return std::round(v) + 0.0; };  // + 0.0: no -0
+  return {round(p.x()), round(p.y()), round(p.z())};
+}
+
+Sink::Sink(const ReadOptions& options) : skip_invalid_(options.skip_invalid) {
+  cloud_.up = options.up;
+}
+
+void Sink::set_origin(const Eigen::Vector3d& origin) {
+  cloud_.origin = origin;
+  has_origin_ = true;
+}
+
+bool Sink::add(const Eigen::Vector3d& p) {
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) {
+    if (!skip_invalid_) return false;
+    ++cloud_.skipped;
+    return true;
+  }
+  if (!has_origin_) set_origin(nearest_metre(p));
+  cloud_.points.push_back(from_file_frame(cloud_, p).cast<float>());
+  return true;
+}
+
+}  // namespace io
+
+namespace {
+
+std::string lowercase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+Cloud read_cloud(const std::string& path, const ReadOptions& options) {
+  const std::string ext = lowercase(std::filesystem::path(path).extension().string());
+  void (*reader)(io::MappedFile&, io::Sink&) = nullptr;
+  if (ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".asc") {
+    reader = io::read_xyz;
+  } else if (ext == ".pts") {
+    reader = io::read_pts;
+  } else if (ext == ".ptx") {
+    reader = io::read_ptx;
+  } else if (ext == ".ply") {
+    reader = io::read_ply;
+  } else if (ext == ".las") {
+    reader = io::read_las;
+  } else if (ext == ".laz") {
+    io::fail(fmt::format(
+        "{}: LAZ is compressed LAS; convert it with `laszip -i in.laz -o out.las` (LAStools) or "
+        "`pdal translate in.laz out.las`, or with CloudCompare (Debian package cloudcompare), "
+        "then read the .las",
+        path));
+  } else if (ext == ".e57") {
+    io::fail(fmt::format(
+        "{}: E57 is not read directly; convert it to .ply or .las with CloudCompare (Debian "
+        "package cloudcompare): `CloudCompare -SILENT -O in.e57 -C_EXPORT_FMT PLY -SAVE_CLOUDS`",
+        path));
+  } else {
+    io::fail(fmt::format(
+        "{}: unknown point cloud extension '{}'; supported: .xyz .txt .csv .asc (x y z text), "
+        ".pts, .ptx, .ply, .las (.laz and .e57 must be converted first)",
+        path, ext));
+  }
+  io::Sink sink(options);
+  {
+    io::MappedFile file(path);
+    reader(file, sink);
+  }
+  Cloud cloud = sink.take();
+  if (cloud.points.capacity() - cloud.points.size() > cloud.points.size() / 4) {
+    cloud.points.shrink_to_fit();
+  }
+  return cloud;
+}
+
+// The turns: Up::Y is 90 degrees about x, (x, y, z) -> (x, -z, y); Up::X is -90 degrees about
+// y, (x, y, z) -> (-z, y, x).
+Eigen::Vector3d to_file_frame(const Cloud& c, const Eigen::Vector3d& p) {
+  switch (c.up) {
+    case Up::X: return c.origin + Eigen::Vector3d(p.z(), p.y(), -p.x());
+    case Up::Y: return c.origin + Eigen::Vector3d(p.x(), p.z(), -p.y());
+    case Up::Z: break;
+  }
+  return c.origin + p;
+}
+
+Eigen::Vector3d from_file_frame(const Cloud& c, const Eigen::Vector3d& file_point) {
+  const Eigen::Vector3d d = file_point - c.origin;
+  switch (c.up) {
+    case Up::X: return {-d.z(), d.y(), d.x()};
+    case Up::Y: return {d.x(), -d.z(), d.y()};
+    case Up::Z: break;
+  }
+  return d;
+}
+
+}  // namespace lsys::extract

@@ -15,7 +15,9 @@
 namespace lsys::extract {
 
 // Which axis of the file points up. The extractor works with Z up; `Up::Y` and `Up::X` files
-// are turned by a proper rotation (no mirror) on reading, and turned back on writing.
+// are turned by a proper rotation (no mirror) on reading, and turned back on writing:
+// Up::Y turns 90 degrees about x, (x, y, z) -> (x, -z, y); Up::X turns -90 degrees about y,
+// (x, y, z) -> (-z, y, x).
 enum class Up : std::uint8_t { X, Y, Z };
 
 // A malformed or unsupported cloud. Messages read `path:line: what` for text formats and
@@ -25,8 +27,9 @@ struct CloudError : InputError {
 };
 
 struct Cloud {
-  // File coordinates = origin + rotate_back(point). The origin is a point near the cloud
-  // (for LAS, its header offset; else the first point, rounded to a metre).
+  // File coordinates = origin + rotate_back(point). The origin is a point near the cloud, in
+  // file coordinates (for LAS, its header offset unless the first point lies more than 10 km
+  // from it; else the first valid point, rounded to a metre).
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   Up up = Up::Z;
   std::vector<Eigen::Vector3f> points;  // Z up, relative to origin

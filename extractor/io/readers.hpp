@@ -1,0 +1,88 @@
+// What the cloud readers share: the file mapped into memory, the sink that turns file points
+// into the working frame, number parsing, and one reader per format (text.cpp: XYZ, PTS,
+// PTX; ply.cpp; las.cpp). Points in binary messages are counted from 1.
+#pragma once
+
+#include <charconv>
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include <Eigen/Core>
+
+#include "lsys/extractor/cloud.hpp"
+
+namespace lsys::extract::io {
+
+[[noreturn]] void fail(const std::string& message);
+
+// A read-only view of a whole file. The pages a reader has passed are handed back to the
+// system as it goes, so that reading costs the points and a window of the file, not the file.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path);
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile();
+
+  const std::string& path() const { return path_; }
+  std::string_view bytes() const { return {data_, size_}; }
+  // The reader is past `offset` and will not come back (if it does, the pages are read again).
+  void passed(std::size_t offset) {
+    if (offset >= released_ + kWindow) release(offset);
+  }
+
+ private:
+  static constexpr std::size_t kWindow = std::size_t{32} << 20;
+  void release(std::size_t offset);
+
+  std::string path_;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t released_ = 0;
+};
+
+// `p` rounded to a metre, the origin of a cloud that has no other.
+Eigen::Vector3d nearest_metre(const Eigen::Vector3d& p);
+
+// Collects the points: fixes the origin (the first point rounded to a metre unless given one),
+// subtracts it and turns the result so that the file's up axis is +Z.
+class Sink {
+ public:
+  explicit Sink(const ReadOptions& options);
+
+  void set_origin(const Eigen::Vector3d& origin);
+  void reserve(std::size_t points) { cloud_.points.reserve(points); }
+  // Adds a point in file coordinates. False when a coordinate is not finite and invalid
+  // points are not to be skipped: the caller reports where.
+  bool add(const Eigen::Vector3d& p);
+  Cloud take() { return std::move(cloud_); }
+
+ private:
+  Cloud cloud_;
+  bool skip_invalid_;
+  bool has_origin_ = false;
+};
+
+// The number at the start of [first, last) (a leading '+' allowed; out-of-range values become
+// infinite or zero as strtod makes them); where it ends, or nullptr when there is none.
+const char* parse_number_slow(const char* first, const char* last, double& value);
+inline const char* parse_number(const char* first, const char* last, double& value) {
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return nullptr;
+  }
+  auto [end, ec] = std::from_chars(first, last, value);
+  if (ec == std::errc()) return end;
+  if (ec == std::errc::result_out_of_range) return parse_number_slow(first, end, value);
+  return nullptr;
+}
+
+void read_xyz(MappedFile& file, Sink& sink);
+void read_pts(MappedFile& file, Sink& sink);
+void read_ptx(MappedFile& file, Sink& sink);
+void read_ply(MappedFile& file, Sink& sink);
+void read_las(MappedFile& file, Sink& sink);
+
+}  // namespace lsys::extract::io
