@@ -139,8 +139,9 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
     if (lines == 0) continue;
     Vec x = A.ldlt().solve(b);
     if (!x.allFinite()) continue;
-    if ((x - s[f].position).norm() > max_shift)
-      x = s[f].position + (x - s[f].position).normalized() * max_shift;
+    const double reach = max_shift + 2 * s[f].radius;
+    if ((x - s[f].position).norm() > reach)
+      x = s[f].position + (x - s[f].position).normalized() * reach;
     s[f].position = x;
     for (std::size_t k = 1; k + 1 < up.size(); ++k)
       if ((s[up[k]].position - x).dot(parent_dir) > 0) removed[up[k]] = 1;

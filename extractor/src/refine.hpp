@@ -15,8 +15,8 @@ namespace lsys::extract {
 std::size_t prune_twigs(std::vector<SkeletonNode>& s, double min_length);
 
 // Moves each fork to the point nearest the axes of its parent and child chains (their lines
-// through `span` nodes), at most `max_shift` away, and drops the parent-chain nodes that the
-// fork passes (cross-sections of both arms at once).
+// through `span` nodes), at most `max_shift` plus twice the fork's radius away, and drops the
+// parent-chain nodes that the fork passes (cross-sections of both arms at once).
 void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shift);
 
 // Smooths chain interior positions (binomial 1-2-1, `iterations` times), leaving the root,

@@ -43,6 +43,7 @@ struct UnionFind {
 // original points of each voxel (order[first[v] .. first[v + 1]]).
 struct Voxels {
   std::vector<Vec> centers;
+  std::vector<Vec> cells;  // the voxel's lattice position (index times size)
   std::vector<std::uint32_t> first, order;
 };
 
@@ -73,6 +74,10 @@ Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
     if (i == 0 || keyed[i].first != keyed[i - 1].first) {
       v.first.push_back(static_cast<std::uint32_t>(i));
       v.centers.push_back(Vec::Zero());
+      const std::uint64_t k = keyed[i].first, mask = (1u << Grid::kBits) - 1;
+      v.cells.push_back(size * Vec(static_cast<double>(k >> (2 * Grid::kBits)),
+                                   static_cast<double>((k >> Grid::kBits) & mask),
+                                   static_cast<double>(k & mask)));
     }
     v.centers.back() += cloud.points[keyed[i].second].cast<double>();
   }
@@ -111,7 +116,9 @@ double point_spacing(const Cloud& cloud) {
 
 // The neighbourhood graph (CSR) of the voxel centers: every pair within radius r, and for
 // points with fewer than kSparse such neighbours (thin twigs, far from the scanner) their
-// kSparse nearest within `reach`, both ways.
+// kSparse nearest within `reach`, both ways. Edges weigh the distance between the voxels'
+// lattice positions, not their centroids: shortest paths along a stem then run straight, so
+// that layers of equal distance are rings around it, not helices broken into arcs.
 struct Graph {
   std::vector<std::uint32_t> begin, to;
   std::vector<float> weight;
@@ -120,15 +127,19 @@ struct Graph {
 
 constexpr std::size_t kSparse = 4;
 
-Graph neighbourhood(const std::vector<Vec>& pts, double r, double reach, unsigned threads) {
+Graph neighbourhood(const Voxels& v, double r, double reach, unsigned threads) {
+  const std::vector<Vec>& pts = v.centers;
   using List = std::vector<std::pair<std::uint32_t, float>>;
   std::vector<List> lists(pts.size());
+  auto weight = [&](std::size_t i, std::uint32_t j) {
+    return static_cast<float>((v.cells[i] - v.cells[j]).norm());
+  };
   {
     const Grid grid(pts, r);
     parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i)
-        grid.within(pts[i], r, [&](std::uint32_t j, double d2) {
-          if (j != i) lists[i].emplace_back(j, static_cast<float>(std::sqrt(d2)));
+        grid.within(pts[i], r, [&](std::uint32_t j, double) {
+          if (j != i) lists[i].emplace_back(j, weight(i, j));
         });
     });
   }
@@ -139,8 +150,8 @@ Graph neighbourhood(const std::vector<Vec>& pts, double r, double reach, unsigne
       for (std::size_t i = b; i < e; ++i) {
         if (lists[i].size() >= kSparse) continue;
         List& near = extra[i];
-        grid.within(pts[i], reach, [&](std::uint32_t j, double d2) {
-          if (j != i) near.emplace_back(j, static_cast<float>(std::sqrt(d2)));
+        grid.within(pts[i], reach, [&](std::uint32_t j, double) {
+          if (j != i) near.emplace_back(j, weight(i, j));
         });
         const std::size_t k = std::min(kSparse, near.size());
         std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end(),
@@ -212,7 +223,7 @@ class Skeletonizer {
     progress("downsampling", 0.05);
     vox_ = voxelize(cloud_, st_.voxel, threads_);
     progress("neighbourhood graph", 0.15);
-    graph_ = neighbourhood(vox_.centers, radius_, st_.interval * 1.5, threads_);
+    graph_ = neighbourhood(vox_, radius_, st_.interval * 1.5, threads_);
     removed_.assign(vox_.centers.size(), 0);
     for (std::size_t i = 0; i < vox_.centers.size(); ++i) removed_[i] = graph_.degree(i) < 2;
     progress("distances", 0.3);

@@ -1,1 +1,186 @@
-#include <doctest/doctest.h>
+// The skeletonizer on clouds built in code (points on cylinder surfaces, with noise): a
+// straight stem, Y and K forks, a horizontal branch under both slicings; and on a virtual
+// scan of a small tree against its true skeleton; errors; thread-count independence.
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "lsys/extractor/skeletonize.hpp"
+#include "lsys/scan/scan.hpp"
+#include "lsys/skeleton/compare.hpp"
+#include "lsys/turtle/turtle.hpp"
+#include "support.hpp"
+
+namespace {
+
+using Eigen::Vector3d;
+using lsys::extract::Cloud;
+using lsys::extract::Options;
+using lsys::extract::Slicing;
+using lsys::extract::Tree;
+
+// Points on the surface of the cylinder from a to b (radius r) on a regular grid of
+// `spacing` around and along it, as a scanner's rows and columns give, with Gaussian noise of
+// `noise` along the normal.
+void add_cylinder(Cloud& c, const Vector3d& a, const Vector3d& b, double r, double spacing,
+                  double noise, std::mt19937& rng) {
+  const Vector3d axis = (b - a).normalized();
+  const Vector3d helper = std::abs(axis.z()) < 0.9 ? Vector3d::UnitZ() : Vector3d::UnitX();
+  const Vector3d e1 = axis.cross(helper).normalized(), e2 = axis.cross(e1);
+  const double length = (b - a).norm();
+  const int around = static_cast<int>(2 * std::numbers::pi * r / spacing);
+  const int along = static_cast<int>(length / spacing);
+  std::normal_distribution<double> g(0, noise);
+  for (int i = 0; i <= along; ++i)
+    for (int k = 0; k < around; ++k) {
+      const double phi = 2 * std::numbers::pi * k / around;
+      const double rr = r + g(rng);
+      const Vector3d p = a + (i * spacing) * axis + rr * (std::cos(phi) * e1 + std::sin(phi) * e2);
+      c.points.push_back(p.cast<float>());
+    }
+}
+
+Tree extract_tree(const Cloud& c, Options o = {}) {
+  Tree t = lsys::extract::skeletonize(c, o);
+  lsys::extract::build_topology(t);
+  return t;
+}
+
+std::size_t forks_with(const Tree& t, std::size_t children) {
+  std::size_t n = 0;
+  for (const auto& node : t.nodes) n += node.children.size() == children;
+  return n;
+}
+
+lsys::skeleton::Skeleton as_skeleton(const Tree& t) {
+  lsys::skeleton::Skeleton s;
+  for (std::size_t i = 0; i < t.skeleton.size(); ++i)
+    s.nodes.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(t.skeleton[i].parent),
+                       t.skeleton[i].position, t.skeleton[i].radius});
+  return s;
+}
+
+// A polyline skeleton from a root, for comparisons: each arm a list of points after `from`.
+struct Truth {
+  lsys::skeleton::Skeleton s;
+  std::int64_t add(std::int64_t parent, const Vector3d& p, double r) {
+    const auto id = static_cast<std::int64_t>(s.nodes.size());
+    s.nodes.push_back({id, parent, p, r});
+    return id;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("skeletonize: a straight cylinder gives one segment of the right radius") {
+  std::mt19937 rng(1);
+  Cloud c;
+  add_cylinder(c, {0, 0, 0}, {0, 0, 2}, 0.05, 0.006, 0.001, rng);
+  const Tree t = extract_tree(c);
+  REQUIRE(t.segments.size() == 1);
+  CHECK(t.nodes.size() == 2);
+  const auto& s = t.segments.front();
+  CHECK(s.length == doctest::Approx(2).epsilon(0.05));
+  CHECK(s.radius == doctest::Approx(0.05).epsilon(0.05));
+  CHECK(s.frame.col(0).z() > 0.999);
+  for (const auto& n : t.skeleton) {
+    CHECK(std::hypot(n.position.x(), n.position.y()) < 0.005);
+    CHECK(n.radius == doctest::Approx(0.05).epsilon(0.08));
+  }
+}
+
+TEST_CASE("skeletonize: Y and K forks built in code are classified right") {
+  for (std::size_t arms : {2u, 3u}) {
+    CAPTURE(arms);
+    std::mt19937 rng(2);
+    Cloud c;
+    const Vector3d fork(0, 0, 1.5);
+    add_cylinder(c, {0, 0, 0}, fork, 0.06, 0.006, 0.001, rng);
+    Truth truth;
+    const auto root = truth.add(-1, {0, 0, 0}, 0.06);
+    const auto f = truth.add(root, fork, 0.06);
+    for (std::size_t k = 0; k < arms; ++k) {
+      const double az = 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(arms);
+      const Vector3d tip = fork + 1.2 * Vector3d(std::sin(0.6) * std::cos(az),
+                                                 std::sin(0.6) * std::sin(az), std::cos(0.6));
+      add_cylinder(c, fork, tip, 0.04, 0.006, 0.001, rng);
+      truth.add(f, tip, 0.04);
+    }
+    const Tree t = extract_tree(c);
+    CHECK(forks_with(t, arms) == 1);
+    CHECK(forks_with(t, arms == 2 ? 3 : 2) == 0);
+    const auto k = lsys::skeleton::compare(truth.s, as_skeleton(t), 0.03);
+    CHECK(k.recall > 0.93);
+    CHECK(k.precision > 0.97);
+    CHECK(k.fork_recall == 1);
+  }
+}
+
+TEST_CASE("skeletonize: geodesic slicing keeps a horizontal branch whole; height slicing cuts it") {
+  std::mt19937 rng(3);
+  Cloud c;
+  add_cylinder(c, {0, 0, 0}, {0, 0, 2}, 0.06, 0.006, 0.001, rng);
+  add_cylinder(c, {0, 0, 1.5}, {1.5, 0, 1.5}, 0.04, 0.006, 0.001, rng);
+  Truth truth;
+  const auto root = truth.add(-1, {0, 0, 0}, 0.06);
+  const auto f = truth.add(root, {0, 0, 1.5}, 0.06);
+  truth.add(f, {0, 0, 2}, 0.06);
+  truth.add(f, {1.5, 0, 1.5}, 0.04);
+  const auto geodesic = lsys::skeleton::compare(truth.s, as_skeleton(extract_tree(c)), 0.03);
+  CHECK(geodesic.recall > 0.9);
+  CHECK(geodesic.precision > 0.95);
+  CHECK(geodesic.fork_recall == 1);
+  Options o;
+  o.slicing = Slicing::Height;
+  const auto height = lsys::skeleton::compare(truth.s, as_skeleton(extract_tree(c, o)), 0.03);
+  CHECK(height.recall < geodesic.recall - 0.2);
+}
+
+TEST_CASE("skeletonize: a virtual scan of a small tree against its true skeleton") {
+  const auto p = lsys::test::compile_ok(R"(
+    derivation length: 3
+    axiom: !(0.12) F(1.2) A(0.8, 0.08)
+    A(l, w) --> !(w) F(l) [ &(40) A(l * 0.8, w * 0.7) ] /(137.5) [ &(40) A(l * 0.8, w * 0.7) ]
+  )");
+  lsys::derive::Options d;
+  d.steps = p.derivation_length;
+  const auto g = lsys::turtle::interpret(p, lsys::derive::derive(p, d).string);
+  lsys::mesh::Options mo;
+  mo.tube_sides = 24;
+  lsys::scan::ScanOptions so;
+  so.noise_sigma = 0.002;
+  so.angular_step_deg = 0.05;
+  const auto scanned = lsys::scan::scan(lsys::mesh::build(g, mo), so);
+  Cloud c;
+  for (std::size_t i = 0; i + 2 < scanned.xyz.size(); i += 3)
+    c.points.emplace_back(scanned.xyz[i], scanned.xyz[i + 1], scanned.xyz[i + 2]);
+  lsys::skeleton::Skeleton truth;
+  for (const auto& n : lsys::scan::truth_skeleton(g))
+    truth.nodes.push_back({n.id, n.parent, n.position, n.radius});
+  Options o;
+  o.threads = 1;
+  const Tree one = extract_tree(c, o);
+  const auto k = lsys::skeleton::compare(truth, as_skeleton(one), 0.03);
+  CHECK(k.recall > 0.9);
+  CHECK(k.precision > 0.9);
+  CHECK(k.fork_recall > 0.8);
+  REQUIRE(k.radius_median.has_value());
+  CHECK(*k.radius_median < 0.2);
+  // The same skeleton on any number of threads.
+  o.threads = 2;
+  const Tree two = extract_tree(c, o);
+  REQUIRE(two.skeleton.size() == one.skeleton.size());
+  for (std::size_t i = 0; i < one.skeleton.size(); ++i) {
+    CHECK(two.skeleton[i].position == one.skeleton[i].position);
+    CHECK(two.skeleton[i].parent == one.skeleton[i].parent);
+  }
+}
+
+TEST_CASE("skeletonize: clouds with no tree in them are errors") {
+  Cloud c;
+  CHECK_THROWS_WITH_AS(lsys::extract::skeletonize(c, {}), doctest::Contains("too few"),
+                       lsys::extract::CloudError);
+  for (int i = 0; i < 50; ++i) c.points.emplace_back(1.f, 2.f, 3.f);
+  CHECK_THROWS_WITH_AS(lsys::extract::skeletonize(c, {}), doctest::Contains("same position"),
+                       lsys::extract::CloudError);
+}
