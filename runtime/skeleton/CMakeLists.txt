@@ -1,4 +1,3 @@
-find_package(nlohmann_json 3 REQUIRED)
 
 add_library(lsys_skeleton src/skeleton.cpp src/compare.cpp)
 add_library(lsys::skeleton ALIAS lsys_skeleton)

@@ -294,7 +294,7 @@ Comparison compare(const Skeleton& truth, const Skeleton& other, double tol,
   double thick_length = 0, thick_near = 0;
   for (std::size_t i = 0; i < t.samples.size(); ++i) {
     const Sample& s = t.samples[i];
-    if (2 * s.radius >= min_diameter) {
+    if (2 * truth.nodes[s.edge].radius >= min_diameter) {
       thick_length += s.length;
       if (to_other.distance[i] <= tol) thick_near += s.length;
     }

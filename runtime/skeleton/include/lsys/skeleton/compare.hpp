@@ -50,7 +50,7 @@ struct Comparison {
   // median truth radius (the thicker half of the tree by length).
   std::optional<double> radius_median_thicker_half;
   // The same recall and fork recall restricted to the truth's thick branches: samples of
-  // edges with a diameter of at least min_diameter, and forks with at least two such child
+  // edges whose child node has a diameter of at least min_diameter (the segment's), and forks with at least two such child
   // edges. Equal to recall and fork_recall when min_diameter is 0.
   double min_diameter = 0;
   double thick_recall = 0;
