@@ -1,1 +1,466 @@
-// (in progress)
+// compact_grammar(): the paper's Steps 7-11. The tree is reduced to its fork classes (Y, K,
+// N<k>, tips; see fork_class) and a few fitted statistics, and written as a handful of
+// parametric productions that grow a tree of the same architecture:
+//
+//   axiom: R                              the root (layer 1)
+//   R --> [side segments B] &(Lean) !(Width0) F(Length0) A(2, Length0, Width0)
+//   A(i, l, w) : i < Layers --> <class c: side children B, main child A> : PLeader<c>
+//   B(i, l, w) : i < Layers --> <class c: all children B; a tip: nothing> : PSide<c>[i - 1]
+//
+// A(i, l, w) and B(i, l, w) are nodes of layer i whose incoming segment has length l and
+// diameter w. A is the leader, which reaches the last layer: at every fork the main child is
+// the one with the deepest subtree (then the straightest), and the leader follows the main
+// children from the root. A leader node never ends: it forks with the class frequencies of
+// the leader's nodes, constants that the compiler checks sum to 1. A side node ends (a tip)
+// or forks with the frequencies of the side nodes of its layer, tables by layer whose entries
+// sum to 1 layer by layer, so that the expected number of branches per layer follows the
+// measured tree. Derivation step i rewrites the nodes of layer i, so the derivation length is
+// the number of layers and the nodes of the last one stay tips. Also fitted, each a define:
+// the angle of the main and of the side children from the parent's end direction per class,
+// the divergence (roll) between the side branches of successive forks on an axis, the
+// geometric length ratios child / parent, the mean radius attenuation per layer, and a
+// tropism toward -Z that bends the heading after each segment as the segments bend.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Geometry>
+
+#include "emit_support.hpp"
+#include "lsys/extractor/emit.hpp"
+#include "lsys/ir/error.hpp"
+
+namespace lsys::extract {
+namespace {
+
+using emit::at;
+using emit::bin;
+using emit::define;
+using emit::module;
+using emit::num;
+using emit::var;
+
+constexpr int kDigits = 6;         // significant digits of fitted values
+constexpr int kDecimals = 6;       // decimals of probabilities
+constexpr double kGolden = 137.5;  // divergence when no two forks follow on an axis
+
+double degrees(double radians) {
+  return radians * 180 / M_PI;
+}
+
+double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return degrees(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)));
+}
+
+struct Mean {
+  double sum = 0;
+  std::size_t n = 0;
+  void add(double v) {
+    sum += v;
+    ++n;
+  }
+  double value(double fallback) const { return n ? sum / static_cast<double>(n) : fallback; }
+};
+
+// The geometry of the measured tree that the fit reads.
+class Shape {
+ public:
+  explicit Shape(const Tree& tree) : tree_(tree), main_(tree.nodes.size(), 0) {
+    std::vector<int> height(tree.nodes.size(), 0);
+    for (std::size_t k = tree.nodes.size(); k-- > 0;) {
+      height[k] = tree.nodes[k].layer;
+      for (std::size_t c : tree.nodes[k].children) height[k] = std::max(height[k], height[c]);
+    }
+    for (std::size_t k = 0; k < tree.nodes.size(); ++k) main_[k] = pick_main(k, height);
+    leader_.assign(tree.nodes.size(), false);
+    for (std::size_t k = 0;; k = main_[k]) {
+      leader_[k] = true;
+      if (tree.nodes[k].children.empty()) break;
+    }
+  }
+
+  // The direction the parent segment ends in at node k (+Z at the root): its last quarter.
+  Eigen::Vector3d axis(std::size_t k) const {
+    if (k == 0) return Eigen::Vector3d::UnitZ();
+    const Segment& s = tree_.segments[k - 1];
+    std::size_t m = 0;
+    for (double run = 0; m + 2 < s.path.size() && run < 0.75 * s.length; ++m)
+      run += (position(s.path[m + 1]) - position(s.path[m])).norm();
+    Eigen::Vector3d d = position(s.path.back()) - position(s.path[m]);
+    return d.norm() > 1e-12 ? Eigen::Vector3d(d.normalized()) : chord(k);
+  }
+  // The chord direction of the segment that ends at node c.
+  Eigen::Vector3d chord(std::size_t c) const { return tree_.segments[c - 1].frame.col(0); }
+  std::size_t main_child(std::size_t k) const { return main_[k]; }
+  bool leader(std::size_t k) const { return leader_[k]; }
+  // The first child of k that is not its main child.
+  std::size_t first_side(std::size_t k) const {
+    for (std::size_t c : tree_.nodes[k].children)
+      if (c != main_[k]) return c;
+    return main_[k];
+  }
+
+ private:
+  const Eigen::Vector3d& position(std::size_t skeleton) const {
+    return tree_.skeleton[skeleton].position;
+  }
+  std::size_t pick_main(std::size_t k, const std::vector<int>& height) const {
+    std::size_t best = 0;
+    double best_angle = 0;
+    for (std::size_t c : tree_.nodes[k].children) {
+      const double a = angle(chord(c), axis(k));
+      if (best == 0 || height[c] > height[best] || (height[c] == height[best] && a < best_angle)) {
+        best = c;
+        best_angle = a;
+      }
+    }
+    return best;
+  }
+
+  const Tree& tree_;
+  std::vector<std::size_t> main_;
+  std::vector<bool> leader_;
+};
+
+// A fork class: how many children, and how often it occurs.
+using Frequencies = std::map<std::size_t, std::size_t>;
+
+struct Fit {
+  int layers = 0;
+  std::size_t root_children = 0;
+  double length0 = 0, width0 = 0, lean = 0, root_side = 0;
+  double ratio_main = 1, ratio_side = 1, divergence = kGolden, bend = 0;
+  std::map<std::size_t, double> main_angle, side_angle;  // by number of children
+  Frequencies leader, side;                              // over the layers before the last
+  std::vector<Frequencies> side_by_layer;                // by layer, from 1
+  std::vector<double> att_main, att_side;                // by segment layer, from 1
+};
+
+void fit_classes(const Tree& tree, const Shape& shape, Fit& f) {
+  f.side_by_layer.resize(static_cast<std::size_t>(f.layers - 1));
+  for (std::size_t n = 1; n < tree.nodes.size(); ++n) {
+    const TopoNode& node = tree.nodes[n];
+    if (node.layer == f.layers) continue;
+    if (shape.leader(n)) {
+      ++f.leader[node.children.size()];
+    } else {
+      ++f.side[node.children.size()];
+      ++f.side_by_layer[static_cast<std::size_t>(node.layer - 1)][node.children.size()];
+    }
+  }
+}
+
+void fit_angles(const Tree& tree, const Shape& shape, Fit& f) {
+  std::map<std::size_t, Mean> main, side;
+  for (std::size_t k = 1; k < tree.nodes.size(); ++k) {
+    const std::size_t n = tree.nodes[k].children.size();
+    for (std::size_t c : tree.nodes[k].children)
+      (c == shape.main_child(k) ? main : side)[n].add(angle(shape.chord(c), shape.axis(k)));
+  }
+  for (const auto& [n, m] : main) f.main_angle[n] = emit::significant(m.value(0), kDigits);
+  for (const auto& [n, m] : side) f.side_angle[n] = emit::significant(m.value(0), kDigits);
+  Mean root_side;
+  for (std::size_t c : tree.nodes[0].children)
+    if (c == shape.main_child(0))
+      f.lean = emit::significant(angle(shape.chord(c), Eigen::Vector3d::UnitZ()), kDigits);
+    else
+      root_side.add(angle(shape.chord(c), Eigen::Vector3d::UnitZ()));
+  f.root_side = emit::significant(root_side.value(0), kDigits);
+}
+
+// The mean |roll| about the axis between the first side child of a fork and the first side
+// child of the fork before it, where that fork's main child leads to this one.
+void fit_divergence(const Tree& tree, const Shape& shape, Fit& f) {
+  Mean m;
+  for (std::size_t n = 1; n < tree.nodes.size(); ++n) {
+    const auto p = static_cast<std::size_t>(tree.nodes[n].parent);
+    if (tree.nodes[n].children.size() < 2 || tree.nodes[p].children.size() < 2 ||
+        shape.main_child(p) != n)
+      continue;
+    const Eigen::Vector3d axis = shape.chord(n);
+    Eigen::Vector3d a = shape.chord(shape.first_side(p)), b = shape.chord(shape.first_side(n));
+    a -= a.dot(axis) * axis;
+    b -= b.dot(axis) * axis;
+    if (a.norm() > 1e-9 && b.norm() > 1e-9)
+      m.add(std::abs(degrees(std::atan2(axis.dot(a.cross(b)), a.dot(b)))));
+  }
+  f.divergence = emit::significant(m.value(kGolden), kDigits);
+}
+
+void fit_ratios(const Tree& tree, const Shape& shape, Fit& f) {
+  Mean main, side;
+  for (std::size_t c = 1; c < tree.nodes.size(); ++c) {
+    const auto k = static_cast<std::size_t>(tree.nodes[c].parent);
+    const double l = tree.segments[c - 1].length;
+    if (k == 0 || l <= 0 || tree.segments[k - 1].length <= 0) continue;
+    (c == shape.main_child(k) ? main : side).add(std::log(l / tree.segments[k - 1].length));
+  }
+  f.ratio_main = emit::significant(std::exp(main.value(0)), kDigits);
+  f.ratio_side = emit::significant(std::exp(side.value(0)), kDigits);
+}
+
+// AttMain[i - 1] / AttSide[i - 1]: the mean attenuation of the main / side child segments of
+// layer i (1 for layer 1, the first segments); a layer without any takes the mean of all.
+void fit_attenuation(const Tree& tree, const Shape& shape, Fit& f) {
+  const auto n = static_cast<std::size_t>(f.layers - 1);
+  std::vector<Mean> main(n), side(n);
+  Mean all_main, all_side;
+  for (const Segment& s : tree.segments) {
+    if (s.start == 0) continue;
+    const bool is_main = shape.main_child(s.start) == s.end;
+    (is_main ? main : side)[static_cast<std::size_t>(s.layer - 1)].add(s.attenuation);
+    (is_main ? all_main : all_side).add(s.attenuation);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    f.att_main.push_back(i ? emit::significant(main[i].value(all_main.value(1)), kDigits) : 1);
+    f.att_side.push_back(i ? emit::significant(side[i].value(all_side.value(1)), kDigits) : 1);
+  }
+}
+
+// Tropism toward T = -Z: the turtle turns the heading H by e |H x T| after each F; a
+// segment turns from its chord to its end direction. e by least squares over the segments.
+void fit_bend(const Tree& tree, const Shape& shape, Fit& f) {
+  const Eigen::Vector3d down(0, 0, -1);
+  double wt = 0, ww = 0;
+  for (std::size_t c = 1; c < tree.nodes.size(); ++c) {
+    const Eigen::Vector3d h = shape.chord(c);
+    const double w = h.cross(down).norm();
+    const double turn = (angle(h, down) - angle(shape.axis(c), down)) * M_PI / 180;
+    wt += w * turn;
+    ww += w * w;
+  }
+  f.bend = emit::significant(ww > 0 ? wt / ww : 0, kDigits);
+}
+
+Fit fit(const Tree& tree) {
+  const Shape shape(tree);
+  Fit f;
+  f.layers = emit::layers(tree);
+  f.root_children = tree.nodes[0].children.size();
+  const std::size_t trunk = shape.main_child(0);
+  f.length0 = emit::significant(tree.segments[trunk - 1].length, kDigits);
+  f.width0 = emit::significant(2 * tree.segments[trunk - 1].radius, kDigits);
+  fit_classes(tree, shape, f);
+  fit_angles(tree, shape, f);
+  fit_divergence(tree, shape, f);
+  fit_ratios(tree, shape, f);
+  fit_attenuation(tree, shape, f);
+  fit_bend(tree, shape, f);
+  return f;
+}
+
+// The probabilities of the classes of `all` from `counts` (from `all` when `counts` is empty),
+// rounded to kDecimals and summing to exactly 1: the most frequent takes what the others leave.
+std::map<std::size_t, double> probabilities(const Frequencies& all, const Frequencies& counts) {
+  const Frequencies& c = counts.empty() ? all : counts;
+  std::size_t total = 0, largest = c.begin()->first;
+  for (const auto& [k, n] : c) {
+    total += n;
+    if (n > c.at(largest)) largest = k;
+  }
+  std::map<std::size_t, double> p;
+  double others = 0;
+  for (const auto& entry : all) {
+    const std::size_t k = entry.first;
+    const double n = c.contains(k) ? static_cast<double>(c.at(k)) : 0;
+    p[k] = emit::fixed(n / static_cast<double>(total), kDecimals);
+    if (k != largest) others += p[k];
+  }
+  p[largest] = emit::fixed(1 - others, kDecimals);
+  return p;
+}
+std::map<std::size_t, double> probabilities(const Frequencies& counts) {
+  return probabilities(counts, counts);
+}
+
+// The mean number of children under `p`.
+double mean_children(const std::map<std::size_t, double>& p) {
+  double m = 0;
+  for (const auto& [k, v] : p) m += static_cast<double>(k) * v;
+  return m;
+}
+
+// A child in a successor: its module and the expressions of its layer, length and width.
+struct Child {
+  std::string module;
+  ast::Expr layer, length, width;
+};
+
+ast::Module node(const Child& c) {
+  return module(c.module, {c.layer, c.length, c.width});
+}
+
+// A fork of k children: k - 1 side children in brackets, rolled evenly around the axis, then
+// the main child; `roll` first rolls the whole fork by the divergence.
+std::vector<ast::Module> sprout(std::size_t k, bool roll, const std::string& main_angle,
+                                const std::string& side_angle, const Child& main,
+                                const Child& side) {
+  std::vector<ast::Module> out;
+  if (k == 0) return out;
+  if (roll && k >= 2) out.push_back(module("/", {var("Divergence")}));
+  for (std::size_t j = 1; j < k; ++j) {
+    const double turn = 360.0 * static_cast<double>(j) / static_cast<double>(k);
+    for (ast::Module m : {module("["), module("/", {num(emit::significant(turn, kDigits))}),
+                          module("&", {var(side_angle)}), module("!", {side.width}),
+                          module("F", {side.length}), node(side), module("]")})
+      out.push_back(std::move(m));
+  }
+  for (ast::Module m : {module("&", {var(main_angle)}), module("!", {main.width}),
+                        module("F", {main.length}), node(main)})
+    out.push_back(std::move(m));
+  return out;
+}
+
+std::string class_name(std::size_t k) {
+  return k == 0 ? "Tip" : fork_class(k);
+}
+
+// The child of a node A(i, l, w) or B(i, l, w) of layer i, main or side.
+Child child_of(const std::string& module_name, bool is_main) {
+  const std::string ratio = is_main ? "RatioMain" : "RatioSide";
+  const std::string att = is_main ? "AttMain" : "AttSide";
+  ast::Expr length = bin("*", var("l"), var(ratio));
+  ast::Expr width = bin("*", var("w"), at(att, bin("-", var("i"), num(1))));
+  return Child{module_name, bin("+", var("i"), num(1)), length, width};
+}
+
+// What the production of class k does, for a node of `kind` (Leader or Side).
+std::string description(const std::string& kind, std::size_t k) {
+  const char* who = kind == "Leader" ? "a leader node" : "a side node";
+  if (k == 0) return fmt::format("{} ends (a tip)", who);
+  if (k == 1) return fmt::format("{} goes on through a joint (class I)", who);
+  return fmt::format("{} forks as {} ({} children)", who, fork_class(k), k);
+}
+
+// The productions of node module `name` (A or B), one per class in `counts`; the leader's
+// probabilities are defines, the side nodes' tables by layer.
+std::vector<ast::Statement> node_productions(const std::string& name, const std::string& kind,
+                                             const Frequencies& counts) {
+  std::vector<ast::Statement> out;
+  for (const auto& entry : counts) {
+    const std::size_t k = entry.first;
+    const std::string c = class_name(k);
+    const Child main = child_of(name, true), side = child_of("B", false);
+    std::optional<ast::Expr> probability;
+    if (counts.size() > 1 && kind == "Leader") probability = var("P" + kind + c);
+    if (counts.size() > 1 && kind == "Side")
+      probability = at("P" + kind + c, bin("-", var("i"), num(1)));
+    out.push_back(emit::commented_above(
+        emit::production(emit::pattern(name, {"i", "l", "w"}), bin("<", var("i"), var("Layers")),
+                         sprout(k, true, "MainAngle" + c, "SideAngle" + c, main, side),
+                         probability),
+        description(kind, k)));
+  }
+  return out;
+}
+
+std::vector<ast::Statement> frequency_defines(const Fit& f) {
+  std::vector<ast::Statement> out;
+  if (f.leader.size() >= 2)
+    for (const auto& [k, p] : probabilities(f.leader))
+      out.push_back(define("PLeader" + class_name(k), p,
+                           fmt::format("leader nodes: frequency of class {}", fork_class(k))));
+  if (f.side.size() < 2) return out;
+  std::map<std::size_t, std::vector<double>> tables;
+  for (const Frequencies& layer : f.side_by_layer)
+    for (const auto& [k, p] : probabilities(f.side, layer)) tables[k].push_back(p);
+  for (const auto& [k, values] : tables)
+    out.push_back(emit::table(
+        "PSide" + class_name(k), values,
+        fmt::format("PSide{}[i - 1]: frequency of class {} among the side nodes of layer i "
+                    "(among all of them for a layer without any)",
+                    class_name(k), fork_class(k))));
+  return out;
+}
+
+std::vector<ast::Statement> angle_defines(const Fit& f) {
+  std::vector<ast::Statement> out;
+  Frequencies used = f.leader;
+  for (const auto& [k, n] : f.side) used[k] += n;
+  for (const auto& entry : used) {
+    const std::size_t k = entry.first;
+    if (k == 0) continue;
+    const std::string c = class_name(k);
+    const std::string what = k == 1 ? "I joints: the child" : c + " forks: the main child";
+    out.push_back(define("MainAngle" + c, f.main_angle.at(k),
+                         what + " from its parent's end direction (degrees)"));
+    if (k >= 2)
+      out.push_back(define("SideAngle" + c, f.side_angle.at(k),
+                           c + " forks: the side children from the same (degrees)"));
+  }
+  return out;
+}
+
+std::vector<ast::Statement> scalar_defines(const Fit& f) {
+  std::vector<ast::Statement> out{
+      define("Layers", f.layers, "topological layers n: the derivation length"),
+      define("Length0", f.length0, "length of the trunk, the root's main segment"),
+      define("Width0", f.width0, "diameter at the start of the trunk"),
+      define("Lean", f.lean, "angle of the trunk from the vertical (degrees)")};
+  if (f.root_children >= 2)
+    out.push_back(define("RootSide", f.root_side,
+                         "angle of the root's other segments from the vertical (degrees)"));
+  out.push_back(define("RatioMain", f.ratio_main,
+                       "length of a main child segment / its parent's (geometric mean)"));
+  out.push_back(define("RatioSide", f.ratio_side,
+                       "length of a side child segment / its parent's (geometric mean)"));
+  out.push_back(define("Divergence", f.divergence,
+                       "roll between side branches of successive forks on an axis (degrees)"));
+  out.push_back(define("Bend", f.bend, "tropism toward -Z after each segment (e, per radian)"));
+  return out;
+}
+
+ast::Statement root_production(const Fit& f) {
+  const Child main{"A", num(2), var("Length0"), var("Width0")};
+  const Child side{"B", num(2), var("Length0"), var("Width0")};
+  return emit::commented_above(
+      emit::production(emit::pattern("R", {}), std::nullopt,
+                       sprout(f.root_children, false, "Lean", "RootSide", main, side)),
+      "the root sprouts the trunk (and any other first segments)");
+}
+
+// Expected F steps: one per segment. Layer by layer, a leader node has one leader child and
+// its other children are side nodes; past layer 2 there is a leader node in every layer but
+// the last, so its frequencies are not empty.
+std::size_t expected_steps(const Fit& f) {
+  double b = static_cast<double>(f.root_children) - 1, steps = 1 + b;
+  for (int i = 2; i < f.layers; ++i) {
+    const auto layer = static_cast<std::size_t>(i - 1);
+    const double side =
+        f.side.empty() ? 0 : mean_children(probabilities(f.side, f.side_by_layer[layer]));
+    b = (mean_children(probabilities(f.leader)) - 1) + b * side;
+    steps += 1 + b;
+  }
+  return static_cast<std::size_t>(std::llround(steps));
+}
+
+}  // namespace
+
+Grammar compact_grammar(const Tree& tree, const Provenance& from) {
+  if (tree.segments.empty()) throw InputError("the tree has no branch to write a grammar of");
+  const Fit f = fit(tree);
+  std::vector<ast::Statement> st;
+  st.push_back(emit::statement(ast::LsystemName{emit::lsystem_name(from.source)}));
+  using emit::append;
+  append(st, scalar_defines(f));
+  append(st, angle_defines(f));
+  append(st, frequency_defines(f));
+  append(st,
+         {emit::table("AttMain", f.att_main,
+                      "AttMain[i - 1]: mean attenuation r / r(parent) of main child segments of "
+                      "layer i"),
+          emit::table("AttSide", f.att_side, "AttSide[i - 1]: the same for side child segments")});
+  append(st, {emit::statement(ast::Tropism{num(0), num(0), num(-1), var("Bend")}),
+              emit::statement(ast::DerivationLength{var("Layers")}),
+              emit::statement(ast::Axiom{{module("R")}})});
+  append(st, {root_production(f)});
+  append(st, node_productions("A", "Leader", f.leader));
+  append(st, node_productions("B", "Side", f.side));
+  return emit::finish(
+      std::move(st), emit::measured_figures(tree, expected_steps(f)), from, "compact",
+      {"grows a tree of the measured architecture from fitted statistics (Steps 7-11)",
+       "A: leader nodes, which reach the last layer; B: side nodes, which may end",
+       "derivation step i rewrites the nodes of layer i; growth units are expected F steps"});
+}
+
+}  // namespace lsys::extract

@@ -1,1 +1,335 @@
+// The grammars the extractor writes: exact mode regrows the measured skeleton (derived,
+// drawn by the turtle and compared with the input), compact mode grows a tree of the same
+// architecture; both compile without a diagnostic and are fixed points of the printer.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
 #include <doctest/doctest.h>
+#include <Eigen/Geometry>
+
+#include "lsys/compiler/printer.hpp"
+#include "lsys/extractor/emit.hpp"
+#include "lsys/extractor/tree.hpp"
+#include "lsys/scan/scan.hpp"
+#include "lsys/skeleton/compare.hpp"
+#include "lsys/turtle/turtle.hpp"
+#include "support.hpp"
+
+using namespace lsys;
+using namespace lsys::extract;
+using Eigen::Vector3d;
+
+namespace {
+
+std::size_t add(Tree& t, std::size_t parent, const Vector3d& p, double r) {
+  SkeletonNode n;
+  n.position = p;
+  n.radius = r;
+  n.parent = static_cast<std::ptrdiff_t>(parent);
+  t.skeleton.push_back(n);
+  return t.skeleton.size() - 1;
+}
+
+// A curved path from node `from`: `pieces` edges of `step`, starting along `dir` and turning
+// by `bend` degrees per edge around `axis`, the radius going from r0 to r1. Returns its end.
+std::size_t arm(Tree& t, std::size_t from, Vector3d dir, const Vector3d& axis, double bend,
+                int pieces, double step, double r0, double r1) {
+  const Eigen::AngleAxisd turn(bend * M_PI / 180, axis.normalized());
+  dir.normalize();
+  std::size_t k = from;
+  for (int i = 1; i <= pieces; ++i) {
+    const double r = r0 + (r1 - r0) * i / pieces;
+    k = add(t, k, t.skeleton[k].position + step * dir, r);
+    dir = turn * dir;
+  }
+  return k;
+}
+
+// Five layers from a root away from the origin: a curved trunk, a Y fork with a horizontal
+// arm and a leader, which ends in a K fork: a drooping arm, and two arms ending in Y forks.
+Tree curved_tree() {
+  Tree t;
+  t.skeleton.push_back(SkeletonNode{{1.5, -2, 0.3}, 0.1, -1, 0, false});
+  const std::size_t a = arm(t, 0, {0, 0, 1}, {1, 0, 0}, 1, 10, 0.1, 0.1, 0.08);
+  arm(t, a, {1, 0, 0}, {0, 0, 1}, 2, 8, 0.1, 0.03, 0.02);  // horizontal, curving sideways
+  const std::size_t b = arm(t, a, {0.2, 0.1, 1}, {0, 1, 0}, 1.5, 8, 0.1, 0.07, 0.06);
+  arm(t, b, {-1, 0, 0.2}, {0, -1, 0}, 8, 10, 0.08, 0.03, 0.015);  // drooping
+  const std::size_t c = arm(t, b, {0, 0, 1}, {1, 0, 0}, 1, 6, 0.1, 0.05, 0.04);
+  arm(t, c, {0.5, 0.5, 1}, {1, -1, 0}, 3, 5, 0.06, 0.03, 0.02);
+  arm(t, c, {-0.5, -0.3, 1}, {0, 1, 0}, 4, 5, 0.06, 0.03, 0.02);
+  const std::size_t d = arm(t, b, {0.3, -1, 0.5}, {1, 0, 0}, 3, 6, 0.07, 0.04, 0.03);
+  arm(t, d, {0.5, -1, 0.2}, {0, 0, 1}, 2, 4, 0.05, 0.02, 0.015);
+  arm(t, d, {0, -1, 1}, {1, 0, 0}, -2, 4, 0.05, 0.02, 0.015);
+  build_topology(t);
+  return t;
+}
+
+// A unit vector at `angle` degrees from d, at azimuth `azimuth` degrees around it.
+Vector3d around(const Vector3d& d, double angle, double azimuth) {
+  Vector3d p = d.cross(Vector3d::UnitZ());
+  if (p.norm() < 1e-6) p = d.cross(Vector3d::UnitX());
+  p = Eigen::AngleAxisd(azimuth * M_PI / 180, d) * p.normalized();
+  const double a = angle * M_PI / 180;
+  return (std::cos(a) * d + std::sin(a) * p).normalized();
+}
+
+// A regular tree of 7 layers: the leader forks at every layer, as a K on layers 3 and 6 and
+// as a Y elsewhere; every other side branch forks in turn, the others end.
+struct Generator {
+  Tree tree;
+  int count = 0;
+
+  void grow(std::size_t from, const Vector3d& dir, double length, double radius, int layer,
+            bool fork) {
+    const std::size_t end =
+        arm(tree, from, dir, {dir.y(), -dir.x(), 0}, 2, 4, length / 4, radius, radius * 0.9);
+    if (layer == 7 || !fork) return;
+    const int k = layer % 3 == 0 ? 3 : 2;
+    for (int j = 1; j < k; ++j) {
+      const double azimuth = 137.5 * count + 360.0 * j / k;
+      grow(end, around(dir, 40, azimuth), length * 0.7, radius * 0.6, layer + 1, ++count % 2);
+    }
+    grow(end, around(dir, 10, 137.5 * count), length * 0.85, radius * 0.8, layer + 1, true);
+  }
+};
+
+Tree generated_tree() {
+  Generator g;
+  g.tree.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.2, -1, 0, false});
+  g.grow(0, {0, 0, 1}, 2, 0.2, 2, true);
+  build_topology(g.tree);
+  return g.tree;
+}
+
+const Provenance kFrom{"tree-01.xyz", 1234, {"slicing geodesic", "interval 0.03"}};
+
+std::string printed(const Grammar& g) {
+  return print(g.file, {});
+}
+
+// Compiles with no diagnostic at all, and is a fixed point of the printer.
+ir::Program clean(const std::string& text) {
+  Compilation c = compile_source("grammar.lsys", text);
+  INFO(test::diagnostics_text(c));
+  CHECK(c.diagnostics.all().empty());
+  REQUIRE(c.program.has_value());
+  ParsedSource again = parse_source("grammar.lsys", text);
+  CHECK(again.diagnostics.all().empty());
+  CHECK(print(again.file, again.names) == text);
+  return std::move(*c.program);
+}
+
+geom::Geometry regrow(const ir::Program& p, std::uint32_t steps) {
+  derive::Options o;
+  o.steps = steps;
+  o.seed = p.seed;
+  o.threads = 1;
+  return turtle::interpret(p, derive::derive(p, o).string);
+}
+
+skeleton::Skeleton as_skeleton(const std::vector<scan::TruthNode>& nodes) {
+  skeleton::Skeleton s;
+  for (const scan::TruthNode& n : nodes) s.nodes.push_back({n.id, n.parent, n.position, n.radius});
+  return s;
+}
+
+// The measured skeleton, moved so that its root is at the origin.
+skeleton::Skeleton as_skeleton(const Tree& t) {
+  skeleton::Skeleton s;
+  for (std::size_t k = 0; k < t.skeleton.size(); ++k)
+    s.nodes.push_back({static_cast<std::int64_t>(k), t.skeleton[k].parent,
+                       t.skeleton[k].position - t.skeleton[0].position, t.skeleton[k].radius});
+  return s;
+}
+
+// The topology of what the turtle drew.
+Tree topology_of(const geom::Geometry& g) {
+  Tree t;
+  for (const scan::TruthNode& n : scan::truth_skeleton(g))
+    t.skeleton.push_back(SkeletonNode{n.position, n.radius, n.parent, 0, false});
+  build_topology(t);
+  return t;
+}
+
+std::size_t forks_of_class(const Tree& t, std::size_t children) {
+  return static_cast<std::size_t>(
+      std::count_if(t.nodes.begin(), t.nodes.end(),
+                    [&](const TopoNode& n) { return n.children.size() == children; }));
+}
+
+double height(const Tree& t) {
+  double top = 0;
+  for (const SkeletonNode& n : t.skeleton)
+    top = std::max(top, n.position.z() - t.skeleton[0].position.z());
+  return top;
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("emit: exact grammar of a chain, literally") {
+  // Up 1, then 1 along +Y. The first piece needs no rotation; the second, seen from the
+  // frame H = Z, L = -X, U = -Y, lies along -U: a pitch down of 90 degrees.
+  Tree t;
+  t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.1, -1, 0, false});
+  add(t, add(t, 0, {0, 0, 1}, 0.1), {0, 1, 1}, 0.05);
+  build_topology(t);
+  const std::string text = printed(exact_grammar(t, kFrom));
+  clean(text);
+  CHECK(has(text, "\ndefine Kids = [1, 2, 2]\n"));
+  CHECK(has(text, "\ndefine Pieces = [0, 0, 2]\n"));
+  CHECK(has(text, "\ndefine Pitch = [0, 90]\n"));
+  CHECK(has(text, "\ndefine Width = [0.2, 0.1]\n"));
+  CHECK(has(text, "\ndefine Length = [1, 1]\n"));
+  CHECK(test::derive_text(text) == "[+(0)&(0)!(0.2)F(1)+(0)&(90)!(0.1)F(1)]");
+
+  // Compact mode: the trunk alone, one step as long as its path, drawn by the root.
+  const std::string compact = printed(compact_grammar(t, Provenance{}));
+  CHECK(has(compact, "\nlsystem: tree\n"));
+  CHECK(has(compact, "\nR --> &(Lean) !(Width0) F(Length0) A(2, Length0, Width0)\n"));
+  const ir::Program p = clean(compact);
+  const geom::Geometry g = regrow(p, p.derivation_length);
+  REQUIRE(g.segments.size() == 1);
+  CHECK((g.segments[0].end - g.segments[0].start).norm() == doctest::Approx(2));
+
+  // A lone root has no branch to write.
+  Tree lone;
+  lone.skeleton.push_back(SkeletonNode{});
+  build_topology(lone);
+  CHECK_THROWS_AS(exact_grammar(lone, kFrom), InputError);
+  CHECK_THROWS_AS(compact_grammar(lone, kFrom), InputError);
+}
+
+TEST_CASE("emit: exact grammar regrows a curved, branching skeleton") {
+  const Tree t = curved_tree();
+  REQUIRE(t.nodes.size() == 11);
+  CHECK(forks_of_class(t, 2) == 3);
+  CHECK(forks_of_class(t, 3) == 1);
+  CHECK(t.skeleton[t.segments[3].path.back()].position.z() <  // the drooping arm ends low
+        t.skeleton[t.segments[3].path.front()].position.z() - 0.2);
+  const Grammar g = exact_grammar(t, kFrom);
+  const std::string text = printed(g);
+  const ir::Program p = clean(text);
+  CHECK(g.layers == 5);
+  CHECK(p.derivation_length == 5);
+  CHECK(g.productions == 5);
+  CHECK(has(text,
+            "# lsys extract, exact mode: tree-01.xyz (1234 points)\n"
+            "# options: slicing geodesic, interval 0.03\n"));
+  CHECK(has(text, "# root at (1.5, -2, 0.3) in the working frame"));
+  CHECK(has(text, "# Table 4: branches 10, layers 5, nodes 11, growth units 66, productions 5\n"));
+
+  const geom::Geometry drawn = regrow(p, p.derivation_length);
+  CHECK(drawn.segments.size() == t.skeleton.size() - 1);  // one F per skeleton edge
+  const skeleton::Comparison c =
+      skeleton::compare(as_skeleton(t), as_skeleton(scan::truth_skeleton(drawn)), 0.005);
+  CHECK(c.recall >= 0.99);
+  CHECK(c.precision >= 0.99);
+  CHECK(c.fork_recall == 1);
+  CHECK(c.truth_forks == 4);
+  CHECK(c.hausdorff < 1e-5);
+  REQUIRE(c.radius_median.has_value());
+  CHECK(*c.radius_median < 1e-6);
+
+  // Step i draws the segments of layer i.
+  for (std::uint32_t steps = 1; steps <= 4; ++steps) {
+    std::size_t pieces = 0;
+    for (const Segment& s : t.segments)
+      if (s.layer <= static_cast<int>(steps)) pieces += s.path.size() - 1;
+    CHECK(regrow(p, steps).segments.size() == pieces);
+  }
+}
+
+TEST_CASE("emit: exact grammar of a tree that forks at its root") {
+  Tree t;
+  t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.1, -1, 0, false});
+  arm(t, 0, {1, 0, 1}, {0, 1, 0}, 5, 6, 0.1, 0.05, 0.04);
+  arm(t, 0, {-1, 0.5, 1}, {0, 1, 0}, -5, 6, 0.1, 0.05, 0.04);
+  build_topology(t);
+  const std::string text = printed(exact_grammar(t, kFrom));
+  CHECK(has(text, "axiom: !(0.2) F(0) N(0)"));
+  const ir::Program p = clean(text);
+  const skeleton::Comparison c = skeleton::compare(
+      as_skeleton(t), as_skeleton(scan::truth_skeleton(regrow(p, p.derivation_length))), 0.005);
+  CHECK(c.recall >= 0.99);
+  CHECK(c.precision >= 0.99);
+  CHECK(c.truth_forks == 1);
+  CHECK(c.fork_recall == 1);
+  clean(printed(compact_grammar(t, kFrom)));
+}
+
+TEST_CASE("emit: compact grammar grows a tree of the same architecture") {
+  const Tree t = generated_tree();
+  REQUIRE(t.nodes.size() > 40);
+  REQUIRE(forks_of_class(t, 3) > 0);
+  const Grammar g = compact_grammar(t, kFrom);
+  const std::string text = printed(g);
+  const ir::Program p = clean(text);
+  CHECK(g.layers == 7);
+  CHECK(p.derivation_length == 7);
+  // R, A as Y or K, B as tip, Y or K.
+  CHECK(g.productions == 6);
+  CHECK(g.symbols < t.skeleton.size() / 2);
+  CHECK(has(text, "# lsys extract, compact mode: tree-01.xyz (1234 points)\n"));
+  CHECK(has(text, "\ntropism: 0 0 -1, Bend\n"));
+
+  // The side nodes' class frequencies are tables by layer (the compiler cannot check their
+  // sums); each layer's sum to 1.
+  std::vector<double> sums;
+  for (std::size_t k = 0; k < p.tables.size(); ++k) {
+    if (p.table_names[k].rfind("PSide", 0) != 0) continue;
+    sums.resize(p.tables[k].size(), 0);
+    for (std::size_t i = 0; i < sums.size(); ++i) sums[i] += p.tables[k][i];
+  }
+  CHECK(sums.size() == 6);
+  for (double sum : sums) CHECK(sum == doctest::Approx(1).epsilon(1e-12));
+
+  const Tree grown = topology_of(regrow(p, p.derivation_length));
+  int layers = 0;
+  for (const TopoNode& n : grown.nodes) layers = std::max(layers, n.layer);
+  CHECK(layers == 7);
+  INFO("height " << height(grown) << " measured " << height(t));
+  CHECK(std::abs(height(grown) / height(t) - 1) < 0.3);
+  const double forks = static_cast<double>(forks_of_class(t, 2) + forks_of_class(t, 3));
+  const double grown_forks =
+      static_cast<double>(forks_of_class(grown, 2) + forks_of_class(grown, 3));
+  INFO("forks " << grown_forks << " measured " << forks);
+  CHECK(grown_forks / forks > 1.0 / 3);
+  CHECK(grown_forks / forks < 3);
+  CHECK(forks_of_class(grown, 2) > 0);
+  CHECK(forks_of_class(grown, 3) > 0);
+}
+
+TEST_CASE("emit: both grammars of the paper's tree") {
+  Tree t;
+  t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.5, -1, 0, false});
+  const std::size_t n21 = add(t, add(t, 0, {0, 0, 2}, 0.45), {0, 0, 4}, 0.4);
+  const std::size_t n31 = add(t, n21, {-3, 0, 8}, 0.3);
+  t.skeleton[n31].joint = true;
+  add(t, n21, {0, 0, 6}, 0.2);
+  const std::size_t n33 = add(t, n21, {3, 0, 8}, 0.25);
+  const std::size_t n41 = add(t, n31, {-3, 0, 10}, 0.2);
+  add(t, n33, {7, 0, 8}, 0.1);
+  const std::size_t n43 = add(t, n33, {3, 0, 11}, 0.2);
+  t.skeleton[n43].joint = true;
+  for (const Vector3d& p : {Vector3d(-6, 0, 14), Vector3d(-3, 0, 12), Vector3d(0, 0, 14)})
+    add(t, n41, p, 0.1);
+  add(t, n43, {3, 0, 12}, 0.1);
+  build_topology(t);
+
+  const std::string exact = printed(exact_grammar(t, kFrom));
+  clean(exact);
+  CHECK(has(exact, "# Table 4: branches 11, layers 5, nodes 12, growth units 12, productions 5"));
+  CHECK(has(exact, "\nderivation length: Layers\n"));
+
+  const Grammar compact = compact_grammar(t, kFrom);
+  const std::string text = printed(compact);
+  clean(text);
+  CHECK(compact.layers == 5);
+  CHECK(has(text, "\ndefine Layers = 5"));
+}

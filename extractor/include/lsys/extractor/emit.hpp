@@ -30,16 +30,18 @@ struct Grammar {
 
 // Exact mode: regrows the measured skeleton, one derivation step per topological layer, with
 // the measured parameters in constant tables. The tree grows from the origin; the root's
-// position is in the header.
+// position is in the header. Throws InputError when the tree has no segment.
 Grammar exact_grammar(const Tree& tree, const Provenance& from);
 
 // Compact mode: a few parametric productions per fork class (Y, K, n-ary) with fitted
-// statistics that grow a tree of the same architecture.
+// statistics that grow a tree of the same architecture. Throws InputError when the tree has
+// no segment.
 Grammar compact_grammar(const Tree& tree, const Provenance& from);
 
 // Writes nodes.csv (Table 1), segments.csv (Table 2), segment-nodes.csv (Table 3) and
 // parameters.csv (F_ij(d, l, r, a)) into `dir`, creating it. `to_file` maps working-frame
-// positions to the cloud's frame.
+// positions to the cloud's frame. Throws std::filesystem::filesystem_error when a folder or
+// file cannot be made or written.
 void write_tables(const Tree& tree, const std::string& dir,
                   const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& to_file);
 

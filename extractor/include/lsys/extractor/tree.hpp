@@ -19,9 +19,10 @@ struct SkeletonNode {
   double radius = 0;
   std::ptrdiff_t parent = -1;  // index in Tree::skeleton; -1 for the root
   int slice = 0;               // geodesic or height layer the cross-section came from
+  bool joint = false;          // a topological node even with one child (e.g. a lost twig)
 };
 
-// A node of Table 1: the root, a fork (2 or more children) or a tip.
+// A node of Table 1: the root, a fork (2 or more children), a tip or a joint.
 struct TopoNode {
   std::size_t skeleton = 0;  // index in Tree::skeleton
   std::ptrdiff_t parent = -1;  // index in Tree::nodes; -1 for the root
@@ -55,6 +56,10 @@ struct Tree {
 // The name of node or segment (i, j): "N" or "L", then i and j joined by '.', e.g. "N2.1".
 std::string node_name(const TopoNode& n);
 std::string segment_name(const Segment& s);
+
+// The fork class of a node with `children` children: "tip" (0), "I" (1, a joint or the
+// root), "Y" (2), "K" (3), "N4", "N5", ... (4 or more).
+std::string fork_class(std::size_t children);
 
 // Fills nodes and segments (with their layers, serials and parameters) from the skeleton.
 // The root is the skeleton's node 0.
