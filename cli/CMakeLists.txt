@@ -1,5 +1,6 @@
-add_executable(lsys main.cpp common.cpp language.cpp geometry.cpp compare.cpp scan.cpp)
+add_executable(lsys main.cpp common.cpp language.cpp geometry.cpp compare.cpp scan.cpp extract.cpp demo.cpp)
 target_link_libraries(lsys PRIVATE lsys::compiler lsys::derive lsys::turtle lsys::mesh
-  lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor CLI11::CLI11 fmt::fmt lsys_warnings)
-target_compile_definitions(lsys PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json lsys_warnings)
+target_compile_definitions(lsys PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  LSYS_TREES_DIR="${PROJECT_SOURCE_DIR}/bench/trees")
 set_target_properties(lsys PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

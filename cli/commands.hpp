@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "common.hpp"
+#include "lsys/extractor/cloud.hpp"
+#include "lsys/extractor/emit.hpp"
+#include "lsys/extractor/skeletonize.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/geometry.hpp"
@@ -71,6 +74,15 @@ struct CompareCommand {
   double min_diameter = 0;
 };
 int run_compare(const CompareCommand& c);
+
+struct ExtractCommand {
+  std::string cloud, output, tables, skeleton, report;
+  extract::Mode mode = extract::Mode::Compact;
+  extract::Up up = extract::Up::Z;
+  bool skip_invalid = false;
+  extract::Options options;
+};
+int run_extract(const ExtractCommand& c);
 
 int run_demo(const std::string& output);
 

@@ -130,4 +130,9 @@ std::string examples_dir() {
   return LSYS_EXAMPLES_DIR;
 }
 
+std::string trees_dir() {
+  if (const char* env = std::getenv("LSYS_TREES")) return env;
+  return LSYS_TREES_DIR;
+}
+
 }  // namespace lsys::cli

@@ -57,4 +57,7 @@ void check_output(const std::string& output, const std::vector<std::string>& inp
 // The examples folder (LSYS_EXAMPLES, else the source tree's).
 std::string examples_dir();
 
+// The benchmark trees in metres (bench/trees of the source tree).
+std::string trees_dir();
+
 }  // namespace lsys::cli

@@ -1,5 +1,4 @@
-// lsys mesh, render, demo: .lsys → derivation → turtle → mesh → file or picture.
-#include <chrono>
+// lsys mesh, render: .lsys → derivation → turtle → mesh → file or picture.
 #include <filesystem>
 #include <iostream>
 
@@ -158,41 +157,6 @@ int run_render(const RenderCommand& c) {
     labels.push_back(fs::path(in).filename().string());
   }
   save_png(images.size() == 1 ? images.front() : render::side_by_side(images, labels), c.output);
-  return kOk;
-}
-
-int run_demo(const std::string& output) {
-  fs::path file = fs::path(examples_dir()) / "fig2-06-honda.lsys";
-  Compilation comp;
-  CompileOptions co;
-  if (auto status = compile(file.string(), co, comp)) return *status;
-  const ir::Program& p = *comp.program;
-  std::cout << fmt::format("{}: Honda's monopodial tree (ABOP Fig. 2.6)\n", file.string());
-  for (std::uint32_t n : {10u, 14u, 18u}) {
-    derive::Options d;
-    d.steps = n;
-    derive::Result r = derive::derive(p, d);
-    std::cout << fmt::format(
-        "  derive n={:2}: {:>9} modules in {:.4f} s ({:.0f} M modules/s), {:.2f} bytes/module\n", n,
-        r.stats.modules, r.stats.seconds,
-        static_cast<double>(r.stats.modules) / r.stats.seconds / 1e6,
-        static_cast<double>(r.stats.peak_bytes) / static_cast<double>(r.stats.modules));
-  }
-  GeometryArgs g;
-  g.width_scale = 0.02;
-  auto start = std::chrono::steady_clock::now();
-  mesh::Mesh m = mesh_of(p, g, p.derivation_length);
-  double mesh_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  render::Options o;
-  o.view = render::View::Iso;
-  start = std::chrono::steady_clock::now();
-  save_png(render::render_mesh(m, o), output);
-  double render_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << fmt::format("  mesh n={}: {} triangles in {:.3f} s; rendered {} in {:.3f} s\n",
-                           p.derivation_length, m.triangle_count(), mesh_seconds, output,
-                           render_seconds);
   return kOk;
 }
 

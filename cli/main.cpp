@@ -120,6 +120,54 @@ int main(int argc, char** argv) {
   add_geometry(*scan, sc.geometry);
   scan->footer(kExitStatus);
 
+  ExtractCommand ex;
+  CLI::App* extract = app.add_subcommand(
+      "extract",
+      "Extract a tree's skeleton, topology tables and L-system from a point cloud (.xyz .txt "
+      ".csv .asc .pts .ptx .ply .las)");
+  extract->add_option("cloud", ex.cloud, "The point cloud")->required();
+  extract->add_option("-o,--output", ex.output, "TREE.lsys: the grammar written")->required();
+  extract->add_option("--mode", ex.mode,
+                      "compact (default): a few productions per fork class with fitted "
+                      "statistics; exact: regrows the measured skeleton")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, lsys::extract::Mode>{{"exact", lsys::extract::Mode::Exact},
+                                                     {"compact", lsys::extract::Mode::Compact}},
+          CLI::ignore_case));
+  extract->add_option("--slicing", ex.options.slicing,
+                      "geodesic (default): layers of distance from the root along the cloud; "
+                      "height: horizontal layers, as the paper does")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, lsys::extract::Slicing>{
+              {"geodesic", lsys::extract::Slicing::Geodesic},
+              {"height", lsys::extract::Slicing::Height}},
+          CLI::ignore_case));
+  extract->add_option("--interval", ex.options.interval,
+                      "Layer interval in the cloud's units (default: 5 point spacings)")
+      ->check(CLI::PositiveNumber);
+  extract->add_option("--thickness", ex.options.thickness,
+                      "Height slicing: the part of each layer fitted (default: the interval)")
+      ->check(CLI::PositiveNumber);
+  extract->add_option("--voxel", ex.options.voxel,
+                      "Downsampling voxel (default: a quarter of the interval)")
+      ->check(CLI::PositiveNumber);
+  extract->add_option("--tables", ex.tables,
+                      "DIR: write the paper's Tables 1-3 and the F(d,l,r,a) parameters as CSV");
+  extract->add_option("--skeleton", ex.skeleton,
+                      "SKELETON.csv: node_id,parent_id,x,y,z,radius in the cloud's frame");
+  extract->add_option("--report", ex.report, "REPORT.json: what was measured and written");
+  extract->add_option("--up", ex.up, "The cloud's up axis: z (default), y or x")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, lsys::extract::Up>{{"x", lsys::extract::Up::X},
+                                                   {"y", lsys::extract::Up::Y},
+                                                   {"z", lsys::extract::Up::Z}},
+          CLI::ignore_case));
+  extract->add_flag("--skip-invalid", ex.skip_invalid,
+                    "Drop points with a coordinate that is not finite (and say how many) "
+                    "instead of stopping");
+  extract->add_option("--threads", ex.options.threads, "Worker threads (default: all cores)");
+  extract->footer(kExitStatus);
+
   CompareCommand cmp;
   CLI::App* compare = app.add_subcommand(
       "compare", "Compare two skeletons (node_id,parent_id,x,y,z,radius CSV); print JSON metrics");
@@ -133,10 +181,14 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   compare->footer(kExitStatus);
 
-  std::string demo_output = "lsys-demo.png";
+  std::string demo_output = "lsys-demo";
   CLI::App* demo = app.add_subcommand(
-      "demo", "The main job on a built-in example: derive, mesh and render Honda's tree");
-  demo->add_option("-o,--output", demo_output, "The picture (default lsys-demo.png)");
+      "demo",
+      "The main job on a built-in example: grow a tree, scan it, extract it, and render cloud | "
+      "reconstruction");
+  demo->add_option("-o,--output", demo_output,
+                   "DIR for the cloud, skeletons, grammars, tables, reports and demo.png "
+                   "(default lsys-demo)");
   demo->footer(kExitStatus);
 
   try {
@@ -159,6 +211,7 @@ int main(int argc, char** argv) {
     if (*mesh) return run_mesh(m);
     if (*render) return run_render(r);
     if (*scan) return run_scan(sc);
+    if (*extract) return run_extract(ex);
     if (*compare) return run_compare(cmp);
     if (*demo) return run_demo(demo_output);
   } catch (const UsageError& e) {

@@ -4,4 +4,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh release
-build/lsys demo -o build/lsys-demo.png
+build/lsys demo -o build/demo

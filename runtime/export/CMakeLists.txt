@@ -1,4 +1,3 @@
-find_package(nlohmann_json 3 REQUIRED)
 
 add_library(lsys_export
   src/export.cpp

@@ -143,7 +143,63 @@ printf 'node_id,parent_id,x\n' >"$tmp/bad.csv"
 expect "compare bad file" 65 "$lsys" compare "$tmp/h.csv" "$tmp/bad.csv"
 contains "compare names the line" "$tmp/err" "bad.csv:1"
 
-for cmd in "" derive check fmt mesh render scan compare demo; do
+# extract
+expect "scan a tree to extract" 0 "$lsys" scan "$src/bench/trees/sympodial.lsys" -n 5 --angular-step 0.08 --noise 0.002 --tube-sides 24 -o "$tmp/t.ply" --truth "$tmp/t.csv"
+expect "extract compact" 0 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.lsys" --skeleton "$tmp/tx.csv" --tables "$tmp/tables" --report "$tmp/t.json"
+contains "extract summary" "$tmp/err" "forks"
+expect "extracted compact grammar checks clean" 0 "$lsys" check "$tmp/t.lsys"
+same "extracted compact grammar has no diagnostics" "$(cat "$tmp/out" "$tmp/err")" ""
+expect "extracted compact grammar is formatted" 0 "$lsys" fmt --check "$tmp/t.lsys"
+expect "extracted compact grammar derives" 0 "$lsys" derive "$tmp/t.lsys" --stats
+for table in nodes segments segment-nodes parameters; do
+  same "extract table $table" "$(test -s "$tmp/tables/$table.csv" && echo yes)" "yes"
+done
+same "Table 1 header" "$(head -1 "$tmp/tables/nodes.csv")" "node,parent,children,x,y,z,radius,layer"
+expect "extracted skeleton against the truth" 0 "$lsys" compare "$tmp/t.csv" "$tmp/tx.csv" --tol 0.03
+python3 - "$tmp/out" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL extract accuracy"; }
+import json, sys
+d = json.loads(open(sys.argv[1]).read())
+assert d["recall"] > 0.85 and d["precision"] > 0.85, d
+PY
+python3 - "$tmp/t.json" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL extract report"; }
+import json, sys
+d = json.loads(open(sys.argv[1]).read())
+assert d["grammar"]["mode"] == "compact" and d["grammar"]["productions"] > 0, d
+assert d["topology"]["segments"] > 3 and d["points"]["read"] > 1000, d
+PY
+expect "extract exact" 0 "$lsys" extract "$tmp/t.ply" -o "$tmp/te.lsys" --mode exact --report "$tmp/te.json" --slicing height
+expect "extracted exact grammar checks clean" 0 "$lsys" check "$tmp/te.lsys"
+same "extracted exact grammar has no diagnostics" "$(cat "$tmp/out" "$tmp/err")" ""
+expect "extracted exact grammar is formatted" 0 "$lsys" fmt --check "$tmp/te.lsys"
+python3 - "$tmp/te.json" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL exact regrowth"; }
+import json, sys
+d = json.loads(open(sys.argv[1]).read())["regrowth"]
+assert d["recall"] >= 0.99 and d["precision"] >= 0.99, d
+PY
+awk 'NR == 1 || NR % 2 == 0 { print $1, $3, -$2 }' "$tmp/h.xyz" >"$tmp/yup.xyz"
+expect "extract --up y" 0 "$lsys" extract "$tmp/yup.xyz" --up y -o "$tmp/y.lsys" --skeleton "$tmp/y.csv"
+python3 - "$tmp/y.csv" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL --up y skeleton frame"; }
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+span = lambda k: max(float(r[k]) for r in rows) - min(float(r[k]) for r in rows)
+assert len(rows) > 3 and span("y") > span("z") and span("y") > span("x"), (span("x"), span("y"), span("z"))
+PY
+printf '1 2 3\n4 5 nan\n' >"$tmp/nan.xyz"
+expect "extract NaN" 65 "$lsys" extract "$tmp/nan.xyz" -o "$tmp/nan.lsys"
+contains "extract NaN names the line" "$tmp/err" "nan.xyz:2"
+same "extract NaN leaves no output" "$(ls "$tmp/nan.lsys" 2>/dev/null)" ""
+printf '1 2 3\n' >"$tmp/one.xyz"
+expect "extract one point" 65 "$lsys" extract "$tmp/one.xyz" -o "$tmp/one.lsys"
+contains "extract one point says why" "$tmp/err" "too few"
+expect "extract missing cloud" 74 "$lsys" extract "$tmp/none.ply" -o "$tmp/none.lsys"
+printf 'LASF' >"$tmp/x.laz"
+expect "extract LAZ" 65 "$lsys" extract "$tmp/x.laz" -o "$tmp/x.lsys"
+contains "extract LAZ says how to convert" "$tmp/err" "las"
+expect "extract -o the input" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.ply"
+expect "extract -o not .lsys" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.txt"
+expect "extract bad mode" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t2.lsys" --mode fast
+
+for cmd in "" derive check fmt mesh render scan extract compare demo; do
   expect "help $cmd" 0 "$lsys" $cmd --help
   contains "help $cmd exit statuses" "$tmp/out" "Exit status"
 done

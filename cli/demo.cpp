@@ -1,0 +1,62 @@
+// lsys demo, the main job: grow a tree of the benchmark set, scan it with the virtual laser
+// scanner, extract its skeleton and grammars from the cloud, measure the extraction against
+// the true skeleton, and render "cloud | reconstruction" side by side.
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "lsys/skeleton/compare.hpp"
+#include "lsys/skeleton/skeleton.hpp"
+
+namespace lsys::cli {
+
+namespace fs = std::filesystem;
+
+int run_demo(const std::string& dir) {
+  const fs::path tree = fs::path(trees_dir()) / "honda.lsys";
+  const fs::path out(dir);
+  fs::create_directories(out);
+  auto at = [&](const char* name) { return (out / name).string(); };
+  std::cout << fmt::format("{}: Honda's monopodial tree in metres\n", tree.string());
+
+  ScanCommand scan;
+  scan.file = tree.string();
+  scan.output = at("cloud.ply");
+  scan.truth = at("truth.csv");
+  scan.geometry.tube_sides = 24;
+  scan.options.noise_sigma = 0.002;
+  if (int status = run_scan(scan)) return status;
+
+  ExtractCommand extract;
+  extract.cloud = scan.output;
+  extract.output = at("tree-exact.lsys");
+  extract.mode = extract::Mode::Exact;
+  extract.skeleton = at("skeleton.csv");
+  extract.report = at("report-exact.json");
+  if (int status = run_extract(extract)) return status;
+  extract.output = at("tree.lsys");
+  extract.mode = extract::Mode::Compact;
+  extract.tables = at("tables");
+  extract.report = at("report.json");
+  if (int status = run_extract(extract)) return status;
+
+  const skeleton::Comparison k = skeleton::compare(skeleton::read_csv(scan.truth),
+                                                   skeleton::read_csv(extract.skeleton), 0.02);
+  std::cout << fmt::format(
+      "  against the true skeleton (tol 2 cm): length recall {:.3f}, precision {:.3f}, fork "
+      "recall {:.3f}, median radius error {:.3f}\n",
+      k.recall, k.precision, k.fork_recall, k.radius_median.value_or(-1));
+
+  RenderCommand render;
+  render.inputs = {scan.output, at("tree-exact.lsys")};
+  render.output = at("demo.png");
+  render.size = "600x600";
+  if (int status = run_render(render)) return status;
+  std::cout << fmt::format("  {}: cloud | reconstruction; grammars {} (exact) and {} (compact)\n",
+                           render.output, at("tree-exact.lsys"), at("tree.lsys"));
+  return kOk;
+}
+
+}  // namespace lsys::cli

@@ -1,0 +1,201 @@
+// lsys extract: a point cloud → skeleton, topology tables and a .lsys grammar (exact or
+// compact), with a progress bar on a terminal, a one-line summary and a JSON report. In exact
+// mode the grammar is derived again and its skeleton compared with the extracted one.
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <cstdio>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lsys/compiler/printer.hpp"
+#include "lsys/extractor/emit.hpp"
+#include "lsys/derive/derive.hpp"
+#include "lsys/scan/scan.hpp"
+#include "lsys/turtle/turtle.hpp"
+#include "lsys/skeleton/compare.hpp"
+#include "lsys/skeleton/skeleton.hpp"
+
+namespace lsys::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// A progress bar on stderr when it is a terminal; nothing otherwise.
+class Progress {
+ public:
+  Progress() : on_(isatty(STDERR_FILENO) != 0) {}
+  ~Progress() { clear(); }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void operator()(const std::string& stage, double fraction) {
+    if (!on_) return;
+    const int width = 30, done = static_cast<int>(fraction * width + 0.5);
+    const std::string bar = std::string(static_cast<std::size_t>(done), '#') +
+                            std::string(static_cast<std::size_t>(width - done), '.');
+    std::fprintf(stderr, "\r[%s] %3d%% %-22s", bar.c_str(), static_cast<int>(fraction * 100 + 0.5),
+                 stage.c_str());
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void clear() {
+    if (!shown_) return;
+    std::fprintf(stderr, "\r%60s\r", "");
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool on_;
+  bool shown_ = false;
+};
+
+skeleton::Skeleton file_skeleton(const extract::Tree& tree, const extract::Cloud& cloud) {
+  skeleton::Skeleton s;
+  for (std::size_t i = 0; i < tree.skeleton.size(); ++i) {
+    const extract::SkeletonNode& n = tree.skeleton[i];
+    s.nodes.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(n.parent),
+                       extract::to_file_frame(cloud, n.position), n.radius});
+  }
+  return s;
+}
+
+DeclaredNames declared_names(const ast::File& file) {
+  DeclaredNames names;
+  for (const ast::Statement& st : file.statements)
+    if (const auto* d = std::get_if<ast::ModuleDecl>(&st.body))
+      for (const ast::Pattern& m : d->modules) names.insert(m.name);
+  return names;
+}
+
+// Derives the exact grammar and compares the turtle's skeleton with the extracted one (moved
+// so that its root is at the origin, where the grammar grows from).
+Json regrowth(const std::string& text, const extract::Tree& tree, double tol) {
+  Compilation c = compile_source("regrown.lsys", text);
+  if (!c.program) throw std::logic_error("the exact grammar does not compile");
+  derive::Options o;
+  o.steps = c.program->derivation_length;
+  derive::Result r = derive::derive(*c.program, o);
+  std::vector<scan::TruthNode> truth = scan::truth_skeleton(
+      turtle::interpret(*c.program, derive::interpret(*c.program, r.string, o), {}));
+  skeleton::Skeleton grown, measured;
+  for (const auto& n : truth) grown.nodes.push_back({n.id, n.parent, n.position, n.radius});
+  const Eigen::Vector3d root = tree.skeleton.front().position;
+  for (std::size_t i = 0; i < tree.skeleton.size(); ++i)
+    measured.nodes.push_back({static_cast<std::int64_t>(i),
+                              static_cast<std::int64_t>(tree.skeleton[i].parent),
+                              tree.skeleton[i].position - root, tree.skeleton[i].radius});
+  skeleton::Comparison k = skeleton::compare(measured, grown, tol);
+  return {{"tolerance", tol}, {"modules", r.stats.modules}, {"recall", k.recall},
+          {"precision", k.precision}, {"hausdorff", k.hausdorff}, {"fork_recall", k.fork_recall}};
+}
+
+}  // namespace
+
+int run_extract(const ExtractCommand& c) {
+  if (lower_extension(c.output) != ".lsys")
+    throw UsageError(fmt::format("-o {}: the grammar is a .lsys file", c.output));
+  for (const std::string* out : {&c.output, &c.skeleton, &c.report})
+    if (!out->empty()) check_output(*out, {c.cloud});
+  if (!c.skeleton.empty() && lower_extension(c.skeleton) != ".csv")
+    throw UsageError(fmt::format("--skeleton {}: the skeleton is a .csv file", c.skeleton));
+  if (!std::ifstream(c.cloud)) throw IoError(fmt::format("{}: cannot open the cloud", c.cloud));
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress;
+  progress("reading", 0);
+  extract::Cloud cloud = extract::read_cloud(c.cloud, {c.up, c.skip_invalid});
+  if (cloud.skipped > 0)
+    std::cerr << fmt::format("{}: skipped {} points with a coordinate that is not finite\n",
+                             c.cloud, cloud.skipped);
+  extract::Options o = c.options;
+  o.progress = [&](const std::string& stage, double f) { progress(stage, 0.05 + 0.8 * f); };
+  extract::Stats stats;
+  extract::Tree tree = extract::skeletonize(cloud, o, &stats);
+  extract::build_topology(tree);
+  progress("writing the grammar", 0.9);
+
+  extract::Provenance from;
+  from.source = std::filesystem::path(c.cloud).filename().string();
+  from.points = cloud.points.size();
+  from.options = {fmt::format("mode {}", c.mode == extract::Mode::Exact ? "exact" : "compact"),
+                  fmt::format("slicing {}", o.slicing == extract::Slicing::Height ? "height"
+                                                                                   : "geodesic"),
+                  fmt::format("interval {:.4g}", stats.interval),
+                  fmt::format("voxel {:.4g}", stats.voxel)};
+  if (c.up != extract::Up::Z)
+    from.options.push_back(fmt::format("up {}", c.up == extract::Up::Y ? "y" : "x"));
+  extract::Grammar g = c.mode == extract::Mode::Exact ? extract::exact_grammar(tree, from)
+                                                      : extract::compact_grammar(tree, from);
+  const std::string text = print(g.file, declared_names(g.file));
+
+  Json report;
+  report["source"] = c.cloud;
+  report["points"] = {{"read", cloud.points.size()}, {"skipped_invalid", cloud.skipped},
+                      {"kept", stats.kept}, {"noise", stats.noise}};
+  report["scales"] = {{"spacing", stats.spacing}, {"interval", stats.interval},
+                      {"voxel", stats.voxel}};
+  report["origin"] = {cloud.origin.x(), cloud.origin.y(), cloud.origin.z()};
+  const Eigen::Vector3d root = extract::to_file_frame(cloud, tree.skeleton.front().position);
+  report["root"] = {root.x(), root.y(), root.z()};
+  report["layers"] = stats.layers;
+  report["sections"] = {{"fitted", stats.sections}, {"closed_contours", stats.closed},
+                        {"pruned_twigs", stats.pruned}};
+  Json classes = Json::object();
+  int layers = 0;
+  for (const extract::TopoNode& n : tree.nodes) {
+    classes[extract::fork_class(n.children.size())] =
+        classes.value(extract::fork_class(n.children.size()), 0) + 1;
+    layers = std::max(layers, n.layer);
+  }
+  report["topology"] = {{"skeleton_nodes", tree.skeleton.size()},
+                        {"nodes", tree.nodes.size()},
+                        {"segments", tree.segments.size()},
+                        {"layers", layers},
+                        {"classes", classes}};
+  report["grammar"] = {
+      {"mode", c.mode == extract::Mode::Exact ? "exact" : "compact"},
+      {"productions", g.productions},
+      {"symbols", g.symbols},
+      {"derivation_length", g.layers},
+      {"compression", tree.skeleton.empty() ? 0.0
+                                            : static_cast<double>(g.symbols) /
+                                                  static_cast<double>(tree.skeleton.size())}};
+  if (c.mode == extract::Mode::Exact) {
+    progress("regrowing", 0.95);
+    report["regrowth"] = regrowth(text, tree, stats.interval / 10);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report["seconds"] = seconds;
+
+  try {
+    write_atomically(c.output, text);
+    if (!c.skeleton.empty()) skeleton::write_csv(file_skeleton(tree, cloud), c.skeleton);
+    if (!c.tables.empty())
+      extract::write_tables(tree, c.tables, [&](const Eigen::Vector3d& p) {
+        return extract::to_file_frame(cloud, p);
+      });
+    if (!c.report.empty()) write_atomically(c.report, report.dump(2) + "\n");
+  } catch (const skeleton::SkeletonError& e) {
+    throw IoError(e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw IoError(e.what());
+  }
+  progress.clear();
+  std::size_t forks = 0;
+  for (const extract::TopoNode& n : tree.nodes) forks += n.children.size() >= 2;
+  std::cerr << fmt::format(
+      "{}: {} points → {} cross-sections, {} forks, {} layers; {} grammar of {} productions "
+      "and {} symbols in {:.2f} s\n",
+      c.output, cloud.points.size(), tree.skeleton.size(), forks, layers,
+      c.mode == extract::Mode::Exact ? "exact" : "compact", g.productions, g.symbols, seconds);
+  return kOk;
+}
+
+}  // namespace lsys::cli
