@@ -181,6 +181,9 @@ void smooth(std::vector<SkeletonNode>& s, int iterations) {
     radius[i] = *mid;
   }
   for (std::size_t i = 0; i < s.size(); ++i) s[i].radius = radius[i];
+  // A branch is no thicker than what carries it (leaf clutter and forks fit wide sections).
+  for (std::size_t i = 1; i < s.size(); ++i)
+    s[i].radius = std::min(s[i].radius, s[parent_of(s, i)].radius);
 }
 
 }  // namespace lsys::extract

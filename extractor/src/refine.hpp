@@ -20,7 +20,8 @@ std::size_t prune_twigs(std::vector<SkeletonNode>& s, double min_length);
 void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shift);
 
 // Smooths chain interior positions (binomial 1-2-1, `iterations` times), leaving the root,
-// forks and tips in place, and takes running medians of the radii along each chain.
+// forks and tips in place, takes running medians of the radii along each chain, and makes
+// no node thicker than its parent.
 void smooth(std::vector<SkeletonNode>& s, int iterations);
 
 // The children of every node.
