@@ -2,160 +2,42 @@
 // x, y and z are taken by name from the first 'vertex' element; the elements before it are
 // skipped row by row and those after it are not read. Messages read `path: header: what` and
 // `path: point N: what`.
-#include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "lsys/ir/ply.hpp"
 #include "readers.hpp"
 
 namespace lsys::extract::io {
 namespace {
 
-enum class Type : std::uint8_t { I8, U8, I16, U16, I32, U32, F32, F64 };
-
-std::optional<Type> type_named(std::string_view n) {
-  if (n == "char" || n == "int8") return Type::I8;
-  if (n == "uchar" || n == "uint8") return Type::U8;
-  if (n == "short" || n == "int16") return Type::I16;
-  if (n == "ushort" || n == "uint16") return Type::U16;
-  if (n == "int" || n == "int32") return Type::I32;
-  if (n == "uint" || n == "uint32") return Type::U32;
-  if (n == "float" || n == "float32") return Type::F32;
-  if (n == "double" || n == "float64") return Type::F64;
-  return std::nullopt;
-}
-
-std::size_t size_of(Type t) {
-  switch (t) {
-    case Type::I8:
-    case Type::U8: return 1;
-    case Type::I16:
-    case Type::U16: return 2;
-    case Type::I32:
-    case Type::U32:
-    case Type::F32: return 4;
-    case Type::F64: return 8;
-  }
-  return 1;
-}
-
-struct Property {
-  std::string name;
-  bool list = false;
-  Type count_type = Type::U8;
-  Type type = Type::F32;
-};
-
-struct Element {
-  std::string name;
-  std::uint64_t count = 0;
-  std::vector<Property> properties;
-};
-
-struct Header {
-  bool ascii = true;
-  bool big = false;
-  std::vector<Element> elements;
-  std::size_t body = 0;  // offset of the first byte after the header
-};
-
-std::vector<std::string_view> words(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
+using ply::Element;
+using ply::Header;
+using ply::Property;
+using ply::Type;
+using ply::size_of;
 
 Header parse_header(std::string_view bytes, const std::string& path) {
-  auto bad = [&](const std::string& what) { fail(fmt::format("{}: header: {}", path, what)); };
-  Header h;
-  std::size_t pos = 0;
-  bool saw_format = false;
-  for (std::size_t number = 1;; ++number) {
-    std::size_t end = bytes.find('\n', pos);
-    if (end == std::string_view::npos) {
-      if (number == 1 && !bytes.starts_with("ply")) bad("not a PLY file (no 'ply' line)");
-      bad("the file ends before 'end_header'");
-    }
-    std::string_view line = bytes.substr(pos, end - pos);
-    pos = end + 1;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    auto bad_line = [&](const std::string& what) { bad(fmt::format("line {}: {}", number, what)); };
-    if (number == 1) {
-      if (line != "ply") bad("not a PLY file (the first line is not 'ply')");
-      continue;
-    }
-    std::vector<std::string_view> w = words(line);
-    if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
-    if (w[0] == "end_header") break;
-    if (w[0] == "format") {
-      if (w.size() != 3 || w[2] != "1.0") bad_line("expected 'format <encoding> 1.0'");
-      if (w[1] == "binary_little_endian" || w[1] == "binary_big_endian") {
-        h.ascii = false;
-        h.big = w[1] == "binary_big_endian";
-      } else if (w[1] != "ascii") {
-        bad_line(fmt::format("unknown format '{}'", w[1]));
-      }
-      saw_format = true;
-    } else if (w[0] == "element") {
-      if (w.size() != 3) bad_line("expected 'element <name> <count>'");
-      Element e;
-      e.name = std::string(w[1]);
-      auto [p, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
-      if (ec != std::errc() || p != w[2].data() + w[2].size()) {
-        bad_line(fmt::format("bad element count '{}'", w[2]));
-      }
-      h.elements.push_back(std::move(e));
-    } else if (w[0] == "property") {
-      if (h.elements.empty()) bad_line("a property before any element");
-      Property prop;
-      if (w.size() == 5 && w[1] == "list") {
-        auto count_type = type_named(w[2]);
-        auto type = type_named(w[3]);
-        if (!count_type || !type) bad_line(fmt::format("unknown list type '{} {}'", w[2], w[3]));
-        if (*count_type == Type::F32 || *count_type == Type::F64)
-          bad_line("a list counted by floats");
-        prop.list = true;
-        prop.count_type = *count_type;
-        prop.type = *type;
-        prop.name = std::string(w[4]);
-      } else if (w.size() == 3) {
-        auto type = type_named(w[1]);
-        if (!type) bad_line(fmt::format("unknown property type '{}'", w[1]));
-        prop.type = *type;
-        prop.name = std::string(w[2]);
-      } else {
-        bad_line("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
-      }
-      h.elements.back().properties.push_back(std::move(prop));
-    } else {
-      bad_line(fmt::format("unknown keyword '{}'", w[0]));
-    }
+  try {
+    return ply::parse_header(bytes);
+  } catch (const ply::HeaderError& e) {
+    if (e.line == 0) fail(fmt::format("{}: header: {}", path, e.what()));
+    fail(fmt::format("{}: header: line {}: {}", path, e.line, e.what()));
   }
-  if (!saw_format) bad("no 'format' line");
-  h.body = pos;
-  return h;
 }
 
 // The values of a binary body, one at a time.
 class Binary {
  public:
-  Binary(MappedFile& file, std::size_t start, bool big)
+  Binary(MappedFile& file, std::size_t start, ply::Encoding encoding)
       : file_(file),
         data_(reinterpret_cast<const unsigned char*>(file.bytes().data())),
         pos_(start),
         size_(file.bytes().size()),
-        swap_(big != (std::endian::native == std::endian::big)) {}
+        swap_(ply::swapped(encoding)) {}
 
   std::size_t left() const { return size_ - pos_; }
   void skip(std::size_t n) { pos_ += n; }
@@ -163,32 +45,12 @@ class Binary {
 
   // The next value, which the caller has checked fits in what is left.
   double next(Type t) {
-    const unsigned char* b = data_ + pos_;
+    const double v = ply::load(data_ + pos_, t, swap_);
     pos_ += size_of(t);
-    switch (t) {
-      case Type::I8: return static_cast<std::int8_t>(b[0]);
-      case Type::U8: return b[0];
-      case Type::I16: return static_cast<std::int16_t>(load<std::uint16_t>(b));
-      case Type::U16: return load<std::uint16_t>(b);
-      case Type::I32: return static_cast<std::int32_t>(load<std::uint32_t>(b));
-      case Type::U32: return load<std::uint32_t>(b);
-      case Type::F32: return std::bit_cast<float>(load<std::uint32_t>(b));
-      case Type::F64: return std::bit_cast<double>(load<std::uint64_t>(b));
-    }
-    return 0;
+    return v;
   }
 
  private:
-  template <typename U>
-  U load(const unsigned char* b) const {
-    U u;
-    std::memcpy(&u, b, sizeof u);
-    if (!swap_) return u;
-    if constexpr (sizeof u == 2) return __builtin_bswap16(u);
-    if constexpr (sizeof u == 4) return __builtin_bswap32(u);
-    if constexpr (sizeof u == 8) return __builtin_bswap64(u);
-  }
-
   MappedFile& file_;
   const unsigned char* data_;
   std::size_t pos_;
@@ -222,7 +84,10 @@ class Ascii {
 class Body {
  public:
   Body(MappedFile& file, const Header& h)
-      : path_(file.path()), ascii_(h.ascii), binary_(file, h.body, h.big), text_(file, h.body) {}
+      : path_(file.path()),
+        ascii_(h.encoding == ply::Encoding::Ascii),
+        binary_(file, h.body, h.encoding),
+        text_(file, h.body) {}
 
   // Reads row `r` of `e`, storing property i into xyz[slot[i]] when slot[i] is 0-2.
   void row(const Element& e, const std::vector<int>& slot, std::uint64_t r, double* xyz,
@@ -326,7 +191,7 @@ void read_ply(MappedFile& file, Sink& sink) {
     }
   }
   // Room for the points, or for as many as the bytes left could hold when the count lies.
-  const std::uint64_t fit = (file.bytes().size() - h.body) / (h.ascii ? 6 : row_size) + 1;
+  const std::uint64_t fit = (file.bytes().size() - h.body) / (h.encoding == ply::Encoding::Ascii ? 6 : row_size) + 1;
   sink.reserve(static_cast<std::size_t>(std::min(v.count, fit)));
   const std::string point = "point";
   for (std::uint64_t r = 0; r < v.count; ++r) {

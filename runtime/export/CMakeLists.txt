@@ -10,4 +10,4 @@ add_library(lsys_export
 add_library(lsys::export ALIAS lsys_export)
 target_include_directories(lsys_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lsys_export PUBLIC lsys::mesh
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json lsys_warnings)
+  PRIVATE lsys::ir fmt::fmt nlohmann_json::nlohmann_json lsys_warnings)

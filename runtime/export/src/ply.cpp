@@ -7,11 +7,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <optional>
 
 #include <fmt/format.h>
 
 #include "formats.hpp"
+#include "lsys/ir/ply.hpp"
 
 namespace lsys::exporter::detail {
 
@@ -46,136 +46,20 @@ std::string encode_ply(const mesh::Mesh& m) {
 
 namespace {
 
-enum class Type { I8, U8, I16, U16, I32, U32, F32, F64 };
-enum class Encoding { Ascii, BinaryLittle, BinaryBig };
-
-std::optional<Type> type_named(std::string_view n) {
-  if (n == "char" || n == "int8") return Type::I8;
-  if (n == "uchar" || n == "uint8") return Type::U8;
-  if (n == "short" || n == "int16") return Type::I16;
-  if (n == "ushort" || n == "uint16") return Type::U16;
-  if (n == "int" || n == "int32") return Type::I32;
-  if (n == "uint" || n == "uint32") return Type::U32;
-  if (n == "float" || n == "float32") return Type::F32;
-  if (n == "double" || n == "float64") return Type::F64;
-  return std::nullopt;
-}
-
-std::size_t size_of(Type t) {
-  switch (t) {
-    case Type::I8:
-    case Type::U8: return 1;
-    case Type::I16:
-    case Type::U16: return 2;
-    case Type::I32:
-    case Type::U32:
-    case Type::F32: return 4;
-    case Type::F64: return 8;
-  }
-  return 1;
-}
-
-struct Property {
-  std::string name;
-  bool list = false;
-  Type count_type = Type::U8;
-  Type type = Type::F32;
-};
-
-struct Element {
-  std::string name;
-  std::uint64_t count = 0;
-  std::vector<Property> properties;
-};
-
-struct Header {
-  Encoding encoding = Encoding::Ascii;
-  std::vector<Element> elements;
-  std::size_t data_start = 0;
-};
-
-std::vector<std::string_view> words(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
+using ply::Element;
+using ply::Encoding;
+using ply::Header;
+using ply::Property;
+using ply::Type;
+using ply::size_of;
 
 Header parse_header(std::string_view bytes) {
-  Header h;
-  std::size_t pos = 0;
-  bool saw_format = false;
-  for (std::size_t line_number = 1;; ++line_number) {
-    std::size_t end = bytes.find('\n', pos);
-    if (end == std::string_view::npos) fail("truncated header: no 'end_header' line");
-    std::string_view line = bytes.substr(pos, end - pos);
-    pos = end + 1;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    auto bad = [&](const std::string& what) {
-      fail(fmt::format("header line {}: {}", line_number, what));
-    };
-    if (line_number == 1) {
-      if (line != "ply") fail("not a PLY file: the first line is not 'ply'");
-      continue;
-    }
-    std::vector<std::string_view> w = words(line);
-    if (w.empty()) continue;
-    if (w[0] == "comment" || w[0] == "obj_info") continue;
-    if (w[0] == "end_header") break;
-    if (w[0] == "format") {
-      if (w.size() != 3 || w[2] != "1.0") bad("expected 'format <encoding> 1.0'");
-      if (w[1] == "ascii") {
-        h.encoding = Encoding::Ascii;
-      } else if (w[1] == "binary_little_endian") {
-        h.encoding = Encoding::BinaryLittle;
-      } else if (w[1] == "binary_big_endian") {
-        h.encoding = Encoding::BinaryBig;
-      } else {
-        bad(fmt::format("unknown encoding '{}'", w[1]));
-      }
-      saw_format = true;
-    } else if (w[0] == "element") {
-      if (w.size() != 3) bad("expected 'element <name> <count>'");
-      Element e;
-      e.name = std::string(w[1]);
-      auto [p, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
-      if (ec != std::errc() || p != w[2].data() + w[2].size()) {
-        bad(fmt::format("bad element count '{}'", w[2]));
-      }
-      h.elements.push_back(std::move(e));
-    } else if (w[0] == "property") {
-      if (h.elements.empty()) bad("a property before any element");
-      Property prop;
-      if (w.size() == 5 && w[1] == "list") {
-        auto count_type = type_named(w[2]);
-        auto type = type_named(w[3]);
-        if (!count_type || !type) bad("unknown property type");
-        if (*count_type == Type::F32 || *count_type == Type::F64) bad("a list counted by floats");
-        prop.list = true;
-        prop.count_type = *count_type;
-        prop.type = *type;
-        prop.name = std::string(w[4]);
-      } else if (w.size() == 3) {
-        auto type = type_named(w[1]);
-        if (!type) bad(fmt::format("unknown property type '{}'", w[1]));
-        prop.type = *type;
-        prop.name = std::string(w[2]);
-      } else {
-        bad("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
-      }
-      h.elements.back().properties.push_back(std::move(prop));
-    } else {
-      bad(fmt::format("unknown keyword '{}'", w[0]));
-    }
+  try {
+    return ply::parse_header(bytes);
+  } catch (const ply::HeaderError& e) {
+    if (e.line == 0) fail(e.what());
+    fail(fmt::format("header line {}: {}", e.line, e.what()));
   }
-  if (!saw_format) fail("the header has no 'format' line");
-  h.data_start = pos;
-  return h;
 }
 
 // The numbers of the body, one at a time, in either encoding.
@@ -213,28 +97,9 @@ class Values {
       fail(fmt::format("truncated: {} needs {} bytes at offset {}, the file has {} left", what, n,
                        pos_, remaining()));
     }
-    unsigned char b[8];
-    for (std::size_t i = 0; i < n; ++i) {
-      std::size_t from = encoding_ == Encoding::BinaryLittle ? i : n - 1 - i;
-      b[i] = static_cast<unsigned char>(bytes_[pos_ + from]);
-    }
+    const double v = ply::load(bytes_.data() + pos_, t, ply::swapped(encoding_));
     pos_ += n;
-    switch (t) {
-      case Type::I8: return static_cast<std::int8_t>(b[0]);
-      case Type::U8: return b[0];
-      case Type::I16: return static_cast<std::int16_t>(load_u16(b));
-      case Type::U16: return load_u16(b);
-      case Type::I32: return static_cast<std::int32_t>(load_u32(b));
-      case Type::U32: return load_u32(b);
-      case Type::F32: return load_f32(b);
-      case Type::F64: {
-        std::uint64_t bits = load_u32(b) | static_cast<std::uint64_t>(load_u32(b + 4)) << 32;
-        double v;
-        std::memcpy(&v, &bits, 8);
-        return v;
-      }
-    }
-    return 0;
+    return v;
   }
 
   static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -275,7 +140,7 @@ float channel(double v, Type t) {
 
 mesh::Mesh decode_ply(std::string_view bytes) {
   Header h = parse_header(bytes);
-  Values in(bytes, h.data_start, h.encoding);
+  Values in(bytes, h.body, h.encoding);
   mesh::Mesh m;
   bool has_normals = false;
   bool has_colors = false;

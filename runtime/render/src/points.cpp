@@ -10,12 +10,10 @@
 // green, blue (integers scaled by their type's maximum, floats taken as 0..1); other
 // elements and properties, lists included, are skipped.
 #include <algorithm>
-#include <bit>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -26,6 +24,7 @@
 
 #include <fmt/format.h>
 
+#include "lsys/ir/ply.hpp"
 #include "lsys/render/render.hpp"
 
 namespace lsys::render {
@@ -145,92 +144,25 @@ void read_text(const std::string& path, const std::string& data, std::vector<flo
 
 // ---- PLY ----
 
-enum class Type { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
-
-bool parse_type(const std::string& s, Type& t) {
-  static constexpr struct {
-    const char* name;
-    Type type;
-  } kTypes[] = {{"char", Type::Int8},      {"int8", Type::Int8},       {"uchar", Type::UInt8},
-                {"uint8", Type::UInt8},    {"short", Type::Int16},     {"int16", Type::Int16},
-                {"ushort", Type::UInt16},  {"uint16", Type::UInt16},   {"int", Type::Int32},
-                {"int32", Type::Int32},    {"uint", Type::UInt32},     {"uint32", Type::UInt32},
-                {"float", Type::Float32},  {"float32", Type::Float32}, {"double", Type::Float64},
-                {"float64", Type::Float64}};
-  for (const auto& e : kTypes)
-    if (s == e.name) {
-      t = e.type;
-      return true;
-    }
-  return false;
-}
-
-std::size_t type_size(Type t) {
-  switch (t) {
-    case Type::Int8:
-    case Type::UInt8: return 1;
-    case Type::Int16:
-    case Type::UInt16: return 2;
-    case Type::Int32:
-    case Type::UInt32:
-    case Type::Float32: return 4;
-    case Type::Float64: return 8;
-  }
-  return 0;
-}
+using ply::Element;
+using ply::Encoding;
+using ply::Property;
+using ply::Type;
+using ply::size_of;
 
 // The colour scale of a type: 1 for floats, the maximum for unsigned integers.
 double color_scale(Type t) {
   switch (t) {
-    case Type::Int8: return 127.0;
-    case Type::UInt8: return 255.0;
-    case Type::Int16: return 32767.0;
-    case Type::UInt16: return 65535.0;
-    case Type::Int32: return 2147483647.0;
-    case Type::UInt32: return 4294967295.0;
-    case Type::Float32:
-    case Type::Float64: return 1.0;
+    case Type::I8: return 127.0;
+    case Type::U8: return 255.0;
+    case Type::I16: return 32767.0;
+    case Type::U16: return 65535.0;
+    case Type::I32: return 2147483647.0;
+    case Type::U32: return 4294967295.0;
+    case Type::F32:
+    case Type::F64: return 1.0;
   }
   return 1.0;
-}
-
-struct Property {
-  std::string name;
-  Type type = Type::Float32;
-  bool list = false;
-  Type count_type = Type::UInt8;
-};
-
-struct Element {
-  std::string name;
-  std::uint64_t count = 0;
-  std::vector<Property> properties;
-};
-
-enum class Format { Ascii, BinaryLittle, BinaryBig };
-
-template <typename T>
-T load(const char* p, bool swap) {
-  std::uint8_t bytes[sizeof(T)];
-  std::memcpy(bytes, p, sizeof(T));
-  if (swap) std::reverse(bytes, bytes + sizeof(T));
-  T v;
-  std::memcpy(&v, bytes, sizeof(T));
-  return v;
-}
-
-double load_value(const char* p, Type t, bool swap) {
-  switch (t) {
-    case Type::Int8: return load<std::int8_t>(p, swap);
-    case Type::UInt8: return load<std::uint8_t>(p, swap);
-    case Type::Int16: return load<std::int16_t>(p, swap);
-    case Type::UInt16: return load<std::uint16_t>(p, swap);
-    case Type::Int32: return load<std::int32_t>(p, swap);
-    case Type::UInt32: return load<std::uint32_t>(p, swap);
-    case Type::Float32: return load<float>(p, swap);
-    case Type::Float64: return load<double>(p, swap);
-  }
-  return 0;
 }
 
 // Where the vertex properties we use sit among an element's properties (-1: absent).
@@ -281,76 +213,19 @@ void add_vertex(const std::string& path, std::uint64_t index, const std::vector<
 
 void read_ply(const std::string& path, const std::string& data, std::vector<float>& xyz,
               std::vector<float>& rgb) {
-  // Header lines up to and including "end_header".
-  std::size_t pos = 0, line_no = 0;
-  Format format = Format::Ascii;
-  bool have_format = false;
-  std::vector<Element> elements;
-  std::vector<std::string_view> f;
-  bool ended = false;
-  while (pos < data.size() && !ended) {
-    std::size_t end = data.find('\n', pos);
-    if (end == std::string::npos)
-      throw RenderError(fmt::format("{}: the PLY header has no end_header", path));
-    std::string_view line(data.data() + pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    split(line, false, f);
-    auto bad = [&](const char* what) {
-      return RenderError(fmt::format("{}:{}: {}", path, line_no, what));
-    };
-    if (line_no == 1) {
-      if (f.size() != 1 || f[0] != "ply") throw bad("not a PLY file (no 'ply' line)");
-      continue;
-    }
-    if (f.empty() || f[0] == "comment" || f[0] == "obj_info") continue;
-    if (f[0] == "end_header") {
-      ended = true;
-    } else if (f[0] == "format") {
-      if (f.size() < 2) throw bad("incomplete format line");
-      if (f[1] == "ascii") {
-        format = Format::Ascii;
-      } else if (f[1] == "binary_little_endian") {
-        format = Format::BinaryLittle;
-      } else if (f[1] == "binary_big_endian") {
-        format = Format::BinaryBig;
-      } else {
-        throw bad("unknown PLY format");
-      }
-      have_format = true;
-    } else if (f[0] == "element") {
-      std::uint64_t count = 0;
-      if (f.size() != 3) throw bad("expected 'element NAME COUNT'");
-      auto [p, ec] = std::from_chars(f[2].data(), f[2].data() + f[2].size(), count);
-      if (ec != std::errc() || p != f[2].data() + f[2].size()) throw bad("bad element count");
-      elements.push_back({std::string(f[1]), count, {}});
-    } else if (f[0] == "property") {
-      if (elements.empty()) throw bad("property before any element");
-      Property prop;
-      if (f.size() == 5 && f[1] == "list") {
-        prop.list = true;
-        if (!parse_type(std::string(f[2]), prop.count_type) ||
-            !parse_type(std::string(f[3]), prop.type))
-          throw bad("unknown property type");
-        if (prop.count_type == Type::Float32 || prop.count_type == Type::Float64)
-          throw bad("a list count must be an integer");
-        prop.name = std::string(f[4]);
-      } else if (f.size() == 3) {
-        if (!parse_type(std::string(f[1]), prop.type)) throw bad("unknown property type");
-        prop.name = std::string(f[2]);
-      } else {
-        throw bad("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
-      }
-      elements.back().properties.push_back(prop);
-    } else {
-      throw bad("unknown PLY header line");
-    }
+  ply::Header header;
+  try {
+    header = ply::parse_header(data);
+  } catch (const ply::HeaderError& e) {
+    if (e.line == 0) throw RenderError(fmt::format("{}: {}", path, e.what()));
+    throw RenderError(fmt::format("{}:{}: {}", path, e.line, e.what()));
   }
-  if (!ended) throw RenderError(fmt::format("{}: the PLY header has no end_header", path));
-  if (!have_format) throw RenderError(fmt::format("{}: the PLY header has no format", path));
-
+  const std::vector<Element>& elements = header.elements;
+  std::size_t pos = header.body;
+  std::size_t line_no = static_cast<std::size_t>(
+      std::count(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
   std::vector<double> values;
-  if (format == Format::Ascii) {
+  if (header.encoding == Encoding::Ascii) {
     std::vector<std::string_view> fields;
     auto next_line = [&]() -> bool {
       while (pos < data.size()) {
@@ -399,7 +274,7 @@ void read_ply(const std::string& path, const std::string& data, std::vector<floa
     return;
   }
 
-  const bool swap = (format == Format::BinaryBig) != (std::endian::native == std::endian::big);
+  const bool swap = ply::swapped(header.encoding);
   for (const Element& e : elements) {
     const bool vertex = e.name == "vertex";
     Layout l;
@@ -407,7 +282,7 @@ void read_ply(const std::string& path, const std::string& data, std::vector<floa
     bool fixed = std::none_of(e.properties.begin(), e.properties.end(),
                               [](const Property& p) { return p.list; });
     std::size_t record = 0;
-    for (const Property& p : e.properties) record += type_size(p.type);
+    for (const Property& p : e.properties) record += size_of(p.type);
     if (fixed && record > 0 && e.count > (data.size() - pos) / record)
       throw RenderError(fmt::format("{}: the file ends inside element '{}'", path, e.name));
     if (vertex)  // at least one byte a vertex
@@ -427,18 +302,18 @@ void read_ply(const std::string& path, const std::string& data, std::vector<floa
                                           e.name, i, e.count));
         };
         if (prop.list) {
-          need(type_size(prop.count_type));
-          double n = load_value(data.data() + pos, prop.count_type, swap);
-          pos += type_size(prop.count_type);
+          need(size_of(prop.count_type));
+          double n = ply::load(data.data() + pos, prop.count_type, swap);
+          pos += size_of(prop.count_type);
           if (n < 0) throw RenderError(fmt::format("{}: negative list length", path));
-          std::size_t bytes = static_cast<std::size_t>(n) * type_size(prop.type);
+          std::size_t bytes = static_cast<std::size_t>(n) * size_of(prop.type);
           need(bytes);
           pos += bytes;
           values[p] = n;
         } else {
-          need(type_size(prop.type));
-          values[p] = load_value(data.data() + pos, prop.type, swap);
-          pos += type_size(prop.type);
+          need(size_of(prop.type));
+          values[p] = ply::load(data.data() + pos, prop.type, swap);
+          pos += size_of(prop.type);
         }
       }
       if (vertex) add_vertex(path, i, values, e, l, xyz, rgb);
