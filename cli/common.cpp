@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "lsys/ir/files.hpp"
+
 namespace lsys::cli {
 
 namespace fs = std::filesystem;
@@ -90,24 +92,10 @@ std::optional<int> compile(const std::string& file, const CompileOptions& option
 }
 
 void write_atomically(const std::string& path, const std::string& text) {
-  fs::path target(path);
-  fs::path tmp = target;
-  tmp += ".lsys-tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw IoError(fmt::format("cannot write '{}'", tmp.string()));
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw IoError(fmt::format("cannot replace '{}'", path));
+  try {
+    write_file_atomically(path, text);
+  } catch (const fs::filesystem_error& e) {
+    throw IoError(e.what());
   }
 }
 

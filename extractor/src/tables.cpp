@@ -11,17 +11,13 @@
 // L is then horizontal in that frame). `fork` is fork_class() of the segment's end node. Numbers
 // are in shortest round-trip form. Each file is written to a temporary file beside it, then renamed
 // over it; a failure throws std::filesystem::filesystem_error naming the file.
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <system_error>
 
 #include <fmt/format.h>
 
 #include "lsys/extractor/emit.hpp"
+#include "lsys/ir/files.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -29,34 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 
 using ToFile = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
-
-[[noreturn]] void fail(const std::string& what, const fs::path& path, std::error_code ec) {
-  if (!ec) ec = std::make_error_code(std::errc::io_error);
-  throw fs::filesystem_error(what, path, ec);
-}
-
-void write_file(const fs::path& target, const std::string& text) {
-  fs::path temp = target.parent_path() / fmt::format(".{}.tmp-{}", target.filename().string(),
-                                                     static_cast<long>(::getpid()));
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot create a temporary file for", target, {errno, std::generic_category()});
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec{errno, std::generic_category()}, ignored;
-      fs::remove(temp, ignored);
-      fail("cannot write", target, ec);
-    }
-  }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    fail("cannot rename a temporary file to", target, ec);
-  }
-}
 
 std::string join_names(const std::vector<std::size_t>& indices,
                        const std::function<std::string(std::size_t)>& name) {
@@ -124,10 +92,10 @@ std::string parameter_table(const Tree& tree, const ToFile& to_file) {
 void write_tables(const Tree& tree, const std::string& dir, const ToFile& to_file) {
   const fs::path folder(dir);
   fs::create_directories(folder);
-  write_file(folder / "nodes.csv", node_table(tree, to_file));
-  write_file(folder / "segments.csv", segment_table(tree));
-  write_file(folder / "segment-nodes.csv", segment_node_table(tree));
-  write_file(folder / "parameters.csv", parameter_table(tree, to_file));
+  write_file_atomically((folder / "nodes.csv").string(), node_table(tree, to_file));
+  write_file_atomically((folder / "segments.csv").string(), segment_table(tree));
+  write_file_atomically((folder / "segment-nodes.csv").string(), segment_node_table(tree));
+  write_file_atomically((folder / "parameters.csv").string(), parameter_table(tree, to_file));
 }
 
 }  // namespace lsys::extract

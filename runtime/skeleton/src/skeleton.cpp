@@ -2,18 +2,17 @@
 // resampling).
 #include "lsys/skeleton/skeleton.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
-#include <system_error>
 #include <unordered_map>
 
 #include <fmt/format.h>
+
+#include "lsys/ir/files.hpp"
 
 namespace lsys::skeleton {
 namespace {
@@ -160,37 +159,20 @@ Skeleton read_csv(const std::string& path) {
 
 void write_csv(const Skeleton& s, const std::string& path) {
   parent_indices(s);  // refuse to write what could not be read back
-  fs::path target(path);
-  fs::path temp = target.parent_path() / fmt::format(".{}.tmp-{}", target.filename().string(),
-                                                     static_cast<long>(::getpid()));
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw SkeletonError(fmt::format("{}: cannot create '{}'", path, temp.string()));
-    std::string buffer = "node_id,parent_id,x,y,z,radius\n";
-    for (const Node& n : s.nodes) {
-      if (n.parent == -1) {
-        fmt::format_to(std::back_inserter(buffer), "{},,{},{},{},{}\n", n.id, n.position.x(),
-                       n.position.y(), n.position.z(), n.radius);
-      } else {
-        fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{}\n", n.id, n.parent,
-                       n.position.x(), n.position.y(), n.position.z(), n.radius);
-      }
-    }
-    out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(temp, ignored);
-      throw SkeletonError(fmt::format("{}: cannot write '{}'", path, temp.string()));
+  std::string buffer = "node_id,parent_id,x,y,z,radius\n";
+  for (const Node& n : s.nodes) {
+    if (n.parent == -1) {
+      fmt::format_to(std::back_inserter(buffer), "{},,{},{},{},{}\n", n.id, n.position.x(),
+                     n.position.y(), n.position.z(), n.radius);
+    } else {
+      fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{}\n", n.id, n.parent,
+                     n.position.x(), n.position.y(), n.position.z(), n.radius);
     }
   }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    throw SkeletonError(
-        fmt::format("cannot rename '{}' to '{}': {}", temp.string(), path, ec.message()));
+  try {
+    write_file_atomically(path, buffer);
+  } catch (const fs::filesystem_error& e) {
+    throw SkeletonError(e.what());
   }
 }
 
