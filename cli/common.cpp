@@ -9,8 +9,6 @@
 
 #include <fmt/format.h>
 
-#include "lsys/ir/files.hpp"
-
 namespace lsys::cli {
 
 namespace fs = std::filesystem;
@@ -89,14 +87,6 @@ std::optional<int> compile(const std::string& file, const CompileOptions& option
     throw UsageError(
         fmt::format("-D {}: '{}' has no define of that name", out.unknown_defines.front(), file));
   return std::nullopt;
-}
-
-void write_atomically(const std::string& path, const std::string& text) {
-  try {
-    write_file_atomically(path, text);
-  } catch (const fs::filesystem_error& e) {
-    throw IoError(e.what());
-  }
 }
 
 std::string lower_extension(const std::string& path) {

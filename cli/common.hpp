@@ -45,9 +45,6 @@ struct DeriveArgs {
 std::optional<int> compile(const std::string& file, const CompileOptions& options,
                            Compilation& out);
 
-// Writes `text` through a temporary file beside `path` and a rename.
-void write_atomically(const std::string& path, const std::string& text);
-
 // A path's extension in lower case, with its dot.
 std::string lower_extension(const std::string& path);
 

@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <cstdio>
 #include <iostream>
 
@@ -15,6 +14,7 @@
 #include "commands.hpp"
 #include "lsys/compiler/printer.hpp"
 #include "lsys/extractor/emit.hpp"
+#include "lsys/ir/files.hpp"
 #include "lsys/derive/derive.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/turtle.hpp"
@@ -105,11 +105,15 @@ int run_extract(const ExtractCommand& c) {
     if (!out->empty()) check_output(*out, {c.cloud});
   if (!c.skeleton.empty() && lower_extension(c.skeleton) != ".csv")
     throw UsageError(fmt::format("--skeleton {}: the skeleton is a .csv file", c.skeleton));
-  if (!std::ifstream(c.cloud)) throw IoError(fmt::format("{}: cannot open the cloud", c.cloud));
   const auto start = std::chrono::steady_clock::now();
   Progress progress;
   progress("reading", 0);
-  extract::Cloud cloud = extract::read_cloud(c.cloud, {c.up, c.skip_invalid});
+  extract::Cloud cloud;
+  try {
+    cloud = extract::read_cloud(c.cloud, {c.up, c.skip_invalid});
+  } catch (const extract::CloudUnreadable& e) {
+    throw IoError(e.what());
+  }
   if (cloud.skipped > 0)
     std::cerr << fmt::format("{}: skipped {} points with a coordinate that is not finite\n",
                              c.cloud, cloud.skipped);
@@ -174,19 +178,19 @@ int run_extract(const ExtractCommand& c) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report["seconds"] = seconds;
 
-  try {
-    write_atomically(c.output, text);
-    if (!c.skeleton.empty()) skeleton::write_csv(file_skeleton(tree, cloud), c.skeleton);
-    if (!c.tables.empty())
-      extract::write_tables(tree, c.tables, [&](const Eigen::Vector3d& p) {
-        return extract::to_file_frame(cloud, p);
-      });
-    if (!c.report.empty()) write_atomically(c.report, report.dump(2) + "\n");
-  } catch (const skeleton::SkeletonError& e) {
-    throw IoError(e.what());
-  } catch (const std::filesystem::filesystem_error& e) {
-    throw IoError(e.what());
+  write_file_atomically(c.output, text);
+  if (!c.skeleton.empty()) {
+    try {
+      skeleton::write_csv(file_skeleton(tree, cloud), c.skeleton);
+    } catch (const skeleton::SkeletonError& e) {
+      throw IoError(e.what());
+    }
   }
+  if (!c.tables.empty())
+    extract::write_tables(tree, c.tables, [&](const Eigen::Vector3d& p) {
+      return extract::to_file_frame(cloud, p);
+    });
+  if (!c.report.empty()) write_file_atomically(c.report, report.dump(2) + "\n");
   progress.clear();
   std::size_t forks = 0;
   for (const extract::TopoNode& n : tree.nodes) forks += n.children.size() >= 2;

@@ -1,5 +1,6 @@
 // The `lsys` command: flags of each subcommand and the mapping of errors to exit statuses
 // (0 success, 2 bad usage, 65 invalid input, 74 unreadable or unwritable file, 70 internal).
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -221,6 +222,9 @@ int main(int argc, char** argv) {
     std::cerr << "lsys: error: " << e.what() << "\n";
     return kInvalid;
   } catch (const IoError& e) {
+    std::cerr << "lsys: " << e.what() << "\n";
+    return kIo;
+  } catch (const std::filesystem::filesystem_error& e) {  // an output that cannot be written
     std::cerr << "lsys: " << e.what() << "\n";
     return kIo;
   } catch (const std::bad_alloc&) {

@@ -26,18 +26,20 @@ void fail(const std::string& message) {
 
 MappedFile::MappedFile(const std::string& path) : path_(path) {
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
+  if (fd < 0)
+    throw CloudUnreadable(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    fail(fmt::format("{}: cannot open: not a regular file", path));
+    throw CloudUnreadable(fmt::format("{}: cannot open: not a regular file", path));
   }
   size_ = static_cast<std::size_t>(st.st_size);
   if (size_ > 0) {
     void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
     int error = errno;
     ::close(fd);
-    if (m == MAP_FAILED) fail(fmt::format("{}: cannot open: {}", path, std::strerror(error)));
+    if (m == MAP_FAILED)
+      throw CloudUnreadable(fmt::format("{}: cannot open: {}", path, std::strerror(error)));
     ::madvise(m, size_, MADV_SEQUENTIAL);
     data_ = static_cast<const char*>(m);
   } else {

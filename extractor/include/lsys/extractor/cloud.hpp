@@ -26,6 +26,12 @@ struct CloudError : InputError {
   using InputError::InputError;
 };
 
+// The file cannot be opened or mapped (missing, a folder, no permission): `path: cannot open:
+// why`. The command line reports it as an unreadable file, not as a bad cloud.
+struct CloudUnreadable : CloudError {
+  using CloudError::CloudError;
+};
+
 struct Cloud {
   // File coordinates = origin + rotate_back(point). The origin is a point near the cloud, in
   // file coordinates (for LAS, its header offset unless the first point lies more than 10 km
