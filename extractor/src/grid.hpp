@@ -55,6 +55,17 @@ class Grid {
 
   double cell() const { return cell_; }
 
+  // The key of cell c (each coordinate in [0, 2^kBits)), and back.
+  static std::uint64_t key(const Eigen::Vector3i& c) {
+    return (static_cast<std::uint64_t>(c.x()) << (2 * kBits)) |
+           (static_cast<std::uint64_t>(c.y()) << kBits) | static_cast<std::uint64_t>(c.z());
+  }
+  static Eigen::Vector3i cell_of(std::uint64_t key) {
+    constexpr std::uint64_t mask = (1u << kBits) - 1;
+    return {static_cast<int>(key >> (2 * kBits)), static_cast<int>((key >> kBits) & mask),
+            static_cast<int>(key & mask)};
+  }
+
   // Calls f(index, squared distance) for every point within r (r <= cell) of q.
   template <class F>
   void within(const Eigen::Vector3d& q, double r, F&& f) const {
@@ -82,10 +93,6 @@ class Grid {
       throw CloudError("the cloud is too large for a grid of " + std::to_string(cell_) +
                        " (more than 2^21 cells across)");
     return c.cast<int>();
-  }
-  static std::uint64_t key(const Eigen::Vector3i& c) {
-    return (static_cast<std::uint64_t>(c.x()) << (2 * kBits)) |
-           (static_cast<std::uint64_t>(c.y()) << kBits) | static_cast<std::uint64_t>(c.z());
   }
 
   const std::vector<Eigen::Vector3d>& points_;

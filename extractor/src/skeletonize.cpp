@@ -58,10 +58,7 @@ Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
       const Eigen::Vector3d c = ((cloud.points[i] - min).cast<double>() / size).array().floor();
       if ((c.array() >= (1 << Grid::kBits)).any()) too_large = true;
       const Eigen::Vector3i k = c.cwiseMin((1 << Grid::kBits) - 1).cast<int>();
-      keyed[i] = {(static_cast<std::uint64_t>(k.x()) << (2 * Grid::kBits)) |
-                      (static_cast<std::uint64_t>(k.y()) << Grid::kBits) |
-                      static_cast<std::uint64_t>(k.z()),
-                  static_cast<std::uint32_t>(i)};
+      keyed[i] = {Grid::key(k), static_cast<std::uint32_t>(i)};
     }
   });
   if (too_large)
@@ -74,10 +71,7 @@ Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
     if (i == 0 || keyed[i].first != keyed[i - 1].first) {
       v.first.push_back(static_cast<std::uint32_t>(i));
       v.centers.push_back(Vec::Zero());
-      const std::uint64_t k = keyed[i].first, mask = (1u << Grid::kBits) - 1;
-      v.cells.push_back(size * Vec(static_cast<double>(k >> (2 * Grid::kBits)),
-                                   static_cast<double>((k >> Grid::kBits) & mask),
-                                   static_cast<double>(k & mask)));
+      v.cells.push_back(size * Grid::cell_of(keyed[i].first).cast<double>());
     }
     v.centers.back() += cloud.points[keyed[i].second].cast<double>();
   }
