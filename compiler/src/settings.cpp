@@ -55,6 +55,7 @@ void settings(Context& ctx) {
     return seen == &st;
   };
 
+  std::uint32_t context_line = 0;  // of the ignore: or consider: statement
   for (const ast::Statement* stp : ctx.statements) {
     const ast::Statement& st = *stp;
     std::visit(
@@ -123,7 +124,7 @@ void settings(Context& ctx) {
               ctx.diagnostics.error(st.span,
                                     fmt::format("duplicate '{}' (first at line {})",
                                                 s.consider ? "consider:" : "ignore:",
-                                                ctx.context_list->symbols.front().span.line));
+                                                context_line));
               return;
             }
             if (ctx.context_list) {
@@ -132,10 +133,11 @@ void settings(Context& ctx) {
                                        "most one of the two",
                                        s.consider ? "consider:" : "ignore:",
                                        ctx.context_list->consider ? "consider:" : "ignore:",
-                                       ctx.context_list->symbols.front().span.line));
+                                       context_line));
               return;
             }
             ctx.context_list = &s;
+            context_line = st.span.line;
           } else if constexpr (std::is_same_v<T, ast::SectionStart>) {
             section = s.section;
           } else if constexpr (std::is_same_v<T, ast::MaximumDepth>) {
