@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "lsys/ir/error.hpp"
+#include "lsys/mesh/mesh.hpp"
 
 using namespace lsys::cli;
 
@@ -23,6 +24,11 @@ void add_geometry(CLI::App& app, GeometryArgs& g) {
   app.add_option("--tube-sides", g.tube_sides, "Vertices around a branch")
       ->check(CLI::Range(3, 64));
   app.add_option("--width-scale", g.width_scale, "Multiply every '!' width by S")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-triangles", g.max_triangles,
+                 fmt::format("Stop with an error when the mesh would pass N triangles (default "
+                             "{}, sized to this machine's memory)",
+                             lsys::mesh::default_max_triangles()))
       ->check(CLI::PositiveNumber);
 }
 
@@ -164,8 +170,8 @@ int main(int argc, char** argv) {
                                                    {"z", lsys::extract::Up::Z}},
           CLI::ignore_case));
   extract->add_flag("--skip-invalid", ex.skip_invalid,
-                    "Drop points with a coordinate that is not finite (and say how many) "
-                    "instead of stopping");
+                    "Drop points with a coordinate that is not finite or more than 1e7 from "
+                    "the origin (and say how many) instead of stopping");
   extract->add_option("--threads", ex.options.threads, "Worker threads (default: all cores)");
   extract->footer(kExitStatus);
 

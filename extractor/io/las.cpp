@@ -130,7 +130,7 @@ void read_las(MappedFile& file, Sink& sink) {
     Eigen::Vector3d q(int32_at(p) * scale.x() + offset.x(),
                       int32_at(p + 4) * scale.y() + offset.y(),
                       int32_at(p + 8) * scale.z() + offset.z());
-    if (!sink.add(q)) fail(fmt::format("{}: point {}: coordinate is not finite", path, n + 1));
+    if (const char* why = sink.add(q)) fail(fmt::format("{}: point {}: {}", path, n + 1, why));
     file.passed(static_cast<std::size_t>(p - b));
   }
 }

@@ -197,9 +197,8 @@ void read_ply(MappedFile& file, Sink& sink) {
   for (std::uint64_t r = 0; r < v.count; ++r) {
     double xyz[3];
     body.row(v, slot, r, xyz, point);
-    if (!sink.add({xyz[0], xyz[1], xyz[2]})) {
-      fail(fmt::format("{}: point {}: coordinate is not finite", path, r + 1));
-    }
+    if (const char* why = sink.add({xyz[0], xyz[1], xyz[2]}))
+      fail(fmt::format("{}: point {}: {}", path, r + 1, why));
   }
   if (vertex + 1 == h.elements.size() && body.more(row_size)) {
     fail(fmt::format("{}: point {}: the file holds more than the {} points the header announces",

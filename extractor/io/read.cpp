@@ -79,15 +79,23 @@ void Sink::set_origin(const Eigen::Vector3d& origin) {
   has_origin_ = true;
 }
 
-bool Sink::add(const Eigen::Vector3d& p) {
-  if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) {
-    if (!skip_invalid_) return false;
-    ++cloud_.skipped;
-    return true;
+const char* Sink::add(const Eigen::Vector3d& p) {
+  const char* why = nullptr;
+  if (!p.allFinite()) {
+    why = "coordinate is not finite";
+  } else {
+    if (!has_origin_) set_origin(nearest_metre(p));
+    if ((p - cloud_.origin).lpNorm<Eigen::Infinity>() > kMaxReach)
+      why = "coordinate lies more than 1e7 from the cloud's origin (the first point, or the LAS "
+            "offset)";
   }
-  if (!has_origin_) set_origin(nearest_metre(p));
-  cloud_.points.push_back(from_file_frame(cloud_, p).cast<float>());
-  return true;
+  if (why == nullptr) {
+    cloud_.points.push_back(from_file_frame(cloud_, p).cast<float>());
+  } else if (skip_invalid_) {
+    ++cloud_.skipped;
+    why = nullptr;
+  }
+  return why;
 }
 
 }  // namespace io

@@ -54,9 +54,12 @@ class Sink {
 
   void set_origin(const Eigen::Vector3d& origin);
   void reserve(std::size_t points) { cloud_.points.reserve(points); }
-  // Adds a point in file coordinates. False when a coordinate is not finite and invalid
-  // points are not to be skipped: the caller reports where.
-  bool add(const Eigen::Vector3d& p);
+  // Adds a point in file coordinates. A point with a coordinate that is not finite, or that
+  // lies more than kMaxReach from the origin (where a float keeps no precision), is invalid:
+  // then, unless invalid points are skipped, it returns what is wrong and the caller reports
+  // where. Otherwise nullptr.
+  const char* add(const Eigen::Vector3d& p);
+  static constexpr double kMaxReach = 1e7;
   Cloud take() { return std::move(cloud_); }
 
  private:

@@ -139,7 +139,7 @@ void read_xyz(MappedFile& file, Sink& sink) {
           fmt::format("expected x y z, found {} number{}", n.count, n.count == 1 ? "" : "s"));
     }
     data = true;
-    if (!sink.add({v[0], v[1], v[2]})) lines.fail_here("coordinate is not finite");
+    if (const char* why = sink.add({v[0], v[1], v[2]})) lines.fail_here(why);
   }
 }
 
@@ -176,7 +176,7 @@ void read_pts(MappedFile& file, Sink& sink) {
     }
     ++seen;
     ++total;
-    if (!sink.add({v[0], v[1], v[2]})) lines.fail_here("coordinate is not finite");
+    if (const char* why = sink.add({v[0], v[1], v[2]})) lines.fail_here(why);
   }
   if (seen < count) {
     lines.fail_here(fmt::format("the file ends after {} of the {} points that line {} announces",
@@ -235,7 +235,7 @@ void read_ptx(MappedFile& file, Sink& sink) {
       for (int c = 0; c < 3; ++c)
         p[c] = v[0] * m[c] + v[1] * m[4 + c] + v[2] * m[8 + c] + m[12 + c];
       ++total;
-      if (!sink.add(p)) lines.fail_here("coordinate is not finite");
+      if (const char* why = sink.add(p)) lines.fail_here(why);
     }
   }
 }

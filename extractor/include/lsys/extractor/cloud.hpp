@@ -44,7 +44,7 @@ struct Cloud {
 
 struct ReadOptions {
   Up up = Up::Z;
-  bool skip_invalid = false;  // drop NaN/infinite points (counted in Cloud::skipped)
+  bool skip_invalid = false;  // drop invalid points (see io::Sink::add; counted in skipped)
 };
 
 // Reads a cloud, choosing the format by extension (.xyz .txt .csv .asc .pts .ptx .ply .las;
