@@ -33,6 +33,7 @@ struct GeometryArgs {
   bool tubes = false;     // --tubes, the default, accepted for symmetry
   int tube_sides = 8;
   double width_scale = 1;
+  std::uint64_t max_triangles = 0;  // 0: mesh::default_max_triangles()
 };
 
 // The derived, interpreted string of `p` after `steps` steps, read by the turtle.

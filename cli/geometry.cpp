@@ -20,6 +20,7 @@ geom::Geometry geometry_of(const ir::Program& p, const GeometryArgs& g, std::uin
   derive::Result r = derive::derive(p, o);
   turtle::Options t;
   t.width_scale = g.width_scale;
+  t.derivation_step = steps;
   return turtle::interpret(p, derive::interpret(p, r.string, o), t);
 }
 
@@ -27,6 +28,7 @@ mesh::Options mesh_options(const GeometryArgs& g) {
   mesh::Options m;
   m.style = g.frustums ? mesh::BranchStyle::Frustums : mesh::BranchStyle::Tubes;
   m.tube_sides = g.tube_sides;
+  m.max_triangles = g.max_triangles;
   return m;
 }
 

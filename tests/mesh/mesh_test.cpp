@@ -505,7 +505,8 @@ TEST_CASE("mesh: max_triangles is checked before meshing") {
   Options o;  // 8 sides: 28 triangles; subdivisions 2: 320
   o.max_triangles = 347;
   CHECK_THROWS_WITH_AS(lsys::mesh::build(g, o),
-                       "the mesh would have 348 triangles, over the limit of 347", MeshError);
+                       "the mesh would have 348 triangles, over the limit of 347 (raise it with "
+                       "--max-triangles)", MeshError);
   o.max_triangles = 348;
   CHECK(lsys::mesh::build(g, o).triangle_count() == 348);
   o.tube_sides = 2;

@@ -105,13 +105,32 @@ TEST_CASE("turtle: tropism bends the heading toward T by e |H x T| (ABOP eq. 2.7
   CHECK(near(g.segments[1].end - g.segments[1].start, expected));
 }
 
-TEST_CASE("turtle: a parameter that is not finite is an error naming the module") {
+TEST_CASE("turtle: a parameter that is not finite is an error naming the module and step") {
   lsys::ir::Program p = lsys::test::compile_ok("axiom: A(1)\nA(x) --> F(x/0 - x/0)\n");
   lsys::derive::Options o;
   o.steps = 1;
   lsys::derive::Result r = lsys::derive::derive(p, o);
-  CHECK_THROWS_WITH_AS(lsys::turtle::interpret(p, r.string),
-                       doctest::Contains("module F at position 0"), lsys::turtle::TurtleError);
+  lsys::turtle::Options t;
+  t.derivation_step = 1;
+  CHECK_THROWS_WITH_AS(lsys::turtle::interpret(p, r.string, t),
+                       doctest::Contains("module F at position 0 of the string after step 1"),
+                       lsys::turtle::TurtleError);
+}
+
+TEST_CASE("turtle: finite parameters that take it to infinity are an error, not geometry") {
+  // Each F(1e308) is finite; the second one takes the turtle past the largest double.
+  lsys::ir::Program p = lsys::test::compile_ok("axiom: F(1e308) F(1e308) F\n");
+  CHECK_THROWS_WITH_AS(lsys::turtle::interpret(p, lsys::derive::derive(p, {}).string),
+                       doctest::Contains("module F at position 1 of the string after step 0 "
+                                         "takes the turtle to a point that is not finite"),
+                       lsys::turtle::TurtleError);
+  lsys::ir::Program w = lsys::test::compile_ok("axiom: !(1e308) F\n");
+  lsys::turtle::Options o;
+  o.width_scale = 10;
+  CHECK_THROWS_WITH_AS(lsys::turtle::interpret(w, lsys::derive::derive(w, {}).string, o),
+                       doctest::Contains("module ! at position 0 of the string after step 0 "
+                                         "takes the turtle to a width that is not finite"),
+                       lsys::turtle::TurtleError);
 }
 
 TEST_CASE("turtle: bounding boxes of known figures") {

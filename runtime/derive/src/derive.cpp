@@ -1,10 +1,9 @@
 #include "lsys/derive/derive.hpp"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <thread>
 
+#include "lsys/ir/memory.hpp"
 #include "rewriter.hpp"
 
 namespace lsys::derive {
@@ -31,13 +30,6 @@ unsigned thread_count(const Options& o) {
   if (o.threads) return o.threads;
   unsigned n = std::thread::hardware_concurrency();
   return n ? n : 1;
-}
-
-std::uint64_t physical_memory() {
-  long pages = sysconf(_SC_PHYS_PAGES);
-  long page = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page <= 0) return std::uint64_t{8} << 30;
-  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
 }
 
 StepLimits limits(const Options& o) {

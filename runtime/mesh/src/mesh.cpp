@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "branches.hpp"
+#include "lsys/ir/memory.hpp"
 #include "polygons.hpp"
 #include "spheres.hpp"
 #include "writer.hpp"
@@ -56,6 +57,12 @@ double largest_coordinate(const geom::Geometry& g) {
 
 }  // namespace
 
+std::uint64_t default_max_triangles() {
+  // Half the memory at 64 bytes a triangle: its share of the vertices (position, normal and
+  // colour in float) and of the indices, twice over for an exporter's buffers.
+  return physical_memory() / 2 / 64;
+}
+
 Mesh build(const geom::Geometry& g, const Options& options) {
   if (options.tube_sides < 3) {
     throw MeshError(fmt::format("tube_sides must be at least 3, not {}", options.tube_sides));
@@ -71,9 +78,12 @@ Mesh build(const geom::Geometry& g, const Options& options) {
   detail::Counts n = detail::count_branches(g, branches);
   n += detail::count_polygons(polygons);
   n += detail::count_spheres(g.spheres, options.sphere_subdivisions, eps);
-  if (options.max_triangles > 0 && n.triangles > options.max_triangles) {
-    throw MeshError(fmt::format("the mesh would have {} triangles, over the limit of {}",
-                                n.triangles, options.max_triangles));
+  const std::uint64_t max_triangles =
+      options.max_triangles ? options.max_triangles : default_max_triangles();
+  if (n.triangles > max_triangles) {
+    throw MeshError(fmt::format(
+        "the mesh would have {} triangles, over the limit of {} (raise it with --max-triangles)",
+        n.triangles, max_triangles));
   }
   if (n.vertices > std::numeric_limits<std::uint32_t>::max()) {
     throw MeshError(fmt::format(

@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 
+#include "lsys/ir/memory.hpp"
+
 namespace lsys::turtle {
 
 namespace {
@@ -90,7 +92,11 @@ void orthonormalize(geom::Frame& f) {
 
 class Turtle {
  public:
-  Turtle(const ir::Program& p, const Options& o) : p_(p), o_(o), angle_(o.angle.value_or(p.angle)) {
+  Turtle(const ir::Program& p, const Options& o)
+      : p_(p),
+        o_(o),
+        angle_(o.angle.value_or(p.angle)),
+        max_elements_(o.max_elements ? o.max_elements : default_max_elements()) {
     ops_.reserve(p.symbols.size());
     for (const ir::Symbol& s : p.symbols) ops_.push_back(op_of(s.name));
     state_.width = o.width * o.width_scale;
@@ -104,10 +110,10 @@ class Turtle {
     const std::uint32_t n = p_.symbols[sym].arity;
     for (std::uint32_t k = 0; k < n; ++k)
       if (!std::isfinite(args[k]))
-        throw TurtleError(
-            fmt::format("module {} at position {} of the string has a parameter "
-                        "that is not a finite number ({})",
-                        p_.symbols[sym].name, position, args[k]));
+        throw TurtleError(fmt::format(
+            "module {} at position {} of the string after step {} has a parameter that is not "
+            "a finite number ({})",
+            p_.symbols[sym].name, position, o_.derivation_step, args[k]));
     auto arg = [&](double fallback) { return n > 0 ? args[0] : fallback; };
     geom::Frame& f = state_.frame;
     switch (op) {
@@ -148,6 +154,12 @@ class Turtle {
         break;
       case Op::None: break;
     }
+    if (!state_.position.allFinite() || !std::isfinite(state_.width))
+      throw TurtleError(fmt::format(
+          "module {} at position {} of the string after step {} takes the turtle to a {} that "
+          "is not finite",
+          p_.symbols[sym].name, position, o_.derivation_step,
+          state_.position.allFinite() ? "width" : "point"));
     orthonormalize(f);
   }
 
@@ -156,9 +168,9 @@ class Turtle {
  private:
   template <typename T>
   void add(std::vector<T>& v, T x) {
-    if (o_.max_elements && ++elements_ > o_.max_elements)
-      throw TurtleError(
-          fmt::format("the geometry would have more than {} elements", o_.max_elements));
+    if (++elements_ > max_elements_)
+      throw TurtleError(fmt::format("the geometry would have more than {} elements, the limit",
+                                    max_elements_));
     v.push_back(std::move(x));
   }
 
@@ -256,6 +268,7 @@ class Turtle {
   std::vector<State> stack_;
   std::vector<geom::Polygon> polygons_;  // open polygons, innermost last
   geom::Geometry geometry_;
+  std::uint64_t max_elements_;
   std::uint64_t elements_ = 0;
 };
 
@@ -276,6 +289,11 @@ geom::Color palette(std::int64_t index) {
   };
   constexpr std::int64_t n = sizeof kPalette / sizeof kPalette[0];
   return kPalette[((index % n) + n) % n];
+}
+
+std::uint64_t default_max_elements() {
+  // Half the memory for elements as large as a segment.
+  return physical_memory() / 2 / sizeof(geom::Segment);
 }
 
 geom::Geometry interpret(const ir::Program& program, const derive::String& string,

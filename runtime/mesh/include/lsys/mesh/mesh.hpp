@@ -30,8 +30,11 @@ struct Options {
   BranchStyle style = BranchStyle::Tubes;
   int tube_sides = 8;               // vertices around a branch, >= 3
   int sphere_subdivisions = 2;      // icosphere subdivisions of '@O' spheres
-  std::uint64_t max_triangles = 0;  // 0: no limit; otherwise an error past it
+  std::uint64_t max_triangles = 0;  // an error past it; 0: default_max_triangles()
 };
+
+// What fits in about half of this machine's memory, with room for an exporter's copy.
+std::uint64_t default_max_triangles();
 
 // Meshes every segment, polygon and sphere. Throws MeshError past options.max_triangles.
 Mesh build(const geom::Geometry& g, const Options& options = {});

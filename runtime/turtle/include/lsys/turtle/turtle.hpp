@@ -29,10 +29,12 @@ struct Options {
   std::optional<double> angle;     // angle of + - & ^ \ / without one (default: the file's)
   double width = 0.1;              // initial branch diameter
   double width_scale = 1;          // multiplies every width ('!' and the initial one)
-  std::uint64_t max_elements = 0;  // 0: no limit; else an error past this many elements
+  std::uint64_t max_elements = 0;  // an error past this many elements; 0: default_max_elements
+  std::uint32_t derivation_step = 0;  // the step the string is from, told in errors
 };
 
-// A module whose parameter is not finite, or a limit passed. A user error.
+// A module whose parameter is not finite or that takes the turtle to a point or width that is
+// not finite (named with its position and the step), or a limit passed. A user error.
 struct TurtleError : InputError {
   using InputError::InputError;
 };
@@ -40,6 +42,9 @@ struct TurtleError : InputError {
 // The colour of ';(i)': the default palette (bark browns, leaf greens, flower colours),
 // indexed modulo its size.
 geom::Color palette(std::int64_t index);
+
+// What fits in about half of this machine's memory.
+std::uint64_t default_max_elements();
 
 geom::Geometry interpret(const ir::Program& program, const derive::String& string,
                          const Options& options = {});
