@@ -77,8 +77,8 @@ derive::Options DeriveArgs::derive_options(const ir::Program& p) const {
 std::optional<int> compile(const std::string& file, const CompileOptions& options,
                            Compilation& out) {
   out = compile_file(file, options);
-  if (out.unreadable) {
-    std::cerr << fmt::format("lsys: cannot read '{}'\n", file);
+  if (!out.unreadable.empty()) {
+    std::cerr << fmt::format("lsys: cannot read '{}': {}\n", file, out.unreadable);
     return kIo;
   }
   out.diagnostics.render(std::cerr, out.sources);

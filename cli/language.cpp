@@ -38,8 +38,8 @@ int run_check(const std::vector<std::string>& files) {
   for (const std::string& f : files) {
     CompileOptions o;
     Compilation c = compile_file(f, o);
-    if (c.unreadable) {
-      std::cerr << fmt::format("lsys: cannot read '{}'\n", f);
+    if (!c.unreadable.empty()) {
+      std::cerr << fmt::format("lsys: cannot read '{}': {}\n", f, c.unreadable);
       status = std::max(status, kIo);
       continue;
     }
@@ -52,8 +52,8 @@ int run_check(const std::vector<std::string>& files) {
 int run_fmt(const std::string& file, bool in_place, bool check_only) {
   CompileOptions o;
   ParsedSource parsed = parse_file(file, o);
-  if (parsed.unreadable) {
-    std::cerr << fmt::format("lsys: cannot read '{}'\n", file);
+  if (!parsed.unreadable.empty()) {
+    std::cerr << fmt::format("lsys: cannot read '{}': {}\n", file, parsed.unreadable);
     return kIo;
   }
   parsed.diagnostics.render(std::cerr, parsed.sources);

@@ -20,15 +20,30 @@ std::string format_diagnostic(const Diagnostic& d, const SourceSet& sources) {
   const char* kind = d.severity == Severity::Error ? "error" : "warning";
   std::string out =
       fmt::format("{}:{}:{}: {}: {}\n", f.path, d.span.line, d.span.column, kind, d.message);
-  std::string_view line = f.line(d.span.line);
   if (d.span.line == 0) return out;
-  out += fmt::format("  {}\n  ", line);
-  // Keep tabs so that the caret lines up under the source line.
-  for (std::uint32_t i = 1; i < d.span.column && i - 1 < line.size(); ++i)
-    out += line[i - 1] == '\t' ? '\t' : ' ';
+  // A long line is shown as a window around the column, marked "..." where it is cut.
+  constexpr std::size_t kWidth = 100, kBefore = 40;
+  std::string_view line = f.line(d.span.line);
+  const std::size_t column = d.span.column > 0 ? d.span.column - 1 : 0;
+  std::size_t first = 0;
+  if (line.size() > kWidth && column > kBefore) first = std::min(column, line.size()) - kBefore;
+  std::string_view shown = line.substr(first, kWidth);
+  const std::string before = first > 0 ? "..." : "";
+  out += "  " + before;
+  // Control characters (a binary file) are shown as '?'; tabs are kept so that the caret
+  // lines up under the source line.
+  for (char c : shown) {
+    const auto u = static_cast<unsigned char>(c);
+    out += (u < 0x20 && c != '\t') || u == 0x7f ? '?' : c;
+  }
+  if (first + shown.size() < line.size()) out += "...";
+  out += "\n  " + std::string(before.size(), ' ');
+  for (std::size_t i = first; i < column && i < first + shown.size(); ++i)
+    out += line[i] == '\t' ? '\t' : ' ';
   out += '^';
-  // The tildes stop at the end of the line.
-  std::size_t room = d.span.column <= line.size() ? line.size() - d.span.column : 0;
+  // The tildes stop at the end of what is shown.
+  const std::size_t end = first + shown.size();
+  std::size_t room = column < end ? end - column - 1 : 0;
   if (d.span.length > 1) out += std::string(std::min<std::size_t>(d.span.length - 1, room), '~');
   out += '\n';
   return out;

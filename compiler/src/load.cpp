@@ -2,11 +2,12 @@
 // file, then in the library paths), each file once; reports missing files and include
 // cycles; builds every AST with the declarations of all files; flattens the statements.
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -19,15 +20,29 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::optional<std::string> read_text(const std::string& path) {
+// A source file's text, or why it cannot be read.
+struct Text {
+  std::optional<std::string> text;
+  std::string error;
+};
+
+// Past this a file is not a .lsys source (and /dev/zero does not fill the memory).
+constexpr std::size_t kMaxSourceBytes = std::size_t{64} << 20;
+
+Text read_text(const std::string& path) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) return std::nullopt;
+  if (fs::is_directory(path, ec)) return {std::nullopt, "it is a folder"};
   std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) return std::nullopt;
-  return s.str();
+  if (!in) return {std::nullopt, std::strerror(errno)};
+  std::string text;
+  std::vector<char> buffer(std::size_t{1} << 16);
+  while (in.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || in.gcount() > 0) {
+    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxSourceBytes)
+      return {std::nullopt, "larger than 64 MiB, the limit of a .lsys source"};
+  }
+  if (in.bad()) return {std::nullopt, "read error"};
+  return {std::move(text), {}};
 }
 
 struct Loaded {
@@ -107,12 +122,13 @@ class Loader {
         continue;
       }
       if (units_.count(ik) != 0) continue;
-      std::optional<std::string> included = read_text(*found);
-      if (!included) {
-        diagnostics_.error(span, fmt::format("cannot read the included file '{}'", *found));
+      Text included = read_text(*found);
+      if (!included.text) {
+        diagnostics_.error(span, fmt::format("cannot read the included file '{}': {}", *found,
+                                             included.error));
         continue;
       }
-      load(*found, std::move(*included), stack);
+      load(*found, std::move(*included.text), stack);
     }
     return k;
   }
@@ -144,15 +160,14 @@ class Loader {
   std::string main_;
 };
 
-Compilation compile(const std::string& path, std::optional<std::string> text,
-                    const CompileOptions& options) {
+Compilation compile(const std::string& path, Text text, const CompileOptions& options) {
   Compilation c;
-  if (!text) {
-    c.unreadable = true;
+  if (!text.text) {
+    c.unreadable = text.error;
     return c;
   }
   Loader loader(c.sources, c.diagnostics, options);
-  loader.load_main(path, std::move(*text));
+  loader.load_main(path, std::move(*text.text));
   passes::Context ctx(c.diagnostics, options);
   loader.flatten(ctx.statements);
   // After syntax errors the checks still run over the statements that parsed, so that one
@@ -172,15 +187,14 @@ Compilation compile(const std::string& path, std::optional<std::string> text,
   return c;
 }
 
-ParsedSource parse(const std::string& path, std::optional<std::string> text,
-                   const CompileOptions& options) {
+ParsedSource parse(const std::string& path, Text text, const CompileOptions& options) {
   ParsedSource p;
-  if (!text) {
-    p.unreadable = true;
+  if (!text.text) {
+    p.unreadable = text.error;
     return p;
   }
   Loader loader(p.sources, p.diagnostics, options);
-  loader.load_main(path, std::move(*text));
+  loader.load_main(path, std::move(*text.text));
   p.file = loader.main_file();
   p.names = loader.names();
   return p;
@@ -194,7 +208,7 @@ Compilation compile_file(const std::string& path, const CompileOptions& options)
 
 Compilation compile_source(const std::string& name, std::string text,
                            const CompileOptions& options) {
-  return compile(name, std::move(text), options);
+  return compile(name, Text{std::move(text), {}}, options);
 }
 
 ParsedSource parse_file(const std::string& path, const CompileOptions& options) {
@@ -203,7 +217,7 @@ ParsedSource parse_file(const std::string& path, const CompileOptions& options) 
 
 ParsedSource parse_source(const std::string& name, std::string text,
                           const CompileOptions& options) {
-  return parse(name, std::move(text), options);
+  return parse(name, Text{std::move(text), {}}, options);
 }
 
 std::vector<std::string> default_library_paths() {

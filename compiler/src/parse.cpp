@@ -2,6 +2,7 @@
 // and the parse tree → AST conversion.
 #include "lsys/compiler/parse.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <string_view>
 
@@ -194,6 +195,17 @@ std::size_t Parser::parse(std::uint32_t file) {
   parsed->file = file;
   parsed->source_name = sources_.file(file).path;
   const SourceFile& source = sources_.file(file);
+  // A NUL byte is never in a text file: one error, and nothing else is read.
+  if (std::size_t nul = source.text.find('\0'); nul != std::string::npos) {
+    const auto& starts = source.line_starts;
+    const auto line = static_cast<std::size_t>(
+        std::upper_bound(starts.begin(), starts.end(), nul) - starts.begin());
+    diagnostics_.error(Span{file, static_cast<std::uint32_t>(line),
+                            static_cast<std::uint32_t>(nul - starts[line - 1] + 1), 1},
+                       "a NUL byte: this is a binary file, not .lsys text");
+    files_.push_back(std::move(parsed));
+    return files_.size() - 1;
+  }
   std::vector<std::string> lines = split_lines(source.text);
 
   // Comments and blank lines since the last statement. Blank lines at the start of the

@@ -33,7 +33,7 @@ struct Compilation {
   Diagnostics diagnostics;
   std::optional<ir::Program> program;        // set when there is no error
   std::vector<std::string> unknown_defines;  // -D names that the file does not define
-  bool unreadable = false;                   // the main file could not be read (exit 74)
+  std::string unreadable;  // why the main file could not be read (exit 74); empty if it was
 };
 
 Compilation compile_file(const std::string& path, const CompileOptions& options = {});
@@ -46,7 +46,7 @@ struct ParsedSource {
   Diagnostics diagnostics;
   ast::File file;
   DeclaredNames names;  // declared in the file and in what it includes
-  bool unreadable = false;
+  std::string unreadable;  // as Compilation::unreadable
 };
 ParsedSource parse_file(const std::string& path, const CompileOptions& options = {});
 ParsedSource parse_source(const std::string& name, std::string text,
