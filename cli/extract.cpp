@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lsys/compiler/printer.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/ir/files.hpp"
 #include "lsys/derive/derive.hpp"
@@ -64,14 +63,6 @@ skeleton::Skeleton file_skeleton(const extract::Tree& tree, const extract::Cloud
                        extract::to_file_frame(cloud, n.position), n.radius});
   }
   return s;
-}
-
-DeclaredNames declared_names(const ast::File& file) {
-  DeclaredNames names;
-  for (const ast::Statement& st : file.statements)
-    if (const auto* d = std::get_if<ast::ModuleDecl>(&st.body))
-      for (const ast::Pattern& m : d->modules) names.insert(m.name);
-  return names;
 }
 
 // Derives the exact grammar and compares the turtle's skeleton with the extracted one (moved
@@ -136,7 +127,7 @@ int run_extract(const ExtractCommand& c) {
     from.options.push_back(fmt::format("up {}", c.up == extract::Up::Y ? "y" : "x"));
   extract::Grammar g = c.mode == extract::Mode::Exact ? extract::exact_grammar(tree, from)
                                                       : extract::compact_grammar(tree, from);
-  const std::string text = print(g.file, declared_names(g.file));
+  const std::string text = extract::text(g);
 
   Json report;
   report["source"] = c.cloud;

@@ -7,6 +7,7 @@ add_library(lsys_extractor
   src/tables.cpp
   src/emit_exact.cpp
   src/emit_compact.cpp
+  src/emit_text.cpp
   src/section.cpp
   src/refine.cpp
   src/skeletonize.cpp)

@@ -106,7 +106,7 @@ Tree generated_tree() {
 const Provenance kFrom{"tree-01.xyz", 1234, {"slicing geodesic", "interval 0.03"}};
 
 std::string printed(const Grammar& g) {
-  return print(g.file, {});
+  return text(g);
 }
 
 // Compiles with no diagnostic at all, and is a fixed point of the printer.

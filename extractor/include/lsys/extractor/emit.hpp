@@ -38,6 +38,9 @@ Grammar exact_grammar(const Tree& tree, const Provenance& from);
 // no segment.
 Grammar compact_grammar(const Tree& tree, const Provenance& from);
 
+// The grammar as the canonical printer writes it, with the module names it declares.
+std::string text(const Grammar& g);
+
 // Writes nodes.csv (Table 1), segments.csv (Table 2), segment-nodes.csv (Table 3) and
 // parameters.csv (F_ij(d, l, r, a)) into `dir`, creating it. `to_file` maps working-frame
 // positions to the cloud's frame. Throws std::filesystem::filesystem_error when a folder or

@@ -1,0 +1,29 @@
+# Fuzz targets. Each is built as a replay program (replay.cpp: runs files through the target,
+# for the regression corpus in the test suite) and, with LSYS_FUZZ and clang, as a libFuzzer
+# program (scripts/fuzz.sh runs it).
+set(LSYS_FUZZ_TARGETS lsys cloud extract)
+set(lsys_fuzz_libs lsys::compiler lsys::derive lsys::turtle lsys::mesh)
+set(cloud_fuzz_libs lsys::extractor)
+set(extract_fuzz_libs lsys::extractor lsys::compiler)
+
+foreach(t IN LISTS LSYS_FUZZ_TARGETS)
+  add_library(${t}_fuzz_target OBJECT ${t}_fuzz.cpp)
+  target_link_libraries(${t}_fuzz_target PUBLIC ${${t}_fuzz_libs} PRIVATE lsys_warnings)
+  target_compile_definitions(${t}_fuzz_target PRIVATE LSYS_STDLIB_DIR="${PROJECT_SOURCE_DIR}/stdlib")
+  add_executable(${t}_replay replay.cpp)
+  target_link_libraries(${t}_replay PRIVATE ${t}_fuzz_target lsys_warnings)
+  if(LSYS_FUZZ)
+    add_executable(${t}_fuzz $<TARGET_OBJECTS:${t}_fuzz_target>)
+    target_link_libraries(${t}_fuzz PRIVATE ${${t}_fuzz_libs})
+    target_link_options(${t}_fuzz PRIVATE -fsanitize=fuzzer)
+  endif()
+endforeach()
+
+if(LSYS_TESTS)
+  # Every input that ever broke a target, and the examples, replayed.
+  add_test(NAME fuzz_regressions_lsys COMMAND lsys_replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions/lsys
+    ${PROJECT_SOURCE_DIR}/examples)
+  add_test(NAME fuzz_regressions_cloud COMMAND cloud_replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions/cloud)
+  add_test(NAME fuzz_regressions_extract COMMAND extract_replay
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/extract)
+endif()

@@ -1,0 +1,39 @@
+// Fuzz target: every point-cloud reader. The first byte picks the format (and the up axis and
+// --skip-invalid); the rest is written to a file of that extension and read back. A CloudError
+// is a correct outcome; a point that is not finite, or anything else escaping, is a finding.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "lsys/extractor/cloud.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  static const char* const kExtensions[] = {".xyz", ".pts", ".ptx", ".ply", ".las", ".csv"};
+  const unsigned selector = data[0];
+  const std::string path = "/tmp/lsys_cloud_fuzz_" + std::to_string(::getpid()) +
+                           kExtensions[selector % 6];
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+  }
+  lsys::extract::ReadOptions options;
+  options.up = static_cast<lsys::extract::Up>((selector / 6) % 3);
+  options.skip_invalid = (selector / 18) % 2 != 0;
+  try {
+    lsys::extract::Cloud cloud = lsys::extract::read_cloud(path, options);
+    for (const Eigen::Vector3f& p : cloud.points)
+      if (!p.allFinite()) {
+        std::fprintf(stderr, "cloud_fuzz: a point that is not finite was read\n");
+        std::abort();
+      }
+  } catch (const lsys::extract::CloudError&) {
+  }
+  std::remove(path.c_str());
+  return 0;
+}
