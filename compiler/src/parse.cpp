@@ -73,8 +73,10 @@ std::string take_comment(std::string& line) {
     if (line[i] == '#' && !in_string) {
       std::string comment = line.substr(i + 1);
       for (std::size_t k = i; k < line.size(); ++k) line[k] = ' ';
-      while (!comment.empty() && (comment.back() == ' ' || comment.back() == '\t'))
-        comment.pop_back();
+      // Trailing blanks go, carriage returns of an old line end among them, so that the
+      // printer writes what it reads back.
+      const std::size_t end = comment.find_last_not_of(" \t\r\v\f");
+      comment.erase(end == std::string::npos ? 0 : end + 1);
       if (!comment.empty() && comment.front() == ' ') comment.erase(0, 1);
       return comment.empty() ? std::string(" ") : comment;
     }
