@@ -79,8 +79,7 @@ int run_compare(const CompareCommand& c);
 struct ExtractCommand {
   std::string cloud, output, tables, skeleton, report;
   extract::Mode mode = extract::Mode::Compact;
-  extract::Up up = extract::Up::Z;
-  bool skip_invalid = false;
+  extract::ReadOptions read;
   extract::Options options;
 };
 int run_extract(const ExtractCommand& c);

@@ -95,12 +95,12 @@ std::string lower_extension(const std::string& path) {
   return e;
 }
 
-// Refuses an output that would overwrite one of the inputs.
-void check_output(const std::string& output, const std::vector<std::string>& inputs) {
+void check_output(const std::string& option, const std::string& output,
+                  const std::vector<std::string>& inputs) {
   std::error_code ec;
   for (const std::string& in : inputs)
     if (fs::exists(output, ec) && fs::equivalent(output, in, ec))
-      throw UsageError(fmt::format("-o {} names an input file", output));
+      throw UsageError(fmt::format("{} {} names an input file", option, output));
 }
 
 std::string examples_dir() {

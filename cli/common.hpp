@@ -48,8 +48,9 @@ std::optional<int> compile(const std::string& file, const CompileOptions& option
 // A path's extension in lower case, with its dot.
 std::string lower_extension(const std::string& path);
 
-// Refuses (UsageError) an output that would overwrite one of the inputs.
-void check_output(const std::string& output, const std::vector<std::string>& inputs);
+// Refuses (UsageError) an output, given with `option`, that would overwrite one of the inputs.
+void check_output(const std::string& option, const std::string& output,
+                  const std::vector<std::string>& inputs);
 
 // The examples folder (LSYS_EXAMPLES, else the source tree's).
 std::string examples_dir();

@@ -87,13 +87,31 @@ Json regrowth(const std::string& text, const extract::Tree& tree, double tol) {
           {"precision", k.precision}, {"hausdorff", k.hausdorff}, {"fork_recall", k.fork_recall}};
 }
 
+// The header's account of where the grammar came from and how.
+extract::Provenance from(const ExtractCommand& c, const extract::Cloud& cloud,
+                         const extract::Stats& stats) {
+  extract::Provenance p;
+  p.source = std::filesystem::path(c.cloud).filename().string();
+  p.points = cloud.points.size();
+  p.options = {fmt::format("mode {}", c.mode == extract::Mode::Exact ? "exact" : "compact"),
+               fmt::format("slicing {}", c.options.slicing == extract::Slicing::Height
+                                             ? "height"
+                                             : "geodesic"),
+               fmt::format("interval {:.4g}", stats.interval),
+               fmt::format("voxel {:.4g}", stats.voxel)};
+  if (c.read.up != extract::Up::Z)
+    p.options.push_back(fmt::format("up {}", c.read.up == extract::Up::Y ? "y" : "x"));
+  return p;
+}
+
 }  // namespace
 
 int run_extract(const ExtractCommand& c) {
   if (lower_extension(c.output) != ".lsys")
     throw UsageError(fmt::format("-o {}: the grammar is a .lsys file", c.output));
-  for (const std::string* out : {&c.output, &c.skeleton, &c.report})
-    if (!out->empty()) check_output(*out, {c.cloud});
+  check_output("-o", c.output, {c.cloud});
+  check_output("--skeleton", c.skeleton, {c.cloud});
+  check_output("--report", c.report, {c.cloud});
   if (!c.skeleton.empty() && lower_extension(c.skeleton) != ".csv")
     throw UsageError(fmt::format("--skeleton {}: the skeleton is a .csv file", c.skeleton));
   const auto start = std::chrono::steady_clock::now();
@@ -101,32 +119,28 @@ int run_extract(const ExtractCommand& c) {
   progress("reading", 0);
   extract::Cloud cloud;
   try {
-    cloud = extract::read_cloud(c.cloud, {c.up, c.skip_invalid});
+    cloud = extract::read_cloud(c.cloud, c.read);
   } catch (const extract::CloudUnreadable& e) {
     throw IoError(e.what());
   }
   if (cloud.skipped > 0)
-    std::cerr << fmt::format("{}: skipped {} points with a coordinate that is not finite\n",
-                             c.cloud, cloud.skipped);
+    std::cerr << fmt::format(
+        "{}: skipped {} invalid points (a coordinate not finite or more than 1e7 away)\n",
+        c.cloud, cloud.skipped);
   extract::Options o = c.options;
   o.progress = [&](const std::string& stage, double f) { progress(stage, 0.05 + 0.8 * f); };
   extract::Stats stats;
-  extract::Tree tree = extract::skeletonize(cloud, o, &stats);
-  extract::build_topology(tree);
-  progress("writing the grammar", 0.9);
-
-  extract::Provenance from;
-  from.source = std::filesystem::path(c.cloud).filename().string();
-  from.points = cloud.points.size();
-  from.options = {fmt::format("mode {}", c.mode == extract::Mode::Exact ? "exact" : "compact"),
-                  fmt::format("slicing {}", o.slicing == extract::Slicing::Height ? "height"
-                                                                                   : "geodesic"),
-                  fmt::format("interval {:.4g}", stats.interval),
-                  fmt::format("voxel {:.4g}", stats.voxel)};
-  if (c.up != extract::Up::Z)
-    from.options.push_back(fmt::format("up {}", c.up == extract::Up::Y ? "y" : "x"));
-  extract::Grammar g = c.mode == extract::Mode::Exact ? extract::exact_grammar(tree, from)
-                                                      : extract::compact_grammar(tree, from);
+  extract::Tree tree;
+  extract::Grammar g;
+  try {
+    tree = extract::skeletonize(cloud, o, &stats);
+    extract::build_topology(tree);
+    progress("writing the grammar", 0.9);
+    g = c.mode == extract::Mode::Exact ? extract::exact_grammar(tree, from(c, cloud, stats))
+                                       : extract::compact_grammar(tree, from(c, cloud, stats));
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", c.cloud, e.what()));  // a cloud with no tree in it
+  }
   const std::string text = extract::text(g);
 
   Json report;

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "lsys/export/export.hpp"
+#include "lsys/extractor/cloud.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/render/render.hpp"
 #include "lsys/turtle/turtle.hpp"
@@ -39,8 +40,27 @@ mesh::Mesh mesh_of(const ir::Program& p, const GeometryArgs& g, std::uint32_t st
 }
 
 bool is_cloud(const std::string& path) {
-  std::string e = lower_extension(path);
-  return e == ".xyz" || e == ".txt" || e == ".asc" || e == ".ply" || e == ".csv" || e == ".pts";
+  for (const char* e : {".xyz", ".txt", ".asc", ".csv", ".ply", ".pts", ".ptx", ".las", ".laz", ".e57"})
+    if (lower_extension(path) == e) return true;
+  return false;
+}
+
+// A cloud's points to draw: .xyz .txt .asc and .ply with their colours (the renderer's
+// reader), the other formats through the extractor's readers, Z up.
+void cloud_points(const std::string& path, std::vector<float>& xyz, std::vector<float>& rgb) {
+  const std::string e = lower_extension(path);
+  if (e == ".xyz" || e == ".txt" || e == ".asc" || e == ".ply") {
+    render::read_points(path, xyz, rgb);
+  } else {
+    extract::Cloud cloud;
+    try {
+      cloud = extract::read_cloud(path);
+    } catch (const extract::CloudUnreadable& error) {
+      throw IoError(error.what());
+    }
+    for (const Eigen::Vector3f& p : cloud.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  }
+  if (xyz.empty()) throw render::RenderError(fmt::format("{}: the cloud has no points", path));
 }
 
 std::array<float, 3> parse_colour(const std::string& s) {
@@ -102,7 +122,7 @@ int run_mesh(const MeshCommand& c) {
   if (!format)
     throw UsageError(
         fmt::format("-o {}: the extension must be .obj, .ply, .stl, .glb or .gltf", c.output));
-  check_output(c.output, {c.file});
+  check_output("-o", c.output, {c.file});
   Compilation comp;
   if (auto status = compile(c.file, c.geometry.derive.compile_options(), comp)) return *status;
   mesh::Mesh m = mesh_of(*comp.program, c.geometry, comp.program->derivation_length);
@@ -121,7 +141,7 @@ int run_render(const RenderCommand& c) {
     throw UsageError("render takes one input, or two to draw side by side");
   if (lower_extension(c.output) != ".png")
     throw UsageError(fmt::format("-o {}: the output is a .png file", c.output));
-  check_output(c.output, c.inputs);
+  check_output("-o", c.output, c.inputs);
   render::Options o = render_options(c);
   std::vector<render::Image> images;
   std::vector<std::string> labels;
@@ -129,7 +149,7 @@ int run_render(const RenderCommand& c) {
     if (is_cloud(in)) {
       if (c.steps) throw UsageError("--steps needs a .lsys file, not a point cloud");
       std::vector<float> xyz, rgb;
-      render::read_points(in, xyz, rgb);
+      cloud_points(in, xyz, rgb);
       images.push_back(render::render_points(xyz, rgb, o));
       labels.push_back(
           fmt::format("{} ({} points)", fs::path(in).filename().string(), xyz.size() / 3));

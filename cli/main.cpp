@@ -9,7 +9,9 @@
 
 #include "commands.hpp"
 #include "lsys/ir/error.hpp"
+#include "lsys/extractor/cloud.hpp"
 #include "lsys/mesh/mesh.hpp"
+#include "lsys/scan/scan.hpp"
 
 using namespace lsys::cli;
 
@@ -76,7 +78,7 @@ int main(int argc, char** argv) {
   RenderCommand r;
   CLI::App* render = app.add_subcommand(
       "render",
-      "Render a .lsys file or a point cloud (.xyz, .ply) to PNG; two inputs side by side");
+      "Render a .lsys file or a point cloud (.xyz .txt .csv .asc .pts .ptx .ply .las) to PNG; two inputs side by side");
   render->add_option("inputs", r.inputs, "One or two .lsys files or point clouds")->required();
   render->add_option("-o,--output", r.output, "OUT.png")->required();
   render->add_option("--size", r.size, "Image size WxH (default 800x800)");
@@ -100,6 +102,11 @@ int main(int argc, char** argv) {
   scan->add_option("file", sc.file, "The .lsys file")->required();
   scan->add_option("-o,--output", sc.output, "CLOUD.ply (binary) or CLOUD.xyz")->required();
   scan->add_option("--truth", sc.truth, "SKELETON.csv: node_id,parent_id,x,y,z,radius")->required();
+  scan->add_option("--max-points", sc.options.max_points,
+                   fmt::format("Stop with an error when the cloud would pass N points (default "
+                               "{}, sized to this machine's memory)",
+                               lsys::scan::default_max_points()))
+      ->check(CLI::PositiveNumber);
   scan->add_option("--stations", sc.options.stations, "Scanner stations around the tree")
       ->check(CLI::Range(1, 255));
   scan->add_option("--distance", sc.options.distance,
@@ -163,15 +170,20 @@ int main(int argc, char** argv) {
   extract->add_option("--skeleton", ex.skeleton,
                       "SKELETON.csv: node_id,parent_id,x,y,z,radius in the cloud's frame");
   extract->add_option("--report", ex.report, "REPORT.json: what was measured and written");
-  extract->add_option("--up", ex.up, "The cloud's up axis: z (default), y or x")
+  extract->add_option("--up", ex.read.up, "The cloud's up axis: z (default), y or x")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, lsys::extract::Up>{{"x", lsys::extract::Up::X},
                                                    {"y", lsys::extract::Up::Y},
                                                    {"z", lsys::extract::Up::Z}},
           CLI::ignore_case));
-  extract->add_flag("--skip-invalid", ex.skip_invalid,
+  extract->add_flag("--skip-invalid", ex.read.skip_invalid,
                     "Drop points with a coordinate that is not finite or more than 1e7 from "
                     "the origin (and say how many) instead of stopping");
+  extract->add_option("--max-points", ex.read.max_points,
+                      fmt::format("Stop with an error when the cloud has more than N points "
+                                  "(default {}, sized to this machine's memory)",
+                                  lsys::extract::default_max_points()))
+      ->check(CLI::PositiveNumber);
   extract->add_option("--threads", ex.options.threads, "Worker threads (default: all cores)");
   extract->footer(kExitStatus);
 
@@ -207,7 +219,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "lsys: " << e.what() << "\nRun 'lsys --help' for usage.\n";
+    std::string what = e.what();
+    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands({}))
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      what = fmt::format("unknown command '{}' (the commands: {})", argv[1], names);
+    }
+    std::cerr << "lsys: " << what << "\nRun 'lsys --help' for usage.\n";
     return kUsage;
   }
 

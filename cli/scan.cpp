@@ -14,8 +14,8 @@ int run_scan(const ScanCommand& c) {
     throw UsageError(fmt::format("-o {}: the cloud is a .ply or .xyz file", c.output));
   if (lower_extension(c.truth) != ".csv")
     throw UsageError(fmt::format("--truth {}: the skeleton is a .csv file", c.truth));
-  check_output(c.output, {c.file});
-  check_output(c.truth, {c.file});
+  check_output("-o", c.output, {c.file});
+  check_output("--truth", c.truth, {c.file});
   Compilation comp;
   if (auto status = compile(c.file, c.geometry.derive.compile_options(), comp)) return *status;
   const ir::Program& p = *comp.program;

@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "lsys/ir/memory.hpp"
 #include "readers.hpp"
 
 namespace lsys::extract {
@@ -70,7 +71,11 @@ Eigen::Vector3d nearest_metre(const Eigen::Vector3d& p) {
   return {round(p.x()), round(p.y()), round(p.z())};
 }
 
-Sink::Sink(const ReadOptions& options) : skip_invalid_(options.skip_invalid) {
+Sink::Sink(const ReadOptions& options)
+    : skip_invalid_(options.skip_invalid),
+      max_points_(options.max_points ? options.max_points : default_max_points()),
+      too_many_(fmt::format("more than {} points, the limit{}", max_points_,
+                            options.max_points ? "" : " sized to this machine's memory")) {
   cloud_.up = options.up;
 }
 
@@ -90,6 +95,7 @@ const char* Sink::add(const Eigen::Vector3d& p) {
             "offset)";
   }
   if (why == nullptr) {
+    if (cloud_.points.size() >= max_points_) return too_many_.c_str();
     cloud_.points.push_back(from_file_frame(cloud_, p).cast<float>());
   } else if (skip_invalid_) {
     ++cloud_.skipped;
@@ -108,6 +114,10 @@ std::string lowercase(std::string s) {
 }
 
 }  // namespace
+
+std::uint64_t default_max_points() {
+  return physical_memory() / 4 / sizeof(Eigen::Vector3f);
+}
 
 Cloud read_cloud(const std::string& path, const ReadOptions& options) {
   const std::string ext = lowercase(std::filesystem::path(path).extension().string());

@@ -3,6 +3,7 @@
 // PTX; ply.cpp; las.cpp). Points in binary messages are counted from 1.
 #pragma once
 
+#include <algorithm>
 #include <charconv>
 #include <cstddef>
 #include <string>
@@ -53,11 +54,13 @@ class Sink {
   explicit Sink(const ReadOptions& options);
 
   void set_origin(const Eigen::Vector3d& origin);
-  void reserve(std::size_t points) { cloud_.points.reserve(points); }
+  void reserve(std::size_t points) {
+    cloud_.points.reserve(std::min<std::uint64_t>(points, max_points_));
+  }
   // Adds a point in file coordinates. A point with a coordinate that is not finite, or that
   // lies more than kMaxReach from the origin (where a float keeps no precision), is invalid:
   // then, unless invalid points are skipped, it returns what is wrong and the caller reports
-  // where. Otherwise nullptr.
+  // where. Past ReadOptions::max_points every valid point is refused. Otherwise nullptr.
   const char* add(const Eigen::Vector3d& p);
   static constexpr double kMaxReach = 1e7;
   Cloud take() { return std::move(cloud_); }
@@ -65,6 +68,8 @@ class Sink {
  private:
   Cloud cloud_;
   bool skip_invalid_;
+  std::uint64_t max_points_;
+  std::string too_many_;
   bool has_origin_ = false;
 };
 

@@ -94,10 +94,16 @@ Numbers leading_numbers(std::string_view line, double* out, int max) {
   return n;
 }
 
-// The line for a message, cut short when long.
+bool is_control(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return (u < 0x20 && c != '\t' && c != '\r') || u == 0x7f;
+}
+
+// The line for a message, cut short when long, control bytes shown as '?'.
 std::string quoted(std::string_view line) {
-  if (line.size() > 40) return fmt::format("'{}...'", line.substr(0, 40));
-  return fmt::format("'{}'", line);
+  std::string shown(line.substr(0, 40));
+  std::replace_if(shown.begin(), shown.end(), is_control, '?');
+  return fmt::format("'{}{}'", shown, line.size() > 40 ? "..." : "");
 }
 
 // A line holding one whole number and nothing else (a PTS count, PTX columns and rows).
@@ -128,12 +134,18 @@ void read_xyz(MappedFile& file, Sink& sink) {
 
   Lines lines(file);
   std::string_view line;
+  std::string first_header;
   bool data = false;
   double v[3];
   while (lines.next_content(line)) {
     Numbers n = leading_numbers(line, v, 3);
     if (n.count < 3) {
-      if (n.text && !data) continue;  // a header line
+      if (n.text && !data) {  // a header line
+        if (std::any_of(line.begin(), line.end(), is_control))
+          lines.fail_here("a control byte: this is a binary file, not an x y z text table");
+        if (first_header.empty()) first_header = quoted(line);
+        continue;
+      }
       if (n.text) lines.fail_here(fmt::format("expected x y z, found {}", quoted(line)));
       lines.fail_here(
           fmt::format("expected x y z, found {} number{}", n.count, n.count == 1 ? "" : "s"));
@@ -141,6 +153,9 @@ void read_xyz(MappedFile& file, Sink& sink) {
     data = true;
     if (const char* why = sink.add({v[0], v[1], v[2]})) lines.fail_here(why);
   }
+  if (!data && !first_header.empty())
+    fail(fmt::format("{}: no line of x y z numbers in {} lines of text (the first: {})",
+                     lines.path(), lines.number(), first_header));
 }
 
 void read_pts(MappedFile& file, Sink& sink) {

@@ -211,8 +211,9 @@ class Skeletonizer {
   Tree run() {
     st_.points = cloud_.points.size();
     if (cloud_.points.size() < 10)
-      throw CloudError(fmt::format("{} points are too few to extract a tree from",
-                                   cloud_.points.size()));
+      throw CloudError(fmt::format("{} point{} too few to extract a tree from",
+                                   cloud_.points.size(),
+                                   cloud_.points.size() == 1 ? " is" : "s are"));
     choose_scales();
     progress("downsampling", 0.05);
     vox_ = voxelize(cloud_, st_.voxel, threads_);

@@ -191,9 +191,35 @@ TEST_CASE("read_cloud: xyz with comments, a header line, commas, semicolons, ext
     CHECK(c.points[0] == Eigen::Vector3f(-0.5f, 0.25f, 0));
     check_points(c, expected, 1e-6);
   }
-  // A file of only a header holds no points, which is not the reader's error.
-  CHECK(read_cloud(dir.file("h.xyz", "x y z\n# nothing\n")).points.empty());
+  // An empty file holds no points, which is not the reader's error; text with no x y z line
+  // in it (a README, say) is not a cloud.
   CHECK(read_cloud(dir.file("e.xyz", "")).points.empty());
+  CHECK(read_cloud(dir.file("c.xyz", "# nothing\n\n")).points.empty());
+  const std::string header = dir.file("h.xyz", "x y z\n# nothing\nsome text\n");
+  CHECK(error_of(header) == header + ": no line of x y z numbers in 3 lines of text (the first: "
+                                     "'x y z')");
+}
+
+TEST_CASE("read_cloud: binary bytes, far coordinates and the point limit") {
+  TempDir dir("xyz-limits");
+  const std::string binary = dir.file("b.xyz", std::string("\x7f" "ELF\x02\x01\x00\x00\n", 9));
+  CHECK(error_of(binary) == binary + ":1: a control byte: this is a binary file, not an x y z "
+                                     "text table");
+  // A float keeps no precision (and may overflow) that far from the origin.
+  const std::string far = dir.file("f.xyz", "0 0 0\n1 2 3\n0 -2e7 0\n");
+  CHECK(error_of(far) == far + ":3: coordinate lies more than 1e7 from the cloud's origin (the "
+                               "first point, or the LAS offset)");
+  ReadOptions skip;
+  skip.skip_invalid = true;
+  CHECK(read_cloud(far, skip).skipped == 1);
+  ReadOptions few;
+  few.max_points = 2;
+  few.skip_invalid = true;
+  CHECK(read_cloud(far, few).points.size() == 2);
+  const std::string more = dir.file("m.xyz", "0 0 0\n1 2 3\n4 5 6\n");
+  CHECK_THROWS_WITH_AS(read_cloud(more, few), (more + ":3: more than 2 points, the limit").c_str(),
+                       CloudError);
+  CHECK(default_max_points() > 1000000);
 }
 
 TEST_CASE("read_cloud: xyz errors name the line") {

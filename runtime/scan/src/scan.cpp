@@ -20,6 +20,8 @@
 
 #include <fmt/format.h>
 
+#include "lsys/ir/memory.hpp"
+
 namespace lsys::scan {
 
 using detail::RayStream;
@@ -276,7 +278,7 @@ struct Worker {
           xyz.push_back(static_cast<float>(p.z()));
         }
       const std::uint64_t total = points += xyz.size() / 3;
-      if (o.max_points > 0 && total > o.max_points) stop = true;
+      if (total > o.max_points) stop = true;
     }
     rays += traced;
   }
@@ -289,8 +291,16 @@ std::vector<Vector3d> station_positions(const mesh::Mesh& m, const ScanOptions& 
   return stations_for(mesh_bounds(m), o);
 }
 
-Cloud scan(const mesh::Mesh& m, const ScanOptions& o) {
-  check(o);
+std::uint64_t default_max_points() {
+  // Half the memory at 32 bytes a point: its coordinates while tracing and in the cloud, its
+  // station, and the writer's copy.
+  return physical_memory() / 2 / 32;
+}
+
+Cloud scan(const mesh::Mesh& m, const ScanOptions& given) {
+  check(given);
+  ScanOptions o = given;
+  if (o.max_points == 0) o.max_points = default_max_points();
   const Bounds b = mesh_bounds(m);
   Cloud cloud;
   cloud.origins = stations_for(b, o);
@@ -336,8 +346,10 @@ Cloud scan(const mesh::Mesh& m, const ScanOptions& o) {
   cloud.stats.rays = rays;
   cloud.stats.threads = threads;
   if (error) std::rethrow_exception(error);
-  if (o.max_points > 0 && points > o.max_points)
-    throw ScanError(fmt::format("scan: the cloud would have more than {} points", o.max_points));
+  if (points > o.max_points)
+    throw ScanError(fmt::format("scan: the cloud would have more than {} points (raise it with "
+                                "--max-points, or make --angular-step larger)",
+                                o.max_points));
 
   cloud.xyz.reserve(3 * points);
   cloud.station.reserve(points);

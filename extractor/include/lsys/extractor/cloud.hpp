@@ -45,7 +45,11 @@ struct Cloud {
 struct ReadOptions {
   Up up = Up::Z;
   bool skip_invalid = false;  // drop invalid points (see io::Sink::add; counted in skipped)
+  std::uint64_t max_points = 0;  // an error past this many points; 0: default_max_points()
 };
+
+// What fits in about a quarter of this machine's memory (a growing vector may double).
+std::uint64_t default_max_points();
 
 // Reads a cloud, choosing the format by extension (.xyz .txt .csv .asc .pts .ptx .ply .las;
 // .laz and .e57 are refused with a message saying how to convert them). Throws CloudError.

@@ -43,7 +43,7 @@ struct ScanOptions {
   // straddles both). Neighbours that miss (sky behind the edge) give no mixing.
   bool mixed_pixels = false;
   std::uint64_t seed = 0;
-  std::uint64_t max_points = 0;  // 0: no limit; otherwise a ScanError past it
+  std::uint64_t max_points = 0;  // a ScanError past it; 0: default_max_points()
   unsigned threads = 0;          // 0: std::thread::hardware_concurrency()
 };
 
@@ -69,6 +69,9 @@ struct Cloud {
 struct ScanError : InputError {
   using InputError::InputError;
 };
+
+// What fits in about half of this machine's memory, with room for writing it.
+std::uint64_t default_max_points();
 
 // The station positions scan() uses for this mesh and these options.
 std::vector<Eigen::Vector3d> station_positions(const mesh::Mesh& m, const ScanOptions& o);
