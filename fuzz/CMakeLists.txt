@@ -3,7 +3,7 @@
 # program (scripts/fuzz.sh runs it).
 set(LSYS_FUZZ_TARGETS lsys cloud extract)
 set(lsys_fuzz_libs lsys::compiler lsys::derive lsys::turtle lsys::mesh)
-set(cloud_fuzz_libs lsys::extractor)
+set(cloud_fuzz_libs lsys::extractor lsys::render)
 set(extract_fuzz_libs lsys::extractor lsys::compiler)
 
 foreach(t IN LISTS LSYS_FUZZ_TARGETS)

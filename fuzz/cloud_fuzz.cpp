@@ -1,6 +1,8 @@
-// Fuzz target: every point-cloud reader. The first byte picks the format (and the up axis and
-// --skip-invalid); the rest is written to a file of that extension and read back. A CloudError
-// is a correct outcome; a point that is not finite, or anything else escaping, is a finding.
+// Fuzz target: every point-cloud reader, the extractor's and the one `lsys render` draws clouds
+// (with their colours) from. The first byte picks the format (and the up axis and
+// --skip-invalid); the rest is written to a file of that extension and read back by both. A
+// CloudError or RenderError is a correct outcome; a point that is not finite, or anything else
+// escaping, is a finding.
 #include <unistd.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include <string>
 
 #include "lsys/extractor/cloud.hpp"
+#include "lsys/render/render.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
@@ -33,6 +36,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::abort();
       }
   } catch (const lsys::extract::CloudError&) {
+  }
+  try {
+    std::vector<float> xyz, rgb;
+    lsys::render::read_points(path, xyz, rgb);
+  } catch (const lsys::render::RenderError&) {
   }
   std::remove(path.c_str());
   return 0;

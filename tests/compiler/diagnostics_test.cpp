@@ -638,3 +638,33 @@ TEST_CASE("diagnostics: deep nesting and long expressions are errors, not stack 
   for (int i = 0; i < 500; ++i) fine += " G(1+" + std::to_string(i) + ")";
   CHECK(lsys::compile_source("test.lsys", fine).program.has_value());
 }
+
+TEST_CASE("diagnostics: a long line is shown as a window around the column") {
+  // "axiom:" + 300 x " F" + " )": the ')' is at column 6 + 600 + 2 = 608.
+  std::string text = "axiom:";
+  for (int i = 0; i < 300; ++i) text += " F";
+  text += " )\n";
+  Compilation c = lsys::compile_source("long.lsys", text);
+  REQUIRE(c.diagnostics.all().size() == 1);
+  const Diagnostic& d = c.diagnostics.all().front();
+  CHECK(d.span.column == 608);
+  std::vector<std::string> r = split_lines(lsys::format_diagnostic(d, c.sources));
+  REQUIRE(r.size() == 3);
+  // 40 characters before the column, then the ')' and the end of the line.
+  CHECK(r[1] == "  ..." + text.substr(607 - 40, 41));
+  CHECK(r[2] == std::string(2 + 3 + 40, ' ') + "^");
+}
+
+TEST_CASE("diagnostics: a NUL byte is one error, and control bytes are shown as '?'") {
+  const std::string text("axiom: F\nF --> \x01" "F\x00\x02\n", 20);
+  Compilation c = lsys::compile_source("binary.lsys", text);
+  REQUIRE(c.diagnostics.all().size() == 1);
+  const Diagnostic& d = c.diagnostics.all().front();
+  CHECK(d.message == "a NUL byte: this is a binary file, not .lsys text");
+  CHECK(d.span.line == 2);
+  CHECK(d.span.column == 9);
+  std::vector<std::string> r = split_lines(lsys::format_diagnostic(d, c.sources));
+  REQUIRE(r.size() == 3);
+  CHECK(r[1] == "  F --> ?F??");
+  CHECK(r[2] == "          ^");
+}
