@@ -95,12 +95,52 @@ std::string lower_extension(const std::string& path) {
   return e;
 }
 
+namespace {
+
+// `folder`, where `path` (given with `option`) is to be written, exists and may be written.
+void check_folder(const std::string& option, const std::string& path, const fs::path& folder) {
+  std::error_code ec;
+  const fs::path f = folder.empty() ? fs::path(".") : folder;
+  if (!fs::is_directory(f, ec))
+    throw IoError(fmt::format("cannot write '{}' ({}): the folder '{}' does not exist", path,
+                              option, f.string()));
+  if (::access(f.c_str(), W_OK) != 0)
+    throw IoError(fmt::format("cannot write '{}' ({}): the folder '{}' is not writable", path,
+                              option, f.string()));
+}
+
+}  // namespace
+
 void check_output(const std::string& option, const std::string& output,
                   const std::vector<std::string>& inputs) {
+  if (output.empty()) return;
   std::error_code ec;
   for (const std::string& in : inputs)
     if (fs::exists(output, ec) && fs::equivalent(output, in, ec))
       throw UsageError(fmt::format("{} {} names an input file", option, output));
+  check_folder(option, output, fs::path(output).parent_path());
+}
+
+void check_output_folder(const std::string& option, const std::string& folder) {
+  if (folder.empty()) return;
+  std::error_code ec;
+  if (fs::is_directory(folder, ec)) {
+    check_folder(option, folder, folder);
+  } else {
+    check_folder(option, folder, fs::path(folder).lexically_normal().parent_path());
+  }
+}
+
+Outputs::~Outputs() {
+  std::error_code ec;
+  for (const std::string& p : written_) fs::remove_all(p, ec);
+}
+
+void Outputs::write(const std::string& path, const std::function<void()>& write) {
+  std::error_code ec;
+  const bool existed = fs::exists(path, ec);
+  write();
+  if (!existed || !fs::is_directory(path, ec)) written_.push_back(path);
 }
 
 std::string examples_dir() {

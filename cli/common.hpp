@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -48,9 +49,30 @@ std::optional<int> compile(const std::string& file, const CompileOptions& option
 // A path's extension in lower case, with its dot.
 std::string lower_extension(const std::string& path);
 
-// Refuses (UsageError) an output, given with `option`, that would overwrite one of the inputs.
+// Refuses an output file, given with `option`, that would overwrite one of the inputs
+// (UsageError) or whose folder does not exist or is not writable (IoError), so that a command
+// fails before its work and before writing any of its outputs. An empty `output` passes.
 void check_output(const std::string& option, const std::string& output,
                   const std::vector<std::string>& inputs);
+// The same for an output folder, which may not exist yet if its parent does.
+void check_output_folder(const std::string& option, const std::string& folder);
+
+// The outputs of a command that writes more than one: each is written (atomically) by a call
+// of write(); unless keep() is called, the destructor removes those written, so that a command
+// that fails half-way leaves no output behind. A folder is removed only if write() made it.
+class Outputs {
+ public:
+  Outputs() = default;
+  Outputs(const Outputs&) = delete;
+  Outputs& operator=(const Outputs&) = delete;
+  ~Outputs();
+
+  void write(const std::string& path, const std::function<void()>& write);
+  void keep() { written_.clear(); }
+
+ private:
+  std::vector<std::string> written_;
+};
 
 // The examples folder (LSYS_EXAMPLES, else the source tree's).
 std::string examples_dir();

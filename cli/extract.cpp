@@ -112,6 +112,7 @@ int run_extract(const ExtractCommand& c) {
   check_output("-o", c.output, {c.cloud});
   check_output("--skeleton", c.skeleton, {c.cloud});
   check_output("--report", c.report, {c.cloud});
+  check_output_folder("--tables", c.tables);
   if (!c.skeleton.empty() && lower_extension(c.skeleton) != ".csv")
     throw UsageError(fmt::format("--skeleton {}: the skeleton is a .csv file", c.skeleton));
   const auto start = std::chrono::steady_clock::now();
@@ -183,19 +184,24 @@ int run_extract(const ExtractCommand& c) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report["seconds"] = seconds;
 
-  write_file_atomically(c.output, text);
+  Outputs out;
+  out.write(c.output, [&] { write_file_atomically(c.output, text); });
   if (!c.skeleton.empty()) {
     try {
-      skeleton::write_csv(file_skeleton(tree, cloud), c.skeleton);
+      out.write(c.skeleton, [&] { skeleton::write_csv(file_skeleton(tree, cloud), c.skeleton); });
     } catch (const skeleton::SkeletonError& e) {
       throw IoError(e.what());
     }
   }
   if (!c.tables.empty())
-    extract::write_tables(tree, c.tables, [&](const Eigen::Vector3d& p) {
-      return extract::to_file_frame(cloud, p);
+    out.write(c.tables, [&] {
+      extract::write_tables(tree, c.tables, [&](const Eigen::Vector3d& p) {
+        return extract::to_file_frame(cloud, p);
+      });
     });
-  if (!c.report.empty()) write_file_atomically(c.report, report.dump(2) + "\n");
+  if (!c.report.empty())
+    out.write(c.report, [&] { write_file_atomically(c.report, report.dump(2) + "\n"); });
+  out.keep();
   progress.clear();
   std::size_t forks = 0;
   for (const extract::TopoNode& n : tree.nodes) forks += n.children.size() >= 2;

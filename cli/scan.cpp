@@ -27,8 +27,10 @@ int run_scan(const ScanCommand& c) {
   o.seed = p.seed;  // --seed drives the derivation and the scanner's noise alike
   scan::Cloud cloud = scan::scan(m, o);
   try {
-    scan::write_cloud(cloud, c.output);
-    scan::write_truth_csv(scan::truth_skeleton(g), c.truth);
+    Outputs out;
+    out.write(c.output, [&] { scan::write_cloud(cloud, c.output); });
+    out.write(c.truth, [&] { scan::write_truth_csv(scan::truth_skeleton(g), c.truth); });
+    out.keep();
   } catch (const std::runtime_error& e) {
     throw IoError(e.what());
   }
