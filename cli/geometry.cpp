@@ -160,6 +160,11 @@ int run_render(const RenderCommand& c) {
     const ir::Program& p = *comp.program;
     if (c.steps) {
       if (c.inputs.size() != 1) throw UsageError("--steps draws one .lsys file");
+      constexpr std::uint32_t kMaxPanels = 100;
+      if (p.derivation_length >= kMaxPanels)
+        throw UsageError(fmt::format("--steps draws at most {} panels (steps 0 to {}); '{}' "
+                                     "derives {} steps: choose fewer with -n",
+                                     kMaxPanels, kMaxPanels - 1, in, p.derivation_length));
       // Each panel is framed by itself, or, with --same-scale, like the last step.
       std::vector<mesh::Mesh> meshes;
       for (std::uint32_t n = 0; n <= p.derivation_length; ++n)
