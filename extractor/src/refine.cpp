@@ -180,10 +180,19 @@ void smooth(std::vector<SkeletonNode>& s, int iterations) {
     std::nth_element(window.begin(), mid, window.end());
     radius[i] = *mid;
   }
-  for (std::size_t i = 0; i < s.size(); ++i) s[i].radius = radius[i];
-  // A branch is no thicker than what carries it (leaf clutter and forks fit wide sections).
-  for (std::size_t i = 1; i < s.size(); ++i)
-    s[i].radius = std::min(s[i].radius, s[parent_of(s, i)].radius);
+  // A branch is no thicker than what carries it (leaf clutter and forks fit wide sections):
+  // each node no thicker than the median of its three nearest ancestors, already capped, so
+  // that one section fitted too small does not thin the whole branch above it.
+  s[0].radius = radius[0];
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    std::vector<double> up;
+    for (std::size_t a = i; up.size() < 3 && s[a].parent >= 0;) {
+      a = parent_of(s, a);
+      up.push_back(s[a].radius);
+    }
+    std::sort(up.begin(), up.end());
+    s[i].radius = std::min(radius[i], up[up.size() / 2]);
+  }
 }
 
 }  // namespace lsys::extract

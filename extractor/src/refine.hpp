@@ -21,7 +21,7 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
 
 // Smooths chain interior positions (binomial 1-2-1, `iterations` times), leaving the root,
 // forks and tips in place, takes running medians of the radii along each chain, and makes
-// no node thicker than its parent.
+// no node thicker than the median of its three nearest ancestors.
 void smooth(std::vector<SkeletonNode>& s, int iterations);
 
 // The children of every node.
