@@ -99,12 +99,7 @@ bool is_control(char c) {
   return (u < 0x20 && c != '\t' && c != '\r') || u == 0x7f;
 }
 
-// The line for a message, cut short when long, control bytes shown as '?'.
-std::string quoted(std::string_view line) {
-  std::string shown(line.substr(0, 40));
-  std::replace_if(shown.begin(), shown.end(), is_control, '?');
-  return fmt::format("'{}{}'", shown, line.size() > 40 ? "..." : "");
-}
+
 
 // A line holding one whole number and nothing else (a PTS count, PTX columns and rows).
 bool count_line(std::string_view line, std::uint64_t& count) {

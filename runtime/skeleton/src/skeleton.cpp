@@ -113,7 +113,7 @@ Skeleton read_csv(const std::string& path) {
                 f[4] == "z" && f[5] == "radius";
       if (!ok) {
         fail(line_no,
-             fmt::format("bad header '{}' (expected node_id,parent_id,x,y,z,radius)", line));
+             fmt::format("bad header {} (expected node_id,parent_id,x,y,z,radius)", quoted(line)));
       }
       header = true;
       continue;
@@ -125,7 +125,7 @@ Skeleton read_csv(const std::string& path) {
       std::int64_t x = 0;
       auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
       if (v.empty() || ec != std::errc() || end != v.data() + v.size()) {
-        fail(line_no, fmt::format("{} '{}' is not an integer", name, v));
+        fail(line_no, fmt::format("{} {} is not an integer", name, quoted(v)));
       }
       return x;
     };
@@ -133,9 +133,9 @@ Skeleton read_csv(const std::string& path) {
       double x = 0;
       auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
       if (v.empty() || ec != std::errc() || end != v.data() + v.size()) {
-        fail(line_no, fmt::format("{} '{}' is not a number", name, v));
+        fail(line_no, fmt::format("{} {} is not a number", name, quoted(v)));
       }
-      if (!std::isfinite(x)) fail(line_no, fmt::format("{} '{}' is not finite", name, v));
+      if (!std::isfinite(x)) fail(line_no, fmt::format("{} {} is not finite", name, quoted(v)));
       return x;
     };
     Node n;
