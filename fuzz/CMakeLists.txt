@@ -20,10 +20,11 @@ foreach(t IN LISTS LSYS_FUZZ_TARGETS)
 endforeach()
 
 if(LSYS_TESTS)
-  # Every input that ever broke a target, and the examples, replayed.
-  add_test(NAME fuzz_regressions_lsys COMMAND lsys_replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions/lsys
-    ${PROJECT_SOURCE_DIR}/examples)
-  add_test(NAME fuzz_regressions_cloud COMMAND cloud_replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions/cloud)
-  add_test(NAME fuzz_regressions_extract COMMAND extract_replay
-    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/extract)
+  # Every input that ever broke a target, the seeds, and for the front end the examples too.
+  set(lsys_fuzz_replay ${PROJECT_SOURCE_DIR}/examples)
+  foreach(t IN LISTS LSYS_FUZZ_TARGETS)
+    file(GLOB inputs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t}/*
+      ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${t}/*)
+    add_test(NAME fuzz_replay_${t} COMMAND ${t}_replay ${${t}_fuzz_replay} ${inputs})
+  endforeach()
 endif()
