@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "lsys/ir/error.hpp"
+
 namespace lsys {
 
 void Diagnostics::error(Span span, std::string message) {
@@ -32,10 +34,7 @@ std::string format_diagnostic(const Diagnostic& d, const SourceSet& sources) {
   out += "  " + before;
   // Control characters (a binary file) are shown as '?'; tabs are kept so that the caret
   // lines up under the source line.
-  for (char c : shown) {
-    const auto u = static_cast<unsigned char>(c);
-    out += (u < 0x20 && c != '\t') || u == 0x7f ? '?' : c;
-  }
+  for (char c : shown) out += is_control(c) ? '?' : c;
   if (first + shown.size() < line.size()) out += "...";
   out += "\n  " + std::string(before.size(), ' ');
   for (std::size_t i = first; i < column && i < first + shown.size(); ++i)

@@ -94,13 +94,6 @@ Numbers leading_numbers(std::string_view line, double* out, int max) {
   return n;
 }
 
-bool is_control(char c) {
-  const auto u = static_cast<unsigned char>(c);
-  return (u < 0x20 && c != '\t' && c != '\r') || u == 0x7f;
-}
-
-
-
 // A line holding one whole number and nothing else (a PTS count, PTX columns and rows).
 bool count_line(std::string_view line, std::uint64_t& count) {
   double v[3];
@@ -136,7 +129,8 @@ void read_xyz(MappedFile& file, Sink& sink) {
     Numbers n = leading_numbers(line, v, 3);
     if (n.count < 3) {
       if (n.text && !data) {  // a header line
-        if (std::any_of(line.begin(), line.end(), is_control))
+        if (std::any_of(line.begin(), line.end(),
+                        [](char c) { return is_control(c) && c != '\r'; }))
           lines.fail_here("a control byte: this is a binary file, not an x y z text table");
         if (first_header.empty()) first_header = quoted(line);
         continue;

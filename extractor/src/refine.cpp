@@ -2,6 +2,7 @@
 #include "refine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -185,13 +186,17 @@ void smooth(std::vector<SkeletonNode>& s, int iterations) {
   // that one section fitted too small does not thin the whole branch above it.
   s[0].radius = radius[0];
   for (std::size_t i = 1; i < s.size(); ++i) {
-    std::vector<double> up;
-    for (std::size_t a = i; up.size() < 3 && s[a].parent >= 0;) {
+    std::array<double, 3> up{};
+    std::size_t n = 0;
+    for (std::size_t a = i; n < up.size() && s[a].parent >= 0; ++n) {
       a = parent_of(s, a);
-      up.push_back(s[a].radius);
+      up[n] = s[a].radius;
     }
-    std::sort(up.begin(), up.end());
-    s[i].radius = std::min(radius[i], up[up.size() / 2]);
+    // The median (of two, the larger).
+    double cap = up[0];
+    if (n == 2) cap = std::max(up[0], up[1]);
+    if (n == 3) cap = std::max(std::min(up[0], up[1]), std::min(std::max(up[0], up[1]), up[2]));
+    s[i].radius = std::min(radius[i], cap);
   }
 }
 

@@ -105,10 +105,6 @@ Tree generated_tree() {
 
 const Provenance kFrom{"tree-01.xyz", 1234, {"slicing geodesic", "interval 0.03"}};
 
-std::string printed(const Grammar& g) {
-  return text(g);
-}
-
 // Compiles with no diagnostic at all, and is a fixed point of the printer.
 ir::Program clean(const std::string& text) {
   Compilation c = compile_source("grammar.lsys", text);
@@ -179,7 +175,7 @@ TEST_CASE("emit: exact grammar of a chain, literally") {
   t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.1, -1, 0, false});
   add(t, add(t, 0, {0, 0, 1}, 0.1), {0, 1, 1}, 0.05);
   build_topology(t);
-  const std::string text = printed(exact_grammar(t, kFrom));
+  const std::string text = lsys::extract::text(exact_grammar(t, kFrom));
   clean(text);
   CHECK(has(text, "\ndefine Kids = [1, 2, 2]\n"));
   CHECK(has(text, "\ndefine Pieces = [0, 0, 2]\n"));
@@ -189,7 +185,7 @@ TEST_CASE("emit: exact grammar of a chain, literally") {
   CHECK(test::derive_text(text) == "[+(0)&(0)!(0.2)F(1)+(0)&(90)!(0.1)F(1)]");
 
   // Compact mode: the trunk alone, one step as long as its path, drawn by the root.
-  const std::string compact = printed(compact_grammar(t, Provenance{}));
+  const std::string compact = lsys::extract::text(compact_grammar(t, Provenance{}));
   CHECK(has(compact, "\nlsystem: tree\n"));
   CHECK(has(compact, "\nR --> &(Lean) !(Width0) F(Length0) A(2, Length0, Width0)\n"));
   const ir::Program p = clean(compact);
@@ -213,7 +209,7 @@ TEST_CASE("emit: exact grammar regrows a curved, branching skeleton") {
   CHECK(t.skeleton[t.segments[3].path.back()].position.z() <  // the drooping arm ends low
         t.skeleton[t.segments[3].path.front()].position.z() - 0.2);
   const Grammar g = exact_grammar(t, kFrom);
-  const std::string text = printed(g);
+  const std::string text = lsys::extract::text(g);
   const ir::Program p = clean(text);
   CHECK(g.layers == 5);
   CHECK(p.derivation_length == 5);
@@ -251,7 +247,7 @@ TEST_CASE("emit: exact grammar of a tree that forks at its root") {
   arm(t, 0, {1, 0, 1}, {0, 1, 0}, 5, 6, 0.1, 0.05, 0.04);
   arm(t, 0, {-1, 0.5, 1}, {0, 1, 0}, -5, 6, 0.1, 0.05, 0.04);
   build_topology(t);
-  const std::string text = printed(exact_grammar(t, kFrom));
+  const std::string text = lsys::extract::text(exact_grammar(t, kFrom));
   CHECK(has(text, "axiom: !(0.2) F(0) N(0)"));
   const ir::Program p = clean(text);
   const skeleton::Comparison c = skeleton::compare(
@@ -260,7 +256,7 @@ TEST_CASE("emit: exact grammar of a tree that forks at its root") {
   CHECK(c.precision >= 0.99);
   CHECK(c.truth_forks == 1);
   CHECK(c.fork_recall == 1);
-  clean(printed(compact_grammar(t, kFrom)));
+  clean(lsys::extract::text(compact_grammar(t, kFrom)));
 }
 
 TEST_CASE("emit: compact grammar grows a tree of the same architecture") {
@@ -268,7 +264,7 @@ TEST_CASE("emit: compact grammar grows a tree of the same architecture") {
   REQUIRE(t.nodes.size() > 40);
   REQUIRE(forks_of_class(t, 3) > 0);
   const Grammar g = compact_grammar(t, kFrom);
-  const std::string text = printed(g);
+  const std::string text = lsys::extract::text(g);
   const ir::Program p = clean(text);
   CHECK(g.layers == 7);
   CHECK(p.derivation_length == 7);
@@ -322,13 +318,13 @@ TEST_CASE("emit: both grammars of the paper's tree") {
   add(t, n43, {3, 0, 12}, 0.1);
   build_topology(t);
 
-  const std::string exact = printed(exact_grammar(t, kFrom));
+  const std::string exact = lsys::extract::text(exact_grammar(t, kFrom));
   clean(exact);
   CHECK(has(exact, "# Table 4: branches 11, layers 5, nodes 12, growth units 12, productions 5"));
   CHECK(has(exact, "\nderivation length: Layers\n"));
 
   const Grammar compact = compact_grammar(t, kFrom);
-  const std::string text = printed(compact);
+  const std::string text = lsys::extract::text(compact);
   clean(text);
   CHECK(compact.layers == 5);
   CHECK(has(text, "\ndefine Layers = 5"));
