@@ -14,10 +14,11 @@ tol="${3:-0.02}"
 data="${LSYS_DATA:-../shared/data}"
 [ -f "$out/oak-standard.ply" ] || bench/trees/scan-all.sh "$lsys" "$out" >/dev/null
 
-# measure NAME CLOUD TRUTH [extract options...]: extract, compare, one JSON line per cloud.
+# measure NAME CLOUD TRUTH RADII [extract options...]: extract, compare (RADII: what the
+# truth's node radii are, `lsys compare --radii`), one JSON line per cloud.
 measure() {
-  local name="$1" cloud="$2" truth="$3"
-  shift 3
+  local name="$1" cloud="$2" truth="$3" radii="$4"
+  shift 4
   local t0 t1
   t0=$(date +%s.%N)
   "$lsys" extract "$cloud" -o "$out/$name.lsys" --skeleton "$out/$name-extracted.csv" \
@@ -26,7 +27,7 @@ measure() {
   local md
   md=$(python3 -c "import json; print(4 * json.load(open('$out/$name-report.json'))['scales']['spacing'])")
   "$lsys" compare "$truth" "$out/$name-extracted.csv" --tol "$tol" --min-diameter "$md" \
-    >"$out/$name-compare.json"
+    --radii "$radii" >"$out/$name-compare.json"
   python3 -c "import json; print(json.dumps({'name': '$name', 'seconds': $t1 - $t0}))" \
     >"$out/$name-time.json"
 }
@@ -34,11 +35,11 @@ measure() {
 names=()
 for cloud in "$out"/*-clean.ply "$out"/*-standard.ply "$out"/*-coarse.ply; do
   base=$(basename "$cloud" .ply)
-  measure "$base" "$cloud" "$out/${base%-*}.csv"
+  measure "$base" "$cloud" "$out/${base%-*}.csv" segment
   names+=("$base")
 done
 if [ -f "$data/pypetree-artificial-cloud.asc" ]; then
-  measure pypetree "$data/pypetree-artificial-cloud.asc" "$data/pypetree-artificial-model.csv" --up y
+  measure pypetree "$data/pypetree-artificial-cloud.asc" "$data/pypetree-artificial-model.csv" taper --up y
   names+=(pypetree)
 fi
 python3 - "$out" "$tol" "${names[@]}" <<'PY'

@@ -11,6 +11,7 @@
 #include "lsys/extractor/skeletonize.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/scan/scan.hpp"
+#include "lsys/skeleton/skeleton.hpp"
 #include "lsys/turtle/geometry.hpp"
 
 namespace lsys::cli {
@@ -73,6 +74,7 @@ struct CompareCommand {
   std::string truth, other;
   double tolerance = 0.02;
   double min_diameter = 0;
+  skeleton::Radii radii = skeleton::Radii::Segment;
 };
 int run_compare(const CompareCommand& c);
 

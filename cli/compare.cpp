@@ -10,7 +10,7 @@ namespace lsys::cli {
 int run_compare(const CompareCommand& c) {
   skeleton::Skeleton truth = skeleton::read_csv(c.truth);
   skeleton::Skeleton other = skeleton::read_csv(c.other);
-  std::cout << skeleton::to_json(skeleton::compare(truth, other, c.tolerance, c.min_diameter)) << "\n";
+  std::cout << skeleton::to_json(skeleton::compare(truth, other, c.tolerance, c.min_diameter, c.radii)) << "\n";
   return kOk;
 }
 

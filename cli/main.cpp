@@ -198,6 +198,16 @@ int main(int argc, char** argv) {
                       "Also measure recall and fork recall over the truth's branches at least "
                       "this thick (\"thick\" in the JSON; default 0)")
       ->check(CLI::NonNegativeNumber);
+  compare
+      ->add_option("--radii", cmp.radii,
+                   "What a node's radius is: the edge's from its parent (segment, as "
+                   "'lsys scan --truth' writes; default) or the branch's at the node, tapering "
+                   "along edges (taper, as PypeTree's models)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, lsys::skeleton::Radii>{
+              {"segment", lsys::skeleton::Radii::Segment},
+              {"taper", lsys::skeleton::Radii::Taper}},
+          CLI::ignore_case));
   compare->footer(kExitStatus);
 
   std::string demo_output = "lsys-demo";

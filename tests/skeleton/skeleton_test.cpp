@@ -190,14 +190,16 @@ TEST_CASE("skeleton: helpers") {
   // The first sample: the middle of the first piece of edge 0 -> 1.
   CHECK(s[0].position.z() == doctest::Approx(0.5 / 34));
   CHECK(s[0].edge == 1);
-  // Radius interpolation: radius 1 at the root, 0 at the tip; the middle of 2 pieces.
+  // An edge's samples carry its child node's radius (the segment ending there), not the
+  // parent's: radius 1 at the root, 0.25 at the tip.
   Skeleton t;
   t.nodes.push_back(node(0, -1, 0, 0, 0, 1));
-  t.nodes.push_back(node(1, 0, 0, 0, 1, 0));
+  t.nodes.push_back(node(1, 0, 0, 0, 1, 0.25));
   s = resample(t, 0.5);
   REQUIRE(s.size() == 4);
-  CHECK(s[0].radius == doctest::Approx(0.75));
-  CHECK(s[1].radius == doctest::Approx(0.25));
+  CHECK(s[0].radius == 0.25);
+  CHECK(s[1].radius == 0.25);
+  CHECK(s[2].radius == 1);
   CHECK_THROWS_AS(resample(t, 0), SkeletonError);
   Skeleton loop;
   loop.nodes.push_back(node(0, 1, 0, 0, 0, 1));
@@ -225,14 +227,36 @@ TEST_CASE("skeleton: compare with itself is perfect") {
   CHECK(c.length_ratio == 1);
   CHECK(c.truth_nodes == 9);
   CHECK(c.other_nodes == 9);
-  // Every diameter class is populated (0.016, 0.02-0.1, 0.1, 0.3, 0.6 m diameters) and
-  // exact.
+  // Tapering along edges, every diameter class is populated (0.016, 0.02-0.1, 0.1, 0.3,
+  // 0.6 m diameters) and exact.
+  c = compare(s, s, 0.01, 0, Radii::Taper);
+  check_perfect(c);
   for (const DiameterClass& d : c.by_diameter) {
     INFO(d.name);
     CHECK(d.count > 0);
     REQUIRE(d.median.has_value());
     CHECK(*d.median < 1e-12);
   }
+}
+
+TEST_CASE("skeleton: radii of segments step at forks; tapering radii do not") {
+  // An arm of radius 0.05 from a fork on a trunk of radius 0.1, as `scan --truth` writes it
+  // (the fork node has the trunk's radius); the other side has the arm's radius all along.
+  Skeleton truth;
+  truth.nodes.push_back(node(0, -1, 0, 0, 1, 0.1));
+  truth.nodes.push_back(node(1, 0, 0, 0, 2, 0.05));
+  Skeleton other;
+  other.nodes.push_back(node(0, -1, 0, 0, 1, 0.1));
+  for (int k = 1; k <= 10; ++k) other.nodes.push_back(node(k, k - 1, 0, 0, 1 + 0.1 * k, 0.05));
+  Comparison c = compare(truth, other, 0.01);
+  REQUIRE(c.radius_median.has_value());
+  CHECK(*c.radius_median < 1e-12);
+  // Read as tapering, the truth narrows from 0.1 to 0.05 along the arm, r(t) = 0.1 - 0.05 t,
+  // and the other side is 0.05 beyond its first edge: off by 0.05 (1 - t) / r(t), which is
+  // 1/3 at the middle.
+  c = compare(truth, other, 0.01, 0, Radii::Taper);
+  REQUIRE(c.radius_median.has_value());
+  CHECK(*c.radius_median == doctest::Approx(1.0 / 3).epsilon(0.03));
 }
 
 TEST_CASE("skeleton: compare a stem shifted 5 mm sideways") {

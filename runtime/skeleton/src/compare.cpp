@@ -118,6 +118,7 @@ class KdTree {
 // One skeleton prepared as the target of distance queries.
 struct Target {
   const Skeleton& skeleton;
+  Radii radii;
   std::vector<std::ptrdiff_t> parent;
   std::vector<Sample> samples;
   KdTree tree;
@@ -129,16 +130,17 @@ struct Target {
     return p;
   }
 
-  Target(const Skeleton& s, std::vector<Sample> resampled)
+  Target(const Skeleton& s, Radii r, double step)
       : skeleton(s),
+        radii(r),
         parent(parent_indices(s)),
-        samples(std::move(resampled)),
+        samples(resample(s, step, r)),
         tree(positions(samples)) {
     for (const Sample& x : samples) half_piece = std::max(half_piece, x.length / 2);
   }
 
   // Distance from q to the edge ending at node `edge` (a point for a root), and the radius
-  // interpolated at the nearest point.
+  // at the nearest point.
   std::pair<double, double> to_edge(const Eigen::Vector3d& q, std::size_t edge) const {
     const Node& b = skeleton.nodes[edge];
     if (parent[edge] < 0) return {(q - b.position).norm(), b.radius};
@@ -146,7 +148,8 @@ struct Target {
     Eigen::Vector3d ab = b.position - a.position;
     double len2 = ab.squaredNorm();
     double t = len2 > 0 ? std::clamp((q - a.position).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    return {(q - (a.position + t * ab)).norm(), a.radius + t * (b.radius - a.radius)};
+    return {(q - (a.position + t * ab)).norm(),
+            radii == Radii::Taper ? a.radius + t * (b.radius - a.radius) : b.radius};
   }
 
   // Distance from q to the skeleton and the radius there (kInf, 0 when it has no nodes).
@@ -266,7 +269,7 @@ ForkType fork_type(std::size_t children) {
 }
 
 Comparison compare(const Skeleton& truth, const Skeleton& other, double tol,
-                   double min_diameter) {
+                   double min_diameter, Radii radii) {
   if (!(tol > 0) || !std::isfinite(tol)) {
     throw SkeletonError(fmt::format("comparison tolerance {} is not a positive number", tol));
   }
@@ -278,8 +281,8 @@ Comparison compare(const Skeleton& truth, const Skeleton& other, double tol,
   c.truth_nodes = truth.nodes.size();
   c.other_nodes = other.nodes.size();
   double step = tol / 2;
-  Target t(truth, resample(truth, step));
-  Target o(other, resample(other, step));
+  Target t(truth, radii, step);
+  Target o(other, radii, step);
 
   Direction to_other = measure(t.samples, o, tol);
   Direction to_truth = measure(o.samples, t, tol);

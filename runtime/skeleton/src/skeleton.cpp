@@ -219,7 +219,7 @@ double total_length(const Skeleton& s) {
   return sum;
 }
 
-std::vector<Sample> resample(const Skeleton& s, double step) {
+std::vector<Sample> resample(const Skeleton& s, double step, Radii radii) {
   if (!(step > 0) || !std::isfinite(step)) {
     throw SkeletonError(fmt::format("resampling step {} is not a positive number", step));
   }
@@ -236,7 +236,8 @@ std::vector<Sample> resample(const Skeleton& s, double step) {
     for (std::size_t k = 0; k < n; ++k) {
       double t = (static_cast<double>(k) + 0.5) / pieces;
       out.push_back({a.position + t * (b.position - a.position),
-                     a.radius + t * (b.radius - a.radius), length / pieces, i});
+                     radii == Radii::Taper ? a.radius + t * (b.radius - a.radius) : b.radius,
+                     length / pieces, i});
     }
   }
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {

@@ -32,7 +32,7 @@ struct Comparison {
   double chamfer = 0;
   double hausdorff = 0;
   // |r_other - r_truth| / r_truth over truth samples within tolerance (r_truth > 0), with
-  // r_other interpolated at the nearest point. Classes by truth diameter (files' units
+  // r_other at the nearest point. Classes by truth diameter (files' units
   // taken as metres).
   std::optional<double> radius_median;
   std::array<DiameterClass, 5> by_diameter;
@@ -61,9 +61,10 @@ struct Comparison {
   std::size_t other_nodes = 0;
 };
 
-// Throws SkeletonError when tol is not a positive number, or on an invalid skeleton.
+// Throws SkeletonError when tol is not a positive number, or on an invalid skeleton. `radii`
+// reads both skeletons' radii.
 Comparison compare(const Skeleton& truth, const Skeleton& other, double tol,
-                   double min_diameter = 0);
+                   double min_diameter = 0, Radii radii = Radii::Segment);
 
 // {"tolerance", "recall", "precision", "chamfer", "hausdorff", "radius_error": {"median",
 // "thicker_half", "by_diameter": [{"class", "count", "median"}]}, "fork_recall",

@@ -19,8 +19,14 @@ struct Node {
   std::int64_t id = 0;
   std::int64_t parent = -1;  // -1 for a root
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  double radius = 0;
+  double radius = 0;  // see Radii
 };
+
+// What a node's radius stands for. Segment: the edge from its parent to it, as `scan
+// --truth` writes a turtle segment's (a branch's radius steps at a fork, where one node
+// cannot stand for both sides). Taper: the branch at the node, varying linearly along each
+// edge (PypeTree's models).
+enum class Radii { Segment, Taper };
 
 struct Skeleton {
   std::vector<Node> nodes;
@@ -66,8 +72,8 @@ struct Sample {
 };
 
 // Every edge (node to parent) cut into ceil(length / step) equal pieces, one sample at the
-// middle of each piece carrying its length and interpolated radius; then one zero-length
+// middle of each piece carrying its length and the radius there; then one zero-length
 // sample at every node (so extremities are represented exactly). `step` must be > 0.
-std::vector<Sample> resample(const Skeleton& s, double step);
+std::vector<Sample> resample(const Skeleton& s, double step, Radii radii = Radii::Segment);
 
 }  // namespace lsys::skeleton
