@@ -418,12 +418,14 @@ class Skeletonizer {
   }
 
   // The points of cluster c (at most 4096, evenly strided; the slab part for height slicing).
-  void points_of(const Cluster& c, std::vector<Vec>& pts) const {
+  void points_of(const Cluster& c, std::vector<Vec>& pts) const { points_of(c.voxels, pts); }
+
+  void points_of(const std::vector<std::uint32_t>& voxels, std::vector<Vec>& pts) const {
     std::size_t total = 0;
-    for (std::uint32_t v : c.voxels) total += vox_.first[v + 1] - vox_.first[v];
+    for (std::uint32_t v : voxels) total += vox_.first[v + 1] - vox_.first[v];
     const std::size_t stride = std::max<std::size_t>(1, total / 4096);
     std::size_t seen = 0;
-    for (std::uint32_t v : c.voxels)
+    for (std::uint32_t v : voxels)
       for (std::uint32_t q = vox_.first[v]; q < vox_.first[v + 1]; ++q, ++seen)
         if (seen % stride == 0 && in_slab(v))
           pts.push_back(cloud_.points[vox_.order[q]].cast<double>());
@@ -433,24 +435,37 @@ class Skeletonizer {
   // at its fitted section. A first fit of each cluster alone gives the axes; the second fits
   // each cluster with its parent and child where the branch is unbranched (a short cylinder
   // of three layers), across the axis through the first fits' centers.
-  Tree fit_sections() {
+  std::vector<std::uint32_t> breadth_first() const {
     std::vector<std::uint32_t> order{root_cluster_};
     for (std::size_t k = 0; k < order.size(); ++k)
       for (std::uint32_t c : clusters_[order[k]].children) order.push_back(c);
+    return order;
+  }
+
+  Section fit_alone(const std::vector<std::uint32_t>& voxels, const Vec& axis) const {
+    std::vector<Vec> pts;
+    points_of(voxels, pts);
+    if (pts.size() < 3)
+      for (std::uint32_t v : voxels) pts.push_back(vox_.centers[v]);
+    return fit_section(pts, axis);
+  }
+
+  void split_merged(std::vector<Section>& first);
+
+  Tree fit_sections() {
+    std::vector<Section> first(clusters_.size());
+    {
+      const std::vector<std::uint32_t> order = breadth_first();
+      parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k)
+          first[order[k]] = fit_alone(clusters_[order[k]].voxels, axis(clusters_[order[k]]));
+      });
+    }
+    split_merged(first);
+    const std::vector<std::uint32_t> order = breadth_first();
     std::vector<std::uint32_t> index(clusters_.size(), kNone);
     for (std::size_t k = 0; k < order.size(); ++k) index[order[k]] = static_cast<std::uint32_t>(k);
-    std::vector<Section> first(clusters_.size()), sections(order.size());
-    parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
-      std::vector<Vec> pts;
-      for (std::size_t k = b; k < e; ++k) {
-        const Cluster& c = clusters_[order[k]];
-        pts.clear();
-        points_of(c, pts);
-        if (pts.size() < 3)
-          for (std::uint32_t v : c.voxels) pts.push_back(vox_.centers[v]);
-        first[order[k]] = fit_section(pts, axis(c));
-      }
-    });
+    std::vector<Section> sections(order.size());
     parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
       std::vector<Vec> pts;
       for (std::size_t k = b; k < e; ++k) {
@@ -505,6 +520,118 @@ class Skeletonizer {
   std::vector<std::vector<std::uint32_t>> adjacent_;
   std::uint32_t root_cluster_ = kNone;
 };
+
+// Where branches leave at a narrow angle, the layers below their separation hold them in one
+// cluster, whose section sits between them. From the tips down, each fork's cluster is split
+// among its children, each voxel going to the child nearest over the graph. Parts whose
+// fitted circles are apart (by half their radii, and 2 spacings) become clusters of their own
+// and the fork moves down a layer; parts that overlap stay one cluster (a single stem cut in
+// halves fits the same circle twice, which ends the descent at the true fork). A part for a
+// tip, or too small to fit, stays with the nearest part.
+void Skeletonizer::split_merged(std::vector<Section>& first) {
+  const std::vector<std::uint32_t> order = breadth_first();
+  std::vector<std::uint32_t> slot(vox_.centers.size(), kNone);
+  // A branch, not a tip's fragment: at least two layers go on from it.
+  auto branch = [&](std::uint32_t k) {
+    return std::any_of(clusters_[k].children.begin(), clusters_[k].children.end(),
+                       [&](std::uint32_t g) { return !clusters_[g].children.empty(); });
+  };
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    const std::uint32_t c = *it;
+    if (c == root_cluster_ || clusters_[c].children.size() < 2) continue;
+    const std::vector<std::uint32_t> kids = clusters_[c].children;
+    const std::vector<std::uint32_t> voxels = clusters_[c].voxels;
+    for (std::size_t i = 0; i < voxels.size(); ++i) slot[voxels[i]] = static_cast<std::uint32_t>(i);
+    // Each voxel's nearest child over the graph, from the voxels that touch a child.
+    std::vector<double> d(voxels.size(), kInf);
+    std::vector<std::size_t> label(voxels.size(), kids.size());
+    using Item = std::tuple<double, std::uint32_t, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    auto edges = [&](std::uint32_t v, auto&& f) {
+      for (std::uint32_t k = graph_.begin[v]; k < graph_.begin[v + 1]; ++k) f(graph_.to[k], graph_.weight[k]);
+      for (auto [j, w] : bridges_[v]) f(j, w);
+    };
+    for (std::uint32_t i = 0; i < voxels.size(); ++i)
+      edges(voxels[i], [&](std::uint32_t j, double w) {
+        const auto k = std::find(kids.begin(), kids.end(), cluster_of_[j]) - kids.begin();
+        if (k < static_cast<std::ptrdiff_t>(kids.size())) queue.emplace(w, i, static_cast<std::size_t>(k));
+      });
+    while (!queue.empty()) {
+      const auto [di, i, k] = queue.top();
+      queue.pop();
+      if (di >= d[i]) continue;
+      d[i] = di, label[i] = k;
+      edges(voxels[i], [&](std::uint32_t j, double w) {
+        if (cluster_of_[j] == c && di + w < d[slot[j]]) queue.emplace(di + w, slot[j], k);
+      });
+    }
+    std::vector<std::vector<std::uint32_t>> part(kids.size());
+    for (std::size_t i = 0; i < voxels.size(); ++i)
+      if (label[i] < kids.size()) part[label[i]].push_back(voxels[i]);
+    const Vec from = clusters_[clusters_[c].parent].centroid;
+    std::vector<Section> fit(kids.size());
+    std::vector<char> usable(kids.size(), 0);
+    for (std::size_t k = 0; k < kids.size(); ++k) {
+      if (part[k].size() < 3 || !branch(kids[k])) continue;
+      const Vec a = first[kids[k]].center - from;
+      fit[k] = fit_alone(part[k], a.norm() > 0 ? a.normalized() : axis(clusters_[c]));
+      usable[k] = fit[k].fitted && fit[k].radius < 1.5 * first[kids[k]].radius + 2 * spacing_;
+    }
+    UnionFind together(kids.size());
+    for (std::size_t g = 0; g < kids.size(); ++g)
+      for (std::size_t h = g + 1; h < kids.size(); ++h)
+        if (usable[g] && usable[h] &&
+            (fit[g].center - fit[h].center).norm() <
+                std::max({fit[g].radius, fit[h].radius, 2 * spacing_}))
+          together.unite(static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(h));
+    for (std::size_t g = 0; g < kids.size(); ++g) {
+      if (usable[g]) continue;
+      std::size_t best = kids.size();
+      double near = kInf;
+      for (std::size_t h = 0; h < kids.size(); ++h)
+        if (usable[h] && (first[kids[h]].center - first[kids[g]].center).norm() < near)
+          near = (first[kids[h]].center - first[kids[g]].center).norm(), best = h;
+      together.unite(static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(best < kids.size() ? best : 0));
+    }
+    std::size_t groups = 0;
+    for (std::uint32_t g = 0; g < kids.size(); ++g) groups += together.find(g) == g;
+    if (groups < 2) continue;
+    // One cluster per group of parts; the group of the first part keeps c's index.
+    std::vector<std::uint32_t> cluster_of_group(kids.size(), kNone);
+    cluster_of_group[together.find(0)] = c;
+    const std::uint32_t parent = clusters_[c].parent;
+    for (std::uint32_t g = 0; g < kids.size(); ++g) {
+      if (together.find(g) != g || g == together.find(0)) continue;
+      cluster_of_group[g] = static_cast<std::uint32_t>(clusters_.size());
+      clusters_.push_back({clusters_[c].layer, {}, Vec::Zero(), parent, {}});
+      clusters_[parent].children.push_back(cluster_of_group[g]);
+      first.emplace_back();
+    }
+    for (std::size_t g = 0; g < kids.size(); ++g) {
+      const std::uint32_t to = cluster_of_group[together.find(static_cast<std::uint32_t>(g))];
+      if (to != c) std::erase(clusters_[c].children, kids[g]);
+      clusters_[kids[g]].parent = to;
+      if (to != c) clusters_[to].children.push_back(kids[g]);
+    }
+    clusters_[c].voxels.clear();
+    for (std::size_t g = 0; g < kids.size(); ++g) {
+      const std::uint32_t to = cluster_of_group[together.find(static_cast<std::uint32_t>(g))];
+      for (std::uint32_t v : part[g]) cluster_of_[v] = to, clusters_[to].voxels.push_back(v);
+    }
+    for (std::uint32_t i = 0; i < voxels.size(); ++i)
+      if (label[i] == kids.size()) clusters_[c].voxels.push_back(voxels[i]);  // unreached
+    for (std::size_t g = 0; g < kids.size(); ++g) {
+      const std::uint32_t r = together.find(static_cast<std::uint32_t>(g));
+      if (r != g) continue;
+      Cluster& k = clusters_[cluster_of_group[r]];
+      k.centroid = Vec::Zero();
+      double w = 0;
+      for (std::uint32_t v : k.voxels) k.centroid += weight(v) * vox_.centers[v], w += weight(v);
+      k.centroid /= w;
+      first[cluster_of_group[r]] = fit_alone(k.voxels, axis(k));
+    }
+  }
+}
 
 void Skeletonizer::postprocess(Tree& tree) {
   auto& s = tree.skeleton;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <tuple>
 
 #include "lsys/extractor/skeletonize.hpp"
 #include "lsys/scan/scan.hpp"
@@ -114,6 +115,49 @@ TEST_CASE("skeletonize: Y and K forks built in code are classified right") {
     CHECK(k.precision > 0.97);
     CHECK(k.fork_recall == 1);
   }
+}
+
+TEST_CASE("skeletonize: a whorl of thick arms is found where the axes part") {
+  // A leader and three arms of radius 0.05, 25 degrees off it: their surfaces merge for
+  // 0.15 m above the whorl, where each layer holds them all in one cluster.
+  // Only the union's surface is kept, as a scanner sees it.
+  std::mt19937 rng(4);
+  const Vector3d fork(0, 0, 1.2);
+  Truth truth;
+  const auto root = truth.add(-1, {0, 0, 0}, 0.06);
+  const auto f = truth.add(root, fork, 0.06);
+  std::vector<std::tuple<Vector3d, Vector3d, double>> parts{{{0, 0, 0}, fork, 0.06}};
+  parts.emplace_back(fork, fork + Vector3d(0, 0, 1.2), 0.05);
+  truth.add(f, std::get<1>(parts.back()), 0.05);
+  for (const double az : {0.0, 2.1, 4.2}) {
+    const double a = 25 * std::numbers::pi / 180;
+    parts.emplace_back(fork, fork + 1.2 * Vector3d(std::sin(a) * std::cos(az),
+                                                   std::sin(a) * std::sin(az), std::cos(a)),
+                       0.05);
+    truth.add(f, std::get<1>(parts.back()), 0.05);
+  }
+  Cloud c;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    Cloud one;
+    const auto& [a, b, r] = parts[i];
+    add_cylinder(one, a, b, r, 0.006, 0.001, rng);
+    for (const auto& p : one.points) {
+      bool inside = false;
+      for (std::size_t k = 0; k < parts.size(); ++k) {
+        const auto& [ka, kb, kr] = parts[k];
+        const Vector3d d = (kb - ka).normalized(), q = p.cast<double>() - ka;
+        const double t = q.dot(d);
+        inside |= k != i && t > 0 && t < (kb - ka).norm() && (q - t * d).norm() < kr - 0.002;
+      }
+      if (!inside) c.points.push_back(p);
+    }
+  }
+  const Tree t = extract_tree(c);
+  CHECK(forks_with(t, 4) == 1);
+  const auto k = lsys::skeleton::compare(truth.s, as_skeleton(t), 0.02);
+  CHECK(k.fork_recall == 1);
+  CHECK(k.recall > 0.95);
+  CHECK(k.precision > 0.95);
 }
 
 TEST_CASE("skeletonize: geodesic slicing keeps a horizontal branch whole; height slicing cuts it") {
