@@ -161,29 +161,36 @@ void smooth(std::vector<SkeletonNode>& s, int iterations) {
                             : s[i].position;
     for (std::size_t i = 0; i < s.size(); ++i) s[i].position = next[i];
   }
-  // Radii: the median of the node's and its neighbours' along the chain, `reach` each way.
+  // Radii: the median of the node's and its neighbours' along the chain, `reach` each way,
+  // leaving out sections too small to measure (radius 0: a single point); 0 when all are.
   constexpr int reach = 3;
   std::vector<double> radius(s.size());
+  std::vector<double> window;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    std::vector<double> window{s[i].radius};
+    window.clear();
+    auto add = [&](std::size_t k) {
+      if (s[k].radius > 0) window.push_back(s[k].radius);
+    };
+    add(i);
     std::size_t a = i, b = i;
     for (int k = 0; k < reach; ++k) {
       if (s[a].parent >= 0 && children[parent_of(s, a)].size() == 1) {
         a = parent_of(s, a);
-        window.push_back(s[a].radius);
+        add(a);
       }
       if (children[b].size() == 1) {
         b = children[b].front();
-        window.push_back(s[b].radius);
+        add(b);
       }
     }
     auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
-    std::nth_element(window.begin(), mid, window.end());
-    radius[i] = *mid;
+    if (!window.empty()) std::nth_element(window.begin(), mid, window.end());
+    radius[i] = window.empty() ? 0 : *mid;
   }
   // A branch is no thicker than what carries it (leaf clutter and forks fit wide sections):
   // each node no thicker than the median of its three nearest ancestors, already capped, so
-  // that one section fitted too small does not thin the whole branch above it.
+  // that one section fitted too small does not thin the whole branch above it. A node with
+  // no measured radius near it takes that median.
   s[0].radius = radius[0];
   for (std::size_t i = 1; i < s.size(); ++i) {
     std::array<double, 3> up{};
@@ -196,7 +203,7 @@ void smooth(std::vector<SkeletonNode>& s, int iterations) {
     double cap = up[0];
     if (n == 2) cap = std::max(up[0], up[1]);
     if (n == 3) cap = std::max(std::min(up[0], up[1]), std::min(std::max(up[0], up[1]), up[2]));
-    s[i].radius = std::min(radius[i], cap);
+    s[i].radius = radius[i] > 0 ? std::min(radius[i], cap) : cap;
   }
 }
 
