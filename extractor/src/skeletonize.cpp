@@ -524,10 +524,12 @@ class Skeletonizer {
 // Where branches leave at a narrow angle, the layers below their separation hold them in one
 // cluster, whose section sits between them. From the tips down, each fork's cluster is split
 // among its children, each voxel going to the child nearest over the graph. Parts whose
-// fitted circles are apart (by half their radii, and 2 spacings) become clusters of their own
-// and the fork moves down a layer; parts that overlap stay one cluster (a single stem cut in
-// halves fits the same circle twice, which ends the descent at the true fork). A part for a
-// tip, or too small to fit, stays with the nearest part.
+// fitted centres are apart (by 1.15 times the larger radius, so that neither centre lies in
+// the other branch, and 2 spacings) become clusters of their own and the fork moves down a
+// layer; parts closer than that stay one cluster (a single stem cut in halves fits the same
+// circle twice, which ends the descent at the true fork). A part for a tip or a tip's
+// fragment (less than two layers above it), or a part too small to fit, stays with the
+// nearest part.
 void Skeletonizer::split_merged(std::vector<Section>& first) {
   const std::vector<std::uint32_t> order = breadth_first();
   std::vector<std::uint32_t> slot(vox_.centers.size(), kNone);
@@ -582,7 +584,7 @@ void Skeletonizer::split_merged(std::vector<Section>& first) {
       for (std::size_t h = g + 1; h < kids.size(); ++h)
         if (usable[g] && usable[h] &&
             (fit[g].center - fit[h].center).norm() <
-                std::max({fit[g].radius, fit[h].radius, 2 * spacing_}))
+                std::max(1.15 * std::max(fit[g].radius, fit[h].radius), 2 * spacing_))
           together.unite(static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(h));
     for (std::size_t g = 0; g < kids.size(); ++g) {
       if (usable[g]) continue;
