@@ -1,8 +1,9 @@
 // The skeletonizer: voxel downsampling → neighbourhood graph → noise removal (isolated points
 // and fragments that no short gap joins to the tree) → root (the largest cluster of the
 // lowest layer) → distance from the root (geodesic over the graph, or height) → layers →
-// clusters per layer (cross-sections) → a tree over the clusters → fitted sections →
-// pruning of spurious twigs, fork placement and smoothing.
+// clusters per layer (cross-sections) → a tree over the clusters → fitted sections, with
+// the sections of arms merged above their fork split among them → pruning of spurious twigs,
+// fork placement and smoothing.
 #include "lsys/extractor/skeletonize.hpp"
 
 #include <algorithm>
