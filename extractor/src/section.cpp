@@ -134,4 +134,46 @@ Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vec
   return s;
 }
 
+Section fit_cylinder(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis,
+                     const Eigen::Vector3d& at) {
+  using Vec3 = Eigen::Vector3d;
+  const Section start = fit_section(points, axis);
+  if (!start.fitted || start.closed || points.size() < 12) return start;
+  Vec3 p = start.center, d = axis;
+  double r = start.radius;
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / 1024);
+  for (int it = 0; it < 10; ++it) {
+    const Vec3 helper = std::abs(d.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
+    const Vec3 e1 = d.cross(helper).normalized(), e2 = d.cross(e1);
+    Eigen::Matrix<double, 5, 5> JtJ = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> Jtf = Eigen::Matrix<double, 5, 1>::Zero();
+    for (std::size_t i = 0; i < points.size(); i += stride) {
+      const Vec3 v = points[i] - p;
+      const double t = v.dot(d);
+      const Vec3 w = v - t * d;
+      const double n = w.norm();
+      if (n == 0) continue;
+      const Vec3 u = w / n;
+      Eigen::Matrix<double, 5, 1> row;
+      row << -u.dot(e1), -u.dot(e2), -t * u.dot(e1), -t * u.dot(e2), -1;
+      JtJ += row * row.transpose();
+      Jtf += row * (n - r);
+    }
+    JtJ.diagonal() *= 1.001;
+    const Eigen::Matrix<double, 5, 1> step = JtJ.ldlt().solve(-Jtf);
+    if (!step.allFinite()) return start;
+    p += step(0) * e1 + step(1) * e2;
+    d = (d + step(2) * e1 + step(3) * e2).normalized();
+    r += step(4);
+    if (step.norm() < 1e-9 * (1 + r)) break;
+  }
+  if (!(r > 0) || !p.allFinite() || std::abs(d.dot(axis)) < std::cos(std::numbers::pi / 6) ||
+      r > 2 * start.radius || 2 * r < start.radius)
+    return start;
+  Section s = start;
+  s.center = p + (at - p).dot(d) * d;
+  s.radius = r;
+  return s;
+}
+
 }  // namespace lsys::extract

@@ -21,4 +21,12 @@ struct Section {
 // `points` of one cross-section; `axis` a unit vector along the branch.
 Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis);
 
+// A least-squares cylinder through `points` (a short piece of branch): fit_section's circle
+// across `axis`, then Gauss-Newton on the points' distances to the axis line, over its
+// position, direction and radius. The section is where the axis passes nearest `at`. Keeps
+// fit_section's result when that is a closed contour or not fitted, and where the cylinder
+// would turn the axis more than 30 degrees or change the radius more than twofold.
+Section fit_cylinder(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis,
+                     const Eigen::Vector3d& at);
+
 }  // namespace lsys::extract

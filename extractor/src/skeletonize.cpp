@@ -432,10 +432,7 @@ class Skeletonizer {
           pts.push_back(cloud_.points[vox_.order[q]].cast<double>());
   }
 
-  // Every cluster reached from the root becomes a skeleton node (root first, breadth first),
-  // at its fitted section. A first fit of each cluster alone gives the axes; the second fits
-  // each cluster with its parent and child where the branch is unbranched (a short cylinder
-  // of three layers), across the axis through the first fits' centers.
+  // The clusters reached from the root: root first, breadth first.
   std::vector<std::uint32_t> breadth_first() const {
     std::vector<std::uint32_t> order{root_cluster_};
     for (std::size_t k = 0; k < order.size(); ++k)
@@ -453,6 +450,11 @@ class Skeletonizer {
 
   void split_merged(std::vector<Section>& first);
 
+  // Every cluster reached from the root becomes a skeleton node (breadth first) at its
+  // fitted section. A first fit of each cluster alone gives the axes (and the parts of merged
+  // sections, split_merged); the second fits a least-squares cylinder to each cluster with its
+  // parent and child where the branch is unbranched (three layers), starting from the axis
+  // through the first fits' centers.
   Tree fit_sections() {
     std::vector<Section> first(clusters_.size());
     {
@@ -481,7 +483,8 @@ class Skeletonizer {
         points_of(clusters_[c.parent], pts);
         points_of(clusters_[c.children.front()], pts);
         const Vec a = first[c.children.front()].center - first[c.parent].center;
-        sections[k] = a.norm() > 0 ? fit_section(pts, a.normalized()) : first[order[k]];
+        sections[k] = a.norm() > 0 ? fit_cylinder(pts, a.normalized(), first[order[k]].center)
+                                   : first[order[k]];
       }
     });
     Tree tree;
