@@ -34,6 +34,24 @@ void add_geometry(CLI::App& app, GeometryArgs& g) {
       ->check(CLI::PositiveNumber);
 }
 
+// An option taking one of `choices` (in any case) into an enum; anything else is an error
+// that lists them.
+template <class E>
+CLI::Option* add_choice(CLI::App& app, const std::string& name, E& target,
+                        std::vector<std::pair<std::string, E>> choices, const std::string& help) {
+  std::string names;
+  for (const auto& choice : choices) names += (names.empty() ? "" : "|") + choice.first;
+  auto set = [&target, choices, name, names](const std::string& text) {
+    for (const auto& [choice, value] : choices)
+      if (CLI::detail::to_lower(text) == choice) {
+        target = value;
+        return;
+      }
+    throw CLI::ValidationError(name, fmt::format("'{}' is not one of {}", text, names));
+  };
+  return app.add_option_function<std::string>(name, set, help)->type_name(names);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,14 +136,12 @@ int main(int argc, char** argv) {
   scan->add_option("--dropout", sc.options.dropout, "Probability that a return is lost")
       ->check(CLI::Range(0.0, 1.0));
   scan->add_flag("--mixed-pixels", sc.options.mixed_pixels, "Mixed-pixel points at silhouettes");
-  const std::map<std::string, lsys::scan::Foliage> foliage{
-      {"grammar", lsys::scan::Foliage::Grammar},
-      {"none", lsys::scan::Foliage::None},
-      {"synthetic", lsys::scan::Foliage::Synthetic}};
-  scan->add_option("--foliage", sc.foliage.mode,
-                   "Leaf clutter: grammar (its own leaves, default), none, or synthetic leaves "
-                   "around twigs")
-      ->transform(CLI::CheckedTransformer(foliage, CLI::ignore_case));
+  add_choice<lsys::scan::Foliage>(*scan, "--foliage", sc.foliage.mode,
+                                  {{"grammar", lsys::scan::Foliage::Grammar},
+                                   {"none", lsys::scan::Foliage::None},
+                                   {"synthetic", lsys::scan::Foliage::Synthetic}},
+                                  "Leaf clutter: grammar (its own leaves, default), none, or "
+                                  "synthetic leaves around twigs");
   scan->add_option("--leaf-size", sc.foliage.leaf_size, "Length of synthetic leaves")
       ->check(CLI::PositiveNumber);
   scan->add_option("--twig-radius", sc.foliage.twig_radius,
@@ -141,21 +157,17 @@ int main(int argc, char** argv) {
       ".csv .asc .pts .ptx .ply .las)");
   extract->add_option("cloud", ex.cloud, "The point cloud")->required();
   extract->add_option("-o,--output", ex.output, "TREE.lsys: the grammar written")->required();
-  extract->add_option("--mode", ex.mode,
-                      "compact (default): a few productions per fork class with fitted "
-                      "statistics; exact: regrows the measured skeleton")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, lsys::extract::Mode>{{"exact", lsys::extract::Mode::Exact},
-                                                     {"compact", lsys::extract::Mode::Compact}},
-          CLI::ignore_case));
-  extract->add_option("--slicing", ex.options.slicing,
-                      "geodesic (default): layers of distance from the root along the cloud; "
-                      "height: horizontal layers, as the paper does")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, lsys::extract::Slicing>{
-              {"geodesic", lsys::extract::Slicing::Geodesic},
-              {"height", lsys::extract::Slicing::Height}},
-          CLI::ignore_case));
+  add_choice<lsys::extract::Mode>(*extract, "--mode", ex.mode,
+                                  {{"compact", lsys::extract::Mode::Compact},
+                                   {"exact", lsys::extract::Mode::Exact}},
+                                  "compact (default): a few productions per fork class with "
+                                  "fitted statistics; exact: regrows the measured skeleton");
+  add_choice<lsys::extract::Slicing>(*extract, "--slicing", ex.options.slicing,
+                                     {{"geodesic", lsys::extract::Slicing::Geodesic},
+                                      {"height", lsys::extract::Slicing::Height}},
+                                     "geodesic (default): layers of distance from the root "
+                                     "along the cloud; height: horizontal layers, as the paper "
+                                     "does");
   extract->add_option("--interval", ex.options.interval,
                       "Layer interval in the cloud's units (default: 5 point spacings)")
       ->check(CLI::PositiveNumber);
@@ -170,12 +182,11 @@ int main(int argc, char** argv) {
   extract->add_option("--skeleton", ex.skeleton,
                       "SKELETON.csv: node_id,parent_id,x,y,z,radius in the cloud's frame");
   extract->add_option("--report", ex.report, "REPORT.json: what was measured and written");
-  extract->add_option("--up", ex.read.up, "The cloud's up axis: z (default), y or x")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, lsys::extract::Up>{{"x", lsys::extract::Up::X},
-                                                   {"y", lsys::extract::Up::Y},
-                                                   {"z", lsys::extract::Up::Z}},
-          CLI::ignore_case));
+  add_choice<lsys::extract::Up>(*extract, "--up", ex.read.up,
+                                {{"z", lsys::extract::Up::Z},
+                                 {"y", lsys::extract::Up::Y},
+                                 {"x", lsys::extract::Up::X}},
+                                "The cloud's up axis: z (default), y or x");
   extract->add_flag("--skip-invalid", ex.read.skip_invalid,
                     "Drop points with a coordinate that is not finite or more than 1e7 from "
                     "the origin (and say how many) instead of stopping");
@@ -198,16 +209,13 @@ int main(int argc, char** argv) {
                       "Also measure recall and fork recall over the truth's branches at least "
                       "this thick (\"thick\" in the JSON; default 0)")
       ->check(CLI::NonNegativeNumber);
-  compare
-      ->add_option("--radii", cmp.radii,
-                   "What a node's radius is: the edge's from its parent (segment, as "
-                   "'lsys scan --truth' writes; default) or the branch's at the node, tapering "
-                   "along edges (taper, as PypeTree's models)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, lsys::skeleton::Radii>{
-              {"segment", lsys::skeleton::Radii::Segment},
-              {"taper", lsys::skeleton::Radii::Taper}},
-          CLI::ignore_case));
+  add_choice<lsys::skeleton::Radii>(*compare, "--radii", cmp.radii,
+                                    {{"segment", lsys::skeleton::Radii::Segment},
+                                     {"taper", lsys::skeleton::Radii::Taper}},
+                                    "What a node's radius is: the edge's from its parent "
+                                    "(segment, as 'lsys scan --truth' writes; default) or the "
+                                    "branch's at the node, tapering along edges (taper, as "
+                                    "PypeTree's models)");
   compare->footer(kExitStatus);
 
   std::string demo_output = "lsys-demo";
