@@ -59,6 +59,7 @@ struct RenderCommand {
   int supersample = 2;
   bool steps = false;       // a contact sheet of every derivation step
   bool same_scale = false;  // its panels framed alike
+  extract::Up up = extract::Up::Z;  // of the point clouds drawn
 };
 int run_render(const RenderCommand& c);
 

@@ -46,8 +46,9 @@ bool is_cloud(const std::string& path) {
 }
 
 // A cloud's points to draw: .xyz .txt .asc and .ply with their colours (the renderer's
-// reader), the other formats through the extractor's readers, Z up.
-void cloud_points(const std::string& path, std::vector<float>& xyz, std::vector<float>& rgb) {
+// reader), the other formats through the extractor's readers; turned so that `up` is Z.
+void cloud_points(const std::string& path, extract::Up up, std::vector<float>& xyz,
+                  std::vector<float>& rgb) {
   const std::string e = lower_extension(path);
   if (e == ".xyz" || e == ".txt" || e == ".asc" || e == ".ply") {
     render::read_points(path, xyz, rgb);
@@ -61,6 +62,14 @@ void cloud_points(const std::string& path, std::vector<float>& xyz, std::vector<
     for (const Eigen::Vector3f& p : cloud.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
   }
   if (xyz.empty()) throw render::RenderError(fmt::format("{}: the cloud has no points", path));
+  // Turned as `extract --up` turns it, so that it stands beside the grammar extracted from it.
+  extract::Cloud frame;
+  frame.up = up;
+  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) {
+    const Eigen::Vector3d p = extract::from_file_frame(frame, {xyz[i], xyz[i + 1], xyz[i + 2]});
+    xyz[i] = static_cast<float>(p.x()), xyz[i + 1] = static_cast<float>(p.y());
+    xyz[i + 2] = static_cast<float>(p.z());
+  }
 }
 
 std::array<float, 3> parse_colour(const std::string& s) {
@@ -149,7 +158,7 @@ int run_render(const RenderCommand& c) {
     if (is_cloud(in)) {
       if (c.steps) throw UsageError("--steps needs a .lsys file, not a point cloud");
       std::vector<float> xyz, rgb;
-      cloud_points(in, xyz, rgb);
+      cloud_points(in, c.up, xyz, rgb);
       images.push_back(render::render_points(xyz, rgb, o));
       labels.push_back(
           fmt::format("{} ({} points)", fs::path(in).filename().string(), xyz.size() / 3));

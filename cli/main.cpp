@@ -107,6 +107,11 @@ int main(int argc, char** argv) {
   render->add_flag("--perspective", r.perspective, "Perspective instead of orthographic");
   render->add_option("--background", r.background, "R,G,B (0-1 or 0-255), white or black");
   render->add_option("--ssaa", r.supersample, "Supersampling factor")->check(CLI::Range(1, 4));
+  add_choice<lsys::extract::Up>(*render, "--up", r.up,
+                                {{"z", lsys::extract::Up::Z},
+                                 {"y", lsys::extract::Up::Y},
+                                 {"x", lsys::extract::Up::X}},
+                                "A point cloud's up axis, as for extract: z (default), y or x");
   render->add_flag("--steps", r.steps, "Draw every derivation step 0..n into one contact sheet");
   render->add_flag("--same-scale", r.same_scale,
                    "With --steps: frame every panel like the last step, to show growth");
