@@ -567,8 +567,8 @@ void Skeletonizer::split_merged(std::vector<Section>& first) {
       queue.pop();
       if (di >= d[i]) continue;
       d[i] = di, label[i] = k;
-      edges(voxels[i], [&](std::uint32_t j, double w) {
-        if (cluster_of_[j] == c && di + w < d[slot[j]]) queue.emplace(di + w, slot[j], k);
+      edges(voxels[i], [&, at = di, kid = k](std::uint32_t j, double w) {
+        if (cluster_of_[j] == c && at + w < d[slot[j]]) queue.emplace(at + w, slot[j], kid);
       });
     }
     std::vector<std::vector<std::uint32_t>> part(kids.size());
