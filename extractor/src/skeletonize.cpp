@@ -2,8 +2,8 @@
 // and fragments that no short gap joins to the tree) → root (the largest cluster of the
 // lowest layer) → distance from the root (geodesic over the graph, or height) → layers →
 // clusters per layer (cross-sections) → a tree over the clusters → fitted sections, with
-// the sections of arms merged above their fork split among them → pruning of spurious twigs,
-// fork placement and smoothing.
+// arcs of one stem joined and the sections of arms merged above their fork split among them
+// → pruning of spurious twigs, fork placement and smoothing.
 #include "lsys/extractor/skeletonize.hpp"
 
 #include <algorithm>
@@ -448,6 +448,7 @@ class Skeletonizer {
     return fit_section(pts, axis);
   }
 
+  void merge_arcs(std::vector<Section>& first);
   void split_merged(std::vector<Section>& first);
 
   // Every cluster reached from the root becomes a skeleton node (breadth first) at its
@@ -464,6 +465,7 @@ class Skeletonizer {
           first[order[k]] = fit_alone(clusters_[order[k]].voxels, axis(clusters_[order[k]]));
       });
     }
+    merge_arcs(first);
     split_merged(first);
     const std::vector<std::uint32_t> order = breadth_first();
     std::vector<std::uint32_t> index(clusters_.size(), kNone);
@@ -524,6 +526,61 @@ class Skeletonizer {
   std::vector<std::vector<std::uint32_t>> adjacent_;
   std::uint32_t root_cluster_ = kNone;
 };
+
+// Where a stem's layer comes apart into arcs (a sparse or shaded scan, a whorl), the arcs are
+// sibling clusters; left apart, each would start a chain through part of the stem, side by
+// side. From the root up, a cluster whose voxels lie (70% of them) on the ring of a larger
+// sibling's fitted circle (0.5 to 1.25 radii from its axis) joins that sibling.
+void Skeletonizer::merge_arcs(std::vector<Section>& first) {
+  std::vector<std::uint32_t> queue{root_cluster_};
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const std::uint32_t c = queue[q];
+    std::vector<std::uint32_t> kids = clusters_[c].children;
+    std::stable_sort(kids.begin(), kids.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return clusters_[a].voxels.size() > clusters_[b].voxels.size();
+    });
+    std::vector<std::uint32_t> grown;
+    // Across the stem's axis at c: an arc's own axis leans towards its side.
+    const Vec a = axis(clusters_[c]);
+    std::vector<Section> rings(kids.size());
+    for (std::size_t g = 1; g < kids.size(); ++g) {
+      Cluster& from = clusters_[kids[g]];
+      for (std::size_t h = 0; h < g; ++h) {
+        Cluster& into = clusters_[kids[h]];
+        if (into.voxels.empty() || into.layer != from.layer) continue;
+        if (!rings[h].fitted) rings[h] = fit_alone(into.voxels, a);
+        const Section& ring = rings[h];
+        if (!ring.fitted) continue;
+        std::size_t on = 0;
+        for (std::uint32_t v : from.voxels) {
+          const Vec d = vox_.centers[v] - ring.center;
+          const double across = (d - d.dot(a) * a).norm();
+          on += across > 0.5 * ring.radius && across < 1.25 * ring.radius;
+        }
+        if (10 * on < 7 * from.voxels.size()) continue;
+        for (std::uint32_t v : from.voxels) cluster_of_[v] = kids[h], into.voxels.push_back(v);
+        for (std::uint32_t k : from.children) clusters_[k].parent = kids[h], into.children.push_back(k);
+        from.voxels.clear();
+        from.children.clear();
+        std::erase(clusters_[c].children, kids[g]);
+        grown.push_back(kids[h]);
+        rings[h] = fit_alone(into.voxels, a);
+        break;
+      }
+    }
+    std::sort(grown.begin(), grown.end());
+    grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
+    for (std::uint32_t g : grown) {
+      Cluster& k = clusters_[g];
+      k.centroid = Vec::Zero();
+      double w = 0;
+      for (std::uint32_t v : k.voxels) k.centroid += weight(v) * vox_.centers[v], w += weight(v);
+      k.centroid /= w;
+      first[g] = fit_alone(k.voxels, axis(k));
+    }
+    for (std::uint32_t k : clusters_[c].children) queue.push_back(k);
+  }
+}
 
 // Where branches leave at a narrow angle, the layers below their separation hold them in one
 // cluster, whose section sits between them. From the tips down, each fork's cluster is split

@@ -90,6 +90,23 @@ TEST_CASE("skeletonize: a straight cylinder gives one segment of the right radiu
   }
 }
 
+TEST_CASE("skeletonize: a stem whose layers come apart into arcs stays one chain") {
+  // Two opposite 40-degree strips of a 0.1 m stem are not scanned over half a metre (as a
+  // sparse or shaded scan leaves them): there each layer is two arcs.
+  std::mt19937 rng(7);
+  Cloud full, c;
+  add_cylinder(full, {0, 0, 0}, {0, 0, 2}, 0.1, 0.006, 0.001, rng);
+  for (const auto& p : full.points) {
+    const double a = std::abs(std::atan2(p.y(), p.x()));
+    const bool strip = a < 0.35 || a > std::numbers::pi - 0.35;
+    if (!(strip && p.z() > 0.6 && p.z() < 1.1)) c.points.push_back(p);
+  }
+  const Tree t = extract_tree(c);
+  CHECK(t.segments.size() == 1);
+  CHECK(forks_with(t, 2) == 0);
+  for (const auto& n : t.skeleton) CHECK(std::hypot(n.position.x(), n.position.y()) < 0.01);
+}
+
 TEST_CASE("skeletonize: Y and K forks built in code are classified right") {
   for (std::size_t arms : {2u, 3u}) {
     CAPTURE(arms);
