@@ -256,6 +256,14 @@ class Skeletonizer {
 
   double weight(std::uint32_t v) const { return vox_.first[v + 1] - vox_.first[v]; }
 
+  // A cluster's centroid: its voxels' centres weighted by their point counts.
+  void recentre(Cluster& c) const {
+    c.centroid = Vec::Zero();
+    double w = 0;
+    for (std::uint32_t v : c.voxels) c.centroid += weight(v) * vox_.centers[v], w += weight(v);
+    c.centroid /= w;
+  }
+
   // The root: the largest connected cluster of the lowest layer. Then distances from it,
   // joining fragments across gaps of up to a few layers (occlusion), nearest first.
   void distances() {
@@ -358,11 +366,7 @@ class Skeletonizer {
       cluster_of_[i] = cluster_of_[r];
       clusters_[cluster_of_[i]].voxels.push_back(i);
     }
-    for (auto& c : clusters_) {
-      double w = 0;
-      for (std::uint32_t v : c.voxels) c.centroid += weight(v) * vox_.centers[v], w += weight(v);
-      c.centroid /= w;
-    }
+    for (auto& c : clusters_) recentre(c);
     int layers = 0;
     for (const auto& c : clusters_) layers = std::max(layers, c.layer + 1);
     st_.layers = static_cast<std::size_t>(layers);
@@ -572,10 +576,7 @@ void Skeletonizer::merge_arcs(std::vector<Section>& first) {
     grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
     for (std::uint32_t g : grown) {
       Cluster& k = clusters_[g];
-      k.centroid = Vec::Zero();
-      double w = 0;
-      for (std::uint32_t v : k.voxels) k.centroid += weight(v) * vox_.centers[v], w += weight(v);
-      k.centroid /= w;
+      recentre(k);
       first[g] = fit_alone(k.voxels, axis(k));
     }
     for (std::uint32_t k : clusters_[c].children) queue.push_back(k);
@@ -687,10 +688,7 @@ void Skeletonizer::split_merged(std::vector<Section>& first) {
       const std::uint32_t r = together.find(static_cast<std::uint32_t>(g));
       if (r != g) continue;
       Cluster& k = clusters_[cluster_of_group[r]];
-      k.centroid = Vec::Zero();
-      double w = 0;
-      for (std::uint32_t v : k.voxels) k.centroid += weight(v) * vox_.centers[v], w += weight(v);
-      k.centroid /= w;
+      recentre(k);
       first[cluster_of_group[r]] = fit_alone(k.voxels, axis(k));
     }
   }
