@@ -52,6 +52,11 @@ CLI::Option* add_choice(CLI::App& app, const std::string& name, E& target,
   return app.add_option_function<std::string>(name, set, help)->type_name(names);
 }
 
+// The values of --up (extract, render).
+std::vector<std::pair<std::string, lsys::extract::Up>> up_axes() {
+  return {{"z", lsys::extract::Up::Z}, {"y", lsys::extract::Up::Y}, {"x", lsys::extract::Up::X}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,9 +113,7 @@ int main(int argc, char** argv) {
   render->add_option("--background", r.background, "R,G,B (0-1 or 0-255), white or black");
   render->add_option("--ssaa", r.supersample, "Supersampling factor")->check(CLI::Range(1, 4));
   add_choice<lsys::extract::Up>(*render, "--up", r.up,
-                                {{"z", lsys::extract::Up::Z},
-                                 {"y", lsys::extract::Up::Y},
-                                 {"x", lsys::extract::Up::X}},
+                                up_axes(),
                                 "A point cloud's up axis, as for extract: z (default), y or x");
   render->add_flag("--steps", r.steps, "Draw every derivation step 0..n into one contact sheet");
   render->add_flag("--same-scale", r.same_scale,
@@ -188,9 +191,7 @@ int main(int argc, char** argv) {
                       "SKELETON.csv: node_id,parent_id,x,y,z,radius in the cloud's frame");
   extract->add_option("--report", ex.report, "REPORT.json: what was measured and written");
   add_choice<lsys::extract::Up>(*extract, "--up", ex.read.up,
-                                {{"z", lsys::extract::Up::Z},
-                                 {"y", lsys::extract::Up::Y},
-                                 {"x", lsys::extract::Up::X}},
+                                up_axes(),
                                 "The cloud's up axis: z (default), y or x");
   extract->add_flag("--skip-invalid", ex.read.skip_invalid,
                     "Drop points with a coordinate that is not finite or more than 1e7 from "

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -11,6 +12,14 @@ namespace lsys::extract {
 namespace {
 
 using Vec2 = Eigen::Vector2d;
+
+// Two unit vectors across `axis`, with it a right-handed frame.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> across(const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d helper =
+      std::abs(axis.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d e1 = axis.cross(helper).normalized();
+  return {e1, axis.cross(e1)};
+}
 
 // The largest angular gap (radians) of the points around c.
 double largest_gap(const std::vector<Vec2>& p, const Vec2& c) {
@@ -89,9 +98,8 @@ Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vec
   for (const auto& q : points) centroid += q;
   centroid /= static_cast<double>(points.size());
   s.center = centroid;
-  const Eigen::Vector3d helper =
-      std::abs(axis.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d e1 = axis.cross(helper).normalized(), e2 = axis.cross(e1);
+  const auto frame = across(axis);
+  const Eigen::Vector3d &e1 = frame.first, &e2 = frame.second;
   std::vector<Vec2> p(points.size());
   double spread = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -143,8 +151,8 @@ Section fit_cylinder(const std::vector<Eigen::Vector3d>& points, const Eigen::Ve
   double r = start.radius;
   const std::size_t stride = std::max<std::size_t>(1, points.size() / 1024);
   for (int it = 0; it < 10; ++it) {
-    const Vec3 helper = std::abs(d.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
-    const Vec3 e1 = d.cross(helper).normalized(), e2 = d.cross(e1);
+    const auto frame = across(d);
+    const Vec3 &e1 = frame.first, &e2 = frame.second;
     Eigen::Matrix<double, 5, 5> JtJ = Eigen::Matrix<double, 5, 5>::Zero();
     Eigen::Matrix<double, 5, 1> Jtf = Eigen::Matrix<double, 5, 1>::Zero();
     for (std::size_t i = 0; i < points.size(); i += stride) {

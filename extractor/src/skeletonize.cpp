@@ -256,6 +256,13 @@ class Skeletonizer {
 
   double weight(std::uint32_t v) const { return vox_.first[v + 1] - vox_.first[v]; }
 
+  // Calls f(neighbour, weight) for every graph and bridge edge of voxel v.
+  template <class F>
+  void each_edge(std::uint32_t v, F&& f) const {
+    for (std::uint32_t k = graph_.begin[v]; k < graph_.begin[v + 1]; ++k) f(graph_.to[k], graph_.weight[k]);
+    for (auto [j, w] : bridges_[v]) f(j, w);
+  }
+
   // A cluster's centroid: its voxels' centres weighted by their point counts.
   void recentre(Cluster& c) const {
     c.centroid = Vec::Zero();
@@ -346,13 +353,9 @@ class Skeletonizer {
       if (!removed_[i])
         layer_[i] = static_cast<int>(std::floor(level(static_cast<std::uint32_t>(i)) / st_.interval));
     UnionFind uf(n);
-    auto each_edge = [&](std::uint32_t i, auto&& f) {
-      for (std::uint32_t k = graph_.begin[i]; k < graph_.begin[i + 1]; ++k) f(graph_.to[k]);
-      for (auto [j, w] : bridges_[i]) f(j);
-    };
     for (std::uint32_t i = 0; i < n; ++i)
       if (layer_[i] >= 0)
-        each_edge(i, [&](std::uint32_t j) {
+        each_edge(i, [&](std::uint32_t j, double) {
           if (layer_[j] == layer_[i]) uf.unite(i, j);
         });
     cluster_of_.assign(n, kNone);
@@ -374,7 +377,7 @@ class Skeletonizer {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     for (std::uint32_t i = 0; i < n; ++i)
       if (layer_[i] >= 0)
-        each_edge(i, [&](std::uint32_t j) {
+        each_edge(i, [&](std::uint32_t j, double) {
           if (layer_[j] >= 0 && cluster_of_[j] != cluster_of_[i])
             pairs.emplace_back(cluster_of_[i], cluster_of_[j]);
         });
@@ -611,12 +614,8 @@ void Skeletonizer::split_merged(std::vector<Section>& first) {
     std::vector<std::size_t> label(voxels.size(), kids.size());
     using Item = std::tuple<double, std::uint32_t, std::size_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    auto edges = [&](std::uint32_t v, auto&& f) {
-      for (std::uint32_t k = graph_.begin[v]; k < graph_.begin[v + 1]; ++k) f(graph_.to[k], graph_.weight[k]);
-      for (auto [j, w] : bridges_[v]) f(j, w);
-    };
     for (std::uint32_t i = 0; i < voxels.size(); ++i)
-      edges(voxels[i], [&](std::uint32_t j, double w) {
+      each_edge(voxels[i], [&](std::uint32_t j, double w) {
         const auto k = std::find(kids.begin(), kids.end(), cluster_of_[j]) - kids.begin();
         if (k < static_cast<std::ptrdiff_t>(kids.size())) queue.emplace(w, i, static_cast<std::size_t>(k));
       });
@@ -625,7 +624,7 @@ void Skeletonizer::split_merged(std::vector<Section>& first) {
       queue.pop();
       if (di >= d[i]) continue;
       d[i] = di, label[i] = k;
-      edges(voxels[i], [&, at = di, kid = k](std::uint32_t j, double w) {
+      each_edge(voxels[i], [&, at = di, kid = k](std::uint32_t j, double w) {
         if (cluster_of_[j] == c && at + w < d[slot[j]]) queue.emplace(at + w, slot[j], kid);
       });
     }
@@ -652,9 +651,10 @@ void Skeletonizer::split_merged(std::vector<Section>& first) {
       if (usable[g]) continue;
       std::size_t best = kids.size();
       double near = kInf;
-      for (std::size_t h = 0; h < kids.size(); ++h)
-        if (usable[h] && (first[kids[h]].center - first[kids[g]].center).norm() < near)
-          near = (first[kids[h]].center - first[kids[g]].center).norm(), best = h;
+      for (std::size_t h = 0; h < kids.size(); ++h) {
+        const double dist = (first[kids[h]].center - first[kids[g]].center).norm();
+        if (usable[h] && dist < near) near = dist, best = h;
+      }
       together.unite(static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(best < kids.size() ? best : 0));
     }
     std::size_t groups = 0;

@@ -149,7 +149,7 @@ struct Target {
     double len2 = ab.squaredNorm();
     double t = len2 > 0 ? std::clamp((q - a.position).dot(ab) / len2, 0.0, 1.0) : 0.0;
     return {(q - (a.position + t * ab)).norm(),
-            radii == Radii::Taper ? a.radius + t * (b.radius - a.radius) : b.radius};
+            edge_radius(a, b, t, radii)};
   }
 
   // Distance from q to the skeleton and the radius there (kInf, 0 when it has no nodes).

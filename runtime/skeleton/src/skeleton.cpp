@@ -236,7 +236,7 @@ std::vector<Sample> resample(const Skeleton& s, double step, Radii radii) {
     for (std::size_t k = 0; k < n; ++k) {
       double t = (static_cast<double>(k) + 0.5) / pieces;
       out.push_back({a.position + t * (b.position - a.position),
-                     radii == Radii::Taper ? a.radius + t * (b.radius - a.radius) : b.radius,
+                     edge_radius(a, b, t, radii),
                      length / pieces, i});
     }
   }

@@ -28,6 +28,11 @@ struct Node {
 // edge (PypeTree's models).
 enum class Radii { Segment, Taper };
 
+// The radius at t (0 to 1) along the edge from node a to its child b.
+inline double edge_radius(const Node& a, const Node& b, double t, Radii radii) {
+  return radii == Radii::Taper ? a.radius + t * (b.radius - a.radius) : b.radius;
+}
+
 struct Skeleton {
   std::vector<Node> nodes;
 };
