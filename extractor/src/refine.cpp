@@ -150,7 +150,34 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
   compact(s, removed);
 }
 
-void smooth(std::vector<SkeletonNode>& s, int iterations) {
+void straighten_tips(std::vector<SkeletonNode>& s, std::size_t span) {
+  const auto children = child_lists(s);
+  std::vector<std::size_t> chain;
+  for (std::size_t tip = 1; tip < s.size(); ++tip) {
+    if (!children[tip].empty()) continue;
+    chain.assign(1, tip);
+    for (std::size_t i = tip; s[i].parent >= 0 && children[parent_of(s, i)].size() == 1;) {
+      i = parent_of(s, i);
+      chain.push_back(i);
+    }
+    std::size_t end = 1;
+    while (end < chain.size() &&
+           (s[chain[end]].position - s[tip].position).norm() < 2 * s[chain[end]].radius)
+      ++end;
+    if (end < 2 || end + 2 > chain.size()) continue;  // a thin branch's tip: one section
+    std::vector<Vec> before;
+    for (std::size_t k = std::min(chain.size(), end + span); k-- > end;)
+      before.push_back(s[chain[k]].position);
+    Vec mean;
+    const Vec d = line_direction(before, mean);
+    for (std::size_t k = 0; k < end; ++k) {
+      Vec& p = s[chain[k]].position;
+      p = mean + d * (p - mean).dot(d);
+    }
+  }
+}
+
+void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
   const auto children = child_lists(s);
   auto interior = [&](std::size_t i) { return i > 0 && children[i].size() == 1; };
   for (int it = 0; it < iterations; ++it) {
@@ -187,10 +214,13 @@ void smooth(std::vector<SkeletonNode>& s, int iterations) {
     if (!window.empty()) std::nth_element(window.begin(), mid, window.end());
     radius[i] = window.empty() ? 0 : *mid;
   }
-  // A branch is no thicker than what carries it (leaf clutter and forks fit wide sections):
-  // each node no thicker than the median of its three nearest ancestors, already capped, so
-  // that one section fitted too small does not thin the whole branch above it. A node with
-  // no measured radius near it takes that median.
+  // A branch is no thicker than what carries it (leaf clutter, forks and the noise of thin
+  // twigs fit wide sections): each node no thicker than the median of its three nearest
+  // ancestors, already capped, so that one section fitted too small does not thin the whole
+  // branch above it. A node with no measured radius near it takes that median. Radii of at
+  // least `measured` stand as they are: such a section holds points enough that its radius
+  // is not noise, and capped, a stretch of stem shaded down to a partial arc (fitted small)
+  // would thin the whole stem above it.
   s[0].radius = radius[0];
   for (std::size_t i = 1; i < s.size(); ++i) {
     std::array<double, 3> up{};
@@ -203,7 +233,7 @@ void smooth(std::vector<SkeletonNode>& s, int iterations) {
     double cap = up[0];
     if (n == 2) cap = std::max(up[0], up[1]);
     if (n == 3) cap = std::max(std::min(up[0], up[1]), std::min(std::max(up[0], up[1]), up[2]));
-    s[i].radius = radius[i] > 0 ? std::min(radius[i], cap) : cap;
+    s[i].radius = radius[i] >= measured ? radius[i] : radius[i] > 0 ? std::min(radius[i], cap) : cap;
   }
 }
 

@@ -21,8 +21,13 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
 
 // Smooths chain interior positions (binomial 1-2-1, `iterations` times), leaving the root,
 // forks and tips in place, takes running medians of the radii along each chain, and makes
-// no node thicker than the median of its three nearest ancestors.
-void smooth(std::vector<SkeletonNode>& s, int iterations);
+// no node thinner than `measured` thicker than the median of its three nearest ancestors.
+void smooth(std::vector<SkeletonNode>& s, int iterations, double measured);
+
+// A branch's end is cut square by no layer: its last layers hold part of its ring, whose
+// sections sit to one side. Where two or more nodes lie within two radii of a tip, they
+// move onto the line through the `span` nodes before them (when there are two or more).
+void straighten_tips(std::vector<SkeletonNode>& s, std::size_t span);
 
 // The children of every node.
 std::vector<std::vector<std::size_t>> child_lists(const std::vector<SkeletonNode>& s);

@@ -704,7 +704,8 @@ void Skeletonizer::postprocess(Tree& tree) {
   }
   st_.pruned = prune_twigs(s, 0.8 * st_.interval);
   place_forks(s, 4, 2 * st_.interval);
-  smooth(s, 3);
+  smooth(s, 3, 4 * spacing_);
+  straighten_tips(s, 4);
 }
 
 }  // namespace
