@@ -1,19 +1,23 @@
 // The skeletonizer: voxel downsampling → neighbourhood graph → noise removal (isolated points
 // and fragments that no short gap joins to the tree) → root (the largest cluster of the
-// lowest layer) → distance from the root (geodesic over the graph, or height) → layers →
-// clusters per layer (cross-sections) → a tree over the clusters → fitted sections, with
-// arcs of one stem joined and the sections of arms merged above their fork split among them
-// → pruning of spurious twigs, fork placement and smoothing.
+// lowest layer) → distance from the root (geodesic over the graph, along thick stems' axes,
+// or height) → layers → clusters per layer (cross-sections) → a tree over the clusters, with
+// gaps that cut a thick branch bridged → fitted sections, with arcs of one stem joined and
+// the sections of arms merged above their fork split among them → pruning of spurious
+// twigs, fork placement, smoothing and straightened tips.
 #include "lsys/extractor/skeletonize.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <queue>
+#include <span>
 #include <tuple>
 #include <thread>
 
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "grid.hpp"
@@ -171,6 +175,81 @@ Graph neighbourhood(const Voxels& v, double r, double reach, unsigned threads) {
   return g;
 }
 
+// On a stem thicker than the graph's reach, the voxels around a voxel lie on a patch of its
+// surface, and the stem's axis is the direction most nearly perpendicular to the patch
+// normals around it. An edge between two such voxels with the same axis weighs its length
+// as if the stem were shrunk across its axis by kAcross: shortest paths then climb the stem
+// instead of winding around it where the scan leaves gaps (a whorl's limbs shade the stem
+// above them), so that layers of equal distance are rings across the stem, not helices.
+// Thin branches, whose neighbourhoods are lines, keep their lengths.
+constexpr double kAcross = 0.2;
+
+void follow_axes(Graph& g, const Voxels& v, unsigned threads) {
+  using Eigen::Matrix3d;
+  const std::size_t n = v.centers.size();
+  auto neighbours = [&](std::size_t i) {
+    return std::span(g.to.data() + g.begin[i], g.to.data() + g.begin[i + 1]);
+  };
+  // The normal of each surface voxel: its neighbourhood spreads in two directions, not one.
+  std::vector<Vec> normal(n, Vec::Zero());
+  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      if (g.degree(i) < 4) continue;
+      Vec mean = v.centers[i];
+      for (std::uint32_t j : neighbours(i)) mean += v.centers[j];
+      mean /= static_cast<double>(g.degree(i) + 1);
+      Matrix3d cov = (v.centers[i] - mean) * (v.centers[i] - mean).transpose();
+      for (std::uint32_t j : neighbours(i))
+        cov += (v.centers[j] - mean) * (v.centers[j] - mean).transpose();
+      Eigen::SelfAdjointEigenSolver<Matrix3d> eig;
+      eig.computeDirect(cov);
+      const Vec& l = eig.eigenvalues();
+      if (l(0) < 0.25 * l(1) && l(1) > 0.25 * l(2)) normal[i] = eig.eigenvectors().col(0);
+    }
+  });
+  // The axis: least aligned with the normals of the voxel and of its neighbours two edges
+  // out (summed over paths), where they turn around it (a surface that curves one way only).
+  std::vector<Eigen::Matrix3f> near(n, Eigen::Matrix3f::Zero());
+  std::vector<int> count(n, 0);
+  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      if (normal[i].isZero()) continue;
+      Eigen::Matrix3d m = normal[i] * normal[i].transpose();
+      count[i] = 1;
+      for (std::uint32_t j : neighbours(i))
+        if (!normal[j].isZero()) m += normal[j] * normal[j].transpose(), ++count[i];
+      near[i] = m.cast<float>();
+    }
+  });
+  std::vector<Vec> axis(n, Vec::Zero());
+  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      if (normal[i].isZero()) continue;
+      Matrix3d m = normal[i] * normal[i].transpose();
+      int total = 1;
+      for (std::uint32_t j : neighbours(i))
+        if (count[j] > 0) m += near[j].cast<double>(), total += count[j];
+      if (total < 8) continue;
+      Eigen::SelfAdjointEigenSolver<Matrix3d> eig;
+      eig.computeDirect(m);
+      if (eig.eigenvalues()(0) < 0.3 * eig.eigenvalues()(1)) axis[i] = eig.eigenvectors().col(0);
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    if (axis[i].isZero()) continue;
+    for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
+      const Vec& other = axis[g.to[k]];
+      const double c = axis[i].dot(other);
+      if (other.isZero() || std::abs(c) < 0.9) continue;
+      const Vec t = (c > 0 ? Vec(axis[i] + other) : Vec(axis[i] - other)).normalized();
+      const Vec d = v.cells[g.to[k]] - v.cells[i];
+      const double along = d.dot(t);
+      const double across2 = std::max(0.0, d.squaredNorm() - along * along);
+      g.weight[k] = static_cast<float>(std::sqrt(along * along + kAcross * kAcross * across2));
+    }
+  }
+}
+
 // Shortest-path distances over the graph (plus extra bridge edges) from `sources`, which
 // start at `start` each.
 std::vector<double> dijkstra(const Graph& g,
@@ -220,6 +299,7 @@ class Skeletonizer {
     vox_ = voxelize(cloud_, st_.voxel, threads_);
     progress("neighbourhood graph", 0.15);
     graph_ = neighbourhood(vox_, radius_, st_.interval * 1.5, threads_);
+    if (o_.slicing == Slicing::Geodesic) follow_axes(graph_, vox_, threads_);
     removed_.assign(vox_.centers.size(), 0);
     for (std::size_t i = 0; i < vox_.centers.size(); ++i) removed_[i] = graph_.degree(i) < 2;
     progress("distances", 0.3);
@@ -227,6 +307,12 @@ class Skeletonizer {
     progress("layers", 0.5);
     cluster_layers();
     link_clusters();
+    if (join_gaps()) {
+      reach();
+      cluster_layers();
+      link_clusters();
+    }
+    count_noise();
     progress("cross-sections", 0.7);
     Tree tree = fit_sections();
     progress("pruning", 0.9);
@@ -296,14 +382,21 @@ class Skeletonizer {
         mass[r] += weight(i);
         if (root == kNone || mass[r] > mass[root]) root = r;
       }
-    std::vector<std::pair<std::uint32_t, double>> sources;
+    sources_.clear();
     for (std::uint32_t i = 0; i < n; ++i)
       if (in_base(i) && base.find(i) == root)
-        sources.emplace_back(i, o_.slicing == Slicing::Height ? 0.0 : vox_.centers[i].z() - zmin);
+        sources_.emplace_back(i, o_.slicing == Slicing::Height ? 0.0 : vox_.centers[i].z() - zmin);
     bridges_.assign(n, {});
+    reach();
+  }
+
+  // Distances from the sources over the graph and bridges; each fragment not reached gets a
+  // bridge from its voxel nearest a reached one, up to 4 layers away, and so on.
+  void reach() {
+    const std::size_t n = vox_.centers.size();
     const double gap = 4 * st_.interval;
     for (int round = 0; round < 16; ++round) {
-      dist_ = dijkstra(graph_, bridges_, sources, removed_);
+      dist_ = dijkstra(graph_, bridges_, sources_, removed_);
       std::vector<Vec> reached;
       std::vector<std::uint32_t> reached_id;
       for (std::uint32_t i = 0; i < n; ++i)
@@ -333,12 +426,68 @@ class Skeletonizer {
         }
       if (!joined) break;
     }
+  }
+
+  // Voxels no bridge reaches are noise.
+  void count_noise() {
+    const std::size_t n = vox_.centers.size();
     for (std::size_t i = 0; i < n; ++i)
       if (dist_[i] == kInf && !removed_[i]) removed_[i] = 1;
     for (std::size_t i = 0; i < n; ++i) {
       if (removed_[i]) st_.noise += static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
       else st_.kept += static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
     }
+  }
+
+  // A scan's gap (occlusion) can cut a branch: its part beyond the gap is then reached through
+  // whatever touches it (a neighbour's twigs), backwards from its far end, and the near part
+  // ends in a tip as thick as the branch, which no branch does. Such a tip (its parent's or
+  // grandparent's section at least two spacings in radius: the tip's own is often a few
+  // points) whose axis points, across up to 4 layers and within 30 degrees, at a voxel reached
+  // by a route at least a layer longer than across the gap, and reached from ahead (its
+  // cluster's parent lies beyond it, within 45 degrees of the axis), gets a bridge to the
+  // nearest such voxel. Returns whether it made one.
+  bool join_gaps() {
+    const double gap = 4 * st_.interval;
+    std::vector<Vec> reached;
+    std::vector<std::uint32_t> reached_id;
+    for (std::uint32_t i = 0; i < vox_.centers.size(); ++i)
+      if (dist_[i] < kInf) reached.push_back(vox_.centers[i]), reached_id.push_back(i);
+    const Grid grid(reached, gap);
+    bool joined = false;
+    for (const Cluster& c : clusters_) {
+      if (!c.children.empty() || c.parent == kNone) continue;
+      const std::uint32_t up = clusters_[c.parent].parent;
+      if (up == kNone) continue;
+      const Vec to_tip = c.centroid - clusters_[up].centroid;
+      if (!(to_tip.norm() > 0)) continue;
+      const Vec a = to_tip.normalized();
+      if (std::max(fit_alone(clusters_[c.parent].voxels, a).radius,
+                   fit_alone(clusters_[up].voxels, a).radius) < 2 * spacing_)
+        continue;
+      std::uint32_t u = c.voxels.front();
+      for (std::uint32_t v : c.voxels)
+        if (dist_[v] > dist_[u]) u = v;
+      double best = kInf;
+      std::uint32_t to = kNone;
+      grid.within(vox_.centers[u], gap, [&](std::uint32_t j, double d2) {
+        const std::uint32_t v = reached_id[j];
+        const Vec d = vox_.centers[v] - vox_.centers[u];
+        const double l = std::sqrt(d2);
+        if (!(l < best) || d.dot(a) < std::cos(std::numbers::pi / 6) * l ||
+            !(dist_[v] > dist_[u] + l + st_.interval))
+          return;
+        const Cluster& t = clusters_[cluster_of_[v]];
+        if (t.parent == kNone) return;
+        const Vec front = t.centroid - clusters_[t.parent].centroid;
+        if (front.dot(a) < -std::cos(std::numbers::pi / 4) * front.norm()) best = l, to = v;
+      });
+      if (to == kNone) continue;
+      bridges_[u].emplace_back(to, best);
+      bridges_[to].emplace_back(u, best);
+      joined = true;
+    }
+    return joined;
   }
 
   double level(std::uint32_t i) const {
@@ -348,6 +497,7 @@ class Skeletonizer {
   // Clusters: connected parts of each layer (graph and bridge edges within the layer).
   void cluster_layers() {
     const std::size_t n = vox_.centers.size();
+    clusters_.clear();
     layer_.assign(n, -1);
     for (std::size_t i = 0; i < n; ++i)
       if (!removed_[i])
@@ -526,6 +676,7 @@ class Skeletonizer {
   Graph graph_;
   std::vector<char> removed_;
   std::vector<std::vector<std::pair<std::uint32_t, double>>> bridges_;
+  std::vector<std::pair<std::uint32_t, double>> sources_;
   std::vector<double> dist_;
   std::vector<int> layer_;
   std::vector<std::uint32_t> cluster_of_;

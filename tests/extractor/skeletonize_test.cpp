@@ -1,10 +1,13 @@
 // The skeletonizer on clouds built in code (points on cylinder surfaces, with noise): a
 // straight stem, Y and K forks, a horizontal branch under both slicings; and on a virtual
 // scan of a small tree against its true skeleton; errors; thread-count independence.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 #include <tuple>
+#include <utility>
 
 #include "lsys/extractor/skeletonize.hpp"
 #include "lsys/scan/scan.hpp"
@@ -70,6 +73,28 @@ struct Truth {
     return id;
   }
 };
+
+// A virtual scan of the tree that `source` grows (3 stations, 2 mm noise, 0.05 degree steps,
+// 24-sided tubes), and its true skeleton.
+std::pair<Cloud, lsys::skeleton::Skeleton> scan_tree(const std::string& source) {
+  const auto p = lsys::test::compile_ok(source);
+  lsys::derive::Options d;
+  d.steps = p.derivation_length;
+  const auto g = lsys::turtle::interpret(p, lsys::derive::derive(p, d).string);
+  lsys::mesh::Options mo;
+  mo.tube_sides = 24;
+  lsys::scan::ScanOptions so;
+  so.noise_sigma = 0.002;
+  so.angular_step_deg = 0.05;
+  const auto scanned = lsys::scan::scan(lsys::mesh::build(g, mo), so);
+  Cloud c;
+  for (std::size_t i = 0; i + 2 < scanned.xyz.size(); i += 3)
+    c.points.emplace_back(scanned.xyz[i], scanned.xyz[i + 1], scanned.xyz[i + 2]);
+  lsys::skeleton::Skeleton truth;
+  for (const auto& n : lsys::scan::truth_skeleton(g))
+    truth.nodes.push_back({n.id, n.parent, n.position, n.radius});
+  return {std::move(c), std::move(truth)};
+}
 
 }  // namespace
 
@@ -198,26 +223,11 @@ TEST_CASE("skeletonize: geodesic slicing keeps a horizontal branch whole; height
 }
 
 TEST_CASE("skeletonize: a virtual scan of a small tree against its true skeleton") {
-  const auto p = lsys::test::compile_ok(R"(
+  const auto [c, truth] = scan_tree(R"(
     derivation length: 3
     axiom: !(0.12) F(1.2) A(0.8, 0.08)
     A(l, w) --> !(w) F(l) [ &(40) A(l * 0.8, w * 0.7) ] /(137.5) [ &(40) A(l * 0.8, w * 0.7) ]
   )");
-  lsys::derive::Options d;
-  d.steps = p.derivation_length;
-  const auto g = lsys::turtle::interpret(p, lsys::derive::derive(p, d).string);
-  lsys::mesh::Options mo;
-  mo.tube_sides = 24;
-  lsys::scan::ScanOptions so;
-  so.noise_sigma = 0.002;
-  so.angular_step_deg = 0.05;
-  const auto scanned = lsys::scan::scan(lsys::mesh::build(g, mo), so);
-  Cloud c;
-  for (std::size_t i = 0; i + 2 < scanned.xyz.size(); i += 3)
-    c.points.emplace_back(scanned.xyz[i], scanned.xyz[i + 1], scanned.xyz[i + 2]);
-  lsys::skeleton::Skeleton truth;
-  for (const auto& n : lsys::scan::truth_skeleton(g))
-    truth.nodes.push_back({n.id, n.parent, n.position, n.radius});
   Options o;
   o.threads = 1;
   const Tree one = extract_tree(c, o);
@@ -235,6 +245,65 @@ TEST_CASE("skeletonize: a virtual scan of a small tree against its true skeleton
     CHECK(two.skeleton[i].position == one.skeleton[i].position);
     CHECK(two.skeleton[i].parent == one.skeleton[i].parent);
   }
+}
+
+TEST_CASE("skeletonize: a trunk shaded by whorls of limbs keeps its axis between them") {
+  // Whorls of five horizontal limbs shade the trunk above them from the stations below, so
+  // that shortest paths over its surface wind around it and layers of equal distance become
+  // helices, whose sections lie to one side: with distances over the surface, 27 of this
+  // trunk's 55 nodes between whorls lie more than 2 cm off its axis.
+  const auto [c, truth] = scan_tree(R"(
+    derivation length: 7
+    axiom: !(0.32) F(1.6) T(0.62, 0.26)
+    T(l, w) --> !(w) F(l) [ &(88) B(0.55, w*0.45) ] /(72) [ &(88) B(0.55, w*0.45) ] /(72) [ &(88) B(0.55, w*0.45) ] /(72) [ &(88) B(0.55, w*0.45) ] /(72) [ &(88) B(0.55, w*0.45) ] /(36) T(l*0.97, w*0.87)
+    B(l, w) --> !(w) F(l) [ +(55) C(l*0.55, max(w*0.55, 0.005)) ] [ -(55) C(l*0.55, max(w*0.55, 0.005)) ] B(l*0.93, max(w*0.8, 0.005))
+    C(l, w) --> !(w) F(l) C(l*0.85, max(w*0.8, 0.005))
+  )");
+  // The trunk's nodes at least 0.15 m from a whorl, below the last two.
+  std::vector<double> whorls;
+  for (const auto& n : truth.nodes)
+    if (n.position.head<2>().norm() < 1e-9) whorls.push_back(n.position.z());
+  std::sort(whorls.begin(), whorls.end());
+  REQUIRE(whorls.size() > 5);
+  const Tree t = extract_tree(c);
+  std::size_t trunk = 0, off = 0;
+  for (const auto& n : t.skeleton) {
+    const double r = n.position.head<2>().norm(), z = n.position.z();
+    if (r > 0.2 || z < 1.7 || z > whorls[whorls.size() - 2]) continue;
+    if (std::any_of(whorls.begin(), whorls.end(), [&](double w) { return std::abs(z - w) < 0.15; }))
+      continue;
+    ++trunk;
+    off += r > 0.02;
+  }
+  REQUIRE(trunk > 10);
+  CHECK(off * 10 < trunk);
+}
+
+TEST_CASE("skeletonize: a limb cut by a gap in the scan is grown from its base across it") {
+  // A limb leaves the stem at 45 degrees; 4 cm of it, 0.25 m out, hold no point, and a twig
+  // from the stem's top touches its tip. Without a bridge across the gap, the limb beyond it
+  // is reached through the twig and grows backwards, from its tip down to the gap.
+  std::mt19937 rng(5);
+  Cloud c, limb;
+  add_cylinder(c, {0, 0, 0}, {0, 0, 1.5}, 0.04, 0.006, 0.001, rng);
+  const Vector3d base(0, 0, 0.5), d = Vector3d(1, 0, 1).normalized(), tip = base + d;
+  add_cylinder(limb, base, tip, 0.025, 0.006, 0.001, rng);
+  for (const auto& p : limb.points) {
+    const double t = (p.cast<double>() - base).dot(d);
+    if (t < 0.25 || t > 0.29) c.points.push_back(p);
+  }
+  add_cylinder(c, {0, 0, 1.5}, tip + Vector3d(0, 0, 0.03), 0.006, 0.006, 0.001, rng);
+  const Tree t = extract_tree(c);
+  std::size_t beyond = 0, backwards = 0;
+  for (const auto& n : t.skeleton) {
+    const Vector3d v = n.position - base;
+    const double along = v.dot(d);
+    if (n.parent < 0 || along < 0.35 || along > 0.9 || (v - along * d).norm() > 0.02) continue;
+    ++beyond;
+    backwards += (n.position - t.skeleton[static_cast<std::size_t>(n.parent)].position).dot(d) < 0;
+  }
+  CHECK(beyond > 10);
+  CHECK(backwards == 0);
 }
 
 TEST_CASE("skeletonize: clouds with no tree in them are errors") {
