@@ -312,7 +312,7 @@ class Skeletonizer {
       cluster_layers();
       link_clusters();
     }
-    count_noise();
+    count_points();
     progress("cross-sections", 0.7);
     Tree tree = fit_sections();
     progress("pruning", 0.9);
@@ -391,7 +391,8 @@ class Skeletonizer {
   }
 
   // Distances from the sources over the graph and bridges; each fragment not reached gets a
-  // bridge from its voxel nearest a reached one, up to 4 layers away, and so on.
+  // bridge from its voxel nearest a reached one, up to 4 layers away, and so on. Voxels no
+  // bridge reaches are removed as noise.
   void reach() {
     const std::size_t n = vox_.centers.size();
     const double gap = 4 * st_.interval;
@@ -426,13 +427,13 @@ class Skeletonizer {
         }
       if (!joined) break;
     }
-  }
-
-  // Voxels no bridge reaches are noise.
-  void count_noise() {
-    const std::size_t n = vox_.centers.size();
     for (std::size_t i = 0; i < n; ++i)
       if (dist_[i] == kInf && !removed_[i]) removed_[i] = 1;
+  }
+
+  // The points kept, and those dropped as noise (isolated, or in fragments no bridge reaches).
+  void count_points() {
+    const std::size_t n = vox_.centers.size();
     for (std::size_t i = 0; i < n; ++i) {
       if (removed_[i]) st_.noise += static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
       else st_.kept += static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
