@@ -217,23 +217,29 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
   // A branch is no thicker than what carries it (leaf clutter, forks and the noise of thin
   // twigs fit wide sections): each node no thicker than the median of its three nearest
   // ancestors, already capped, so that one section fitted too small does not thin the whole
-  // branch above it. A node with no measured radius near it takes that median. Radii of at
-  // least `measured` stand as they are: such a section holds points enough that its radius
-  // is not noise, and capped, a stretch of stem shaded down to a partial arc (fitted small)
-  // would thin the whole stem above it.
+  // branch above it. A node with no measured radius near it takes that median. A radius of
+  // at least `measured`, whose section holds points enough that noise does not inflate it,
+  // is capped only by the largest of its ten nearest ancestors: capped by the median of
+  // three, a stretch of stem shaded down to a partial arc (fitted small) would thin the whole
+  // stem above it, while a leafy crown's wide sections still take their branches' radii.
+  constexpr std::size_t kReach = 10;
   s[0].radius = radius[0];
   for (std::size_t i = 1; i < s.size(); ++i) {
     std::array<double, 3> up{};
     std::size_t n = 0;
-    for (std::size_t a = i; n < up.size() && s[a].parent >= 0; ++n) {
+    double largest = 0;
+    for (std::size_t a = i, k = 0; k < kReach && s[a].parent >= 0; ++k) {
       a = parent_of(s, a);
-      up[n] = s[a].radius;
+      if (n < up.size()) up[n++] = s[a].radius;
+      largest = std::max(largest, s[a].radius);
     }
     // The median (of two, the larger).
     double cap = up[0];
     if (n == 2) cap = std::max(up[0], up[1]);
     if (n == 3) cap = std::max(std::min(up[0], up[1]), std::min(std::max(up[0], up[1]), up[2]));
-    s[i].radius = radius[i] >= measured ? radius[i] : radius[i] > 0 ? std::min(radius[i], cap) : cap;
+    s[i].radius = radius[i] >= measured ? std::min(radius[i], largest)
+                  : radius[i] > 0       ? std::min(radius[i], cap)
+                                        : cap;
   }
 }
 

@@ -21,7 +21,8 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
 
 // Smooths chain interior positions (binomial 1-2-1, `iterations` times), leaving the root,
 // forks and tips in place, takes running medians of the radii along each chain, and makes
-// no node thinner than `measured` thicker than the median of its three nearest ancestors.
+// no node thicker than the median of its three nearest ancestors, or, when its radius is at
+// least `measured`, than the largest of its ten nearest.
 void smooth(std::vector<SkeletonNode>& s, int iterations, double measured);
 
 // A branch's end is cut square by no layer: its last layers hold part of its ring, whose
