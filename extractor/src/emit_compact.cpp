@@ -3,23 +3,23 @@
 // parametric productions that grow a tree of the same architecture:
 //
 //   axiom: R                              the root (layer 1)
-//   R --> [side segments B] &(Lean) !(Width0) F(Length0) A(2, Length0, Width0)
-//   A(i, l, w) : i < Layers --> <class c: side children B, main child A> : PLeader<c>
-//   B(i, l, w) : i < Layers --> <class c: all children B; a tip: nothing> : PSide<c>[i - 1]
+//   R --> [side segments B] &(Lean) !(Width0) F(Length0) A(2, Width0)
+//   A(i, w) : i < Layers --> <class c: side children B, main child A> : PLeader<c>
+//   B(i, w) : i < Layers --> <class c: all children B; a tip: nothing> : PSide<c>[i - 1]
 //
-// A(i, l, w) and B(i, l, w) are nodes of layer i whose incoming segment has length l and
-// diameter w. A is the leader, which reaches the last layer: at every fork the main child is
-// the one with the deepest subtree (then the straightest), and the leader follows the main
-// children from the root. A leader node never ends: it forks with the class frequencies of
-// the leader's nodes, constants that the compiler checks sum to 1. A side node ends (a tip)
-// or forks with the frequencies of the side nodes of its layer, tables by layer whose entries
-// sum to 1 layer by layer, so that the expected number of branches per layer follows the
-// measured tree. Derivation step i rewrites the nodes of layer i, so the derivation length is
-// the number of layers and the nodes of the last one stay tips. Also fitted, each a define:
-// the angle of the main and of the side children from the parent's end direction per class,
-// the divergence (roll) between the side branches of successive forks on an axis, the
-// geometric length ratios child / parent, the mean radius attenuation per layer, and a
-// tropism toward -Z that bends the heading after each segment as the segments bend.
+// A(i, w) and B(i, w) are nodes of layer i whose incoming segment has diameter w. A is the leader,
+// which reaches the last layer: at every fork the main child is the one with the deepest subtree
+// (then the straightest), and the leader follows the main children from the root. A leader node
+// never ends: it forks with the class frequencies of the leader's nodes, constants that the
+// compiler checks sum to 1. A side node ends (a tip) or forks with the frequencies of the side
+// nodes of its layer, tables by layer whose entries sum to 1 layer by layer, so that the expected
+// number of branches per layer follows the measured tree. Derivation step i rewrites the nodes of
+// layer i, so the derivation length is the number of layers and the nodes of the last one stay
+// tips. Also fitted, each a define and each a median: the angle of the main and of the side
+// children from the parent's end direction per class, the divergence (roll) between the side
+// branches of successive forks on an axis, the segment lengths per layer, the radius attenuation
+// per layer (at most 1), and a tropism toward -Z that bends the heading after each segment as the
+// segments bend.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -52,14 +52,19 @@ double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return degrees(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)));
 }
 
-struct Mean {
-  double sum = 0;
-  std::size_t n = 0;
-  void add(double v) {
-    sum += v;
-    ++n;
+// The statistics are medians: on a real scan's skeleton a few short, noisy segments (a
+// fork's stub, a radius fitted on leaves) would pull a mean far from the typical value.
+struct Median {
+  std::vector<double> values;
+  void add(double v) { values.push_back(v); }
+  double value(double fallback) const {
+    if (values.empty()) return fallback;
+    std::vector<double> v = values;
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    if (v.size() % 2) return *mid;
+    return (*mid + *std::max_element(v.begin(), mid)) / 2;
   }
-  double value(double fallback) const { return n ? sum / static_cast<double>(n) : fallback; }
 };
 
 // The geometry of the measured tree that the fit reads.
@@ -129,10 +134,11 @@ struct Fit {
   int layers = 0;
   std::size_t root_children = 0;
   double length0 = 0, width0 = 0, lean = 0, root_side = 0;
-  double ratio_main = 1, ratio_side = 1, divergence = kGolden, bend = 0;
+  double leader_divergence = kGolden, divergence = kGolden, bend = 0;
   std::map<std::size_t, double> main_angle, side_angle;  // by number of children
   Frequencies leader, side;                              // over the layers before the last
   std::vector<Frequencies> side_by_layer;                // by layer, from 1
+  std::vector<double> length_main, length_side;          // by segment layer, from 1
   std::vector<double> att_main, att_side;                // by segment layer, from 1
 };
 
@@ -151,7 +157,7 @@ void fit_classes(const Tree& tree, const Shape& shape, Fit& f) {
 }
 
 void fit_angles(const Tree& tree, const Shape& shape, Fit& f) {
-  std::map<std::size_t, Mean> main, side;
+  std::map<std::size_t, Median> main, side;
   for (std::size_t k = 1; k < tree.nodes.size(); ++k) {
     const std::size_t n = tree.nodes[k].children.size();
     for (std::size_t c : tree.nodes[k].children)
@@ -159,7 +165,7 @@ void fit_angles(const Tree& tree, const Shape& shape, Fit& f) {
   }
   for (const auto& [n, m] : main) f.main_angle[n] = emit::significant(m.value(0), kDigits);
   for (const auto& [n, m] : side) f.side_angle[n] = emit::significant(m.value(0), kDigits);
-  Mean root_side;
+  Median root_side;
   for (std::size_t c : tree.nodes[0].children)
     if (c == shape.main_child(0))
       f.lean = emit::significant(angle(shape.chord(c), Eigen::Vector3d::UnitZ()), kDigits);
@@ -168,10 +174,12 @@ void fit_angles(const Tree& tree, const Shape& shape, Fit& f) {
   f.root_side = emit::significant(root_side.value(0), kDigits);
 }
 
-// The mean |roll| about the axis between the first side child of a fork and the first side
-// child of the fork before it, where that fork's main child leads to this one.
+// The median |roll| about the axis between the first side child of a fork and the first side
+// child of the fork before it, where that fork's main child leads to this one: on the leader,
+// and on the other axes (a tree's trunk and its laterals often differ: spiral and planar).
+// Either, when it has no such pair of forks, takes the other's value.
 void fit_divergence(const Tree& tree, const Shape& shape, Fit& f) {
-  Mean m;
+  Median leader, side;
   for (std::size_t n = 1; n < tree.nodes.size(); ++n) {
     const auto p = static_cast<std::size_t>(tree.nodes[n].parent);
     if (tree.nodes[n].children.size() < 2 || tree.nodes[p].children.size() < 2 ||
@@ -182,29 +190,40 @@ void fit_divergence(const Tree& tree, const Shape& shape, Fit& f) {
     a -= a.dot(axis) * axis;
     b -= b.dot(axis) * axis;
     if (a.norm() > 1e-9 && b.norm() > 1e-9)
-      m.add(std::abs(degrees(std::atan2(axis.dot(a.cross(b)), a.dot(b)))));
+      (shape.leader(n) ? leader : side)
+          .add(std::abs(degrees(std::atan2(axis.dot(a.cross(b)), a.dot(b)))));
   }
-  f.divergence = emit::significant(m.value(kGolden), kDigits);
+  f.leader_divergence = emit::significant(leader.value(side.value(kGolden)), kDigits);
+  f.divergence = emit::significant(side.value(leader.value(kGolden)), kDigits);
 }
 
-void fit_ratios(const Tree& tree, const Shape& shape, Fit& f) {
-  Mean main, side;
-  for (std::size_t c = 1; c < tree.nodes.size(); ++c) {
-    const auto k = static_cast<std::size_t>(tree.nodes[c].parent);
-    const double l = tree.segments[c - 1].length;
-    if (k == 0 || l <= 0 || tree.segments[k - 1].length <= 0) continue;
-    (c == shape.main_child(k) ? main : side).add(std::log(l / tree.segments[k - 1].length));
+// LengthMain[i - 1] / LengthSide[i - 1]: the median length of the main / side child
+// segments of layer i; a layer without any takes the median of all. Lengths by layer, not
+// ratios to the parent's: on a real scan's skeleton a fork's stub makes a short parent and a
+// ratio above 1, and ratios compound over the layers.
+void fit_lengths(const Tree& tree, const Shape& shape, Fit& f) {
+  const auto n = static_cast<std::size_t>(f.layers - 1);
+  std::vector<Median> main(n), side(n);
+  Median all_main, all_side;
+  for (const Segment& s : tree.segments) {
+    const bool is_main = shape.main_child(s.start) == s.end;
+    (is_main ? main : side)[static_cast<std::size_t>(s.layer - 1)].add(s.length);
+    (is_main ? all_main : all_side).add(s.length);
   }
-  f.ratio_main = emit::significant(std::exp(main.value(0)), kDigits);
-  f.ratio_side = emit::significant(std::exp(side.value(0)), kDigits);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.length_main.push_back(emit::significant(main[i].value(all_main.value(0)), kDigits));
+    f.length_side.push_back(emit::significant(side[i].value(all_side.value(0)), kDigits));
+  }
 }
 
-// AttMain[i - 1] / AttSide[i - 1]: the mean attenuation of the main / side child segments of
-// layer i (1 for layer 1, the first segments); a layer without any takes the mean of all.
+// AttMain[i - 1] / AttSide[i - 1]: the median attenuation of the main / side child segments
+// of layer i (1 for layer 1, the first segments), at most 1: a branch is no thicker than what
+// carries it, and a product of factors above 1 over many layers would swell the tree. A
+// layer without any takes the median of all.
 void fit_attenuation(const Tree& tree, const Shape& shape, Fit& f) {
   const auto n = static_cast<std::size_t>(f.layers - 1);
-  std::vector<Mean> main(n), side(n);
-  Mean all_main, all_side;
+  std::vector<Median> main(n), side(n);
+  Median all_main, all_side;
   for (const Segment& s : tree.segments) {
     if (s.start == 0) continue;
     const bool is_main = shape.main_child(s.start) == s.end;
@@ -212,8 +231,10 @@ void fit_attenuation(const Tree& tree, const Shape& shape, Fit& f) {
     (is_main ? all_main : all_side).add(s.attenuation);
   }
   for (std::size_t i = 0; i < n; ++i) {
-    f.att_main.push_back(i ? emit::significant(main[i].value(all_main.value(1)), kDigits) : 1);
-    f.att_side.push_back(i ? emit::significant(side[i].value(all_side.value(1)), kDigits) : 1);
+    const double m = std::min(1.0, main[i].value(all_main.value(1)));
+    const double d = std::min(1.0, side[i].value(all_side.value(1)));
+    f.att_main.push_back(i ? emit::significant(m, kDigits) : 1);
+    f.att_side.push_back(i ? emit::significant(d, kDigits) : 1);
   }
 }
 
@@ -243,7 +264,7 @@ Fit fit(const Tree& tree) {
   fit_classes(tree, shape, f);
   fit_angles(tree, shape, f);
   fit_divergence(tree, shape, f);
-  fit_ratios(tree, shape, f);
+  fit_lengths(tree, shape, f);
   fit_attenuation(tree, shape, f);
   fit_bend(tree, shape, f);
   return f;
@@ -280,24 +301,25 @@ double mean_children(const std::map<std::size_t, double>& p) {
   return m;
 }
 
-// A child in a successor: its module and the expressions of its layer, length and width.
+// A child in a successor: its module, the expressions of its layer and width, and the length
+// of the segment to it.
 struct Child {
   std::string module;
   ast::Expr layer, length, width;
 };
 
 ast::Module node(const Child& c) {
-  return module(c.module, {c.layer, c.length, c.width});
+  return module(c.module, {c.layer, c.width});
 }
 
 // A fork of k children: k - 1 side children in brackets, rolled evenly around the axis, then
-// the main child; `roll` first rolls the whole fork by the divergence.
-std::vector<ast::Module> sprout(std::size_t k, bool roll, const std::string& main_angle,
-                                const std::string& side_angle, const Child& main,
-                                const Child& side) {
+// the main child; a fork first rolls by the define `roll` (none: no roll).
+std::vector<ast::Module> sprout(std::size_t k, const std::string& roll,
+                                const std::string& main_angle, const std::string& side_angle,
+                                const Child& main, const Child& side) {
   std::vector<ast::Module> out;
   if (k == 0) return out;
-  if (roll && k >= 2) out.push_back(module("/", {var("Divergence")}));
+  if (!roll.empty() && k >= 2) out.push_back(module("/", {var(roll)}));
   for (std::size_t j = 1; j < k; ++j) {
     const double turn = 360.0 * static_cast<double>(j) / static_cast<double>(k);
     for (ast::Module m : {module("["), module("/", {num(emit::significant(turn, kDigits))}),
@@ -315,12 +337,11 @@ std::string class_name(std::size_t k) {
   return k == 0 ? "Tip" : fork_class(k);
 }
 
-// The child of a node A(i, l, w) or B(i, l, w) of layer i, main or side.
+// The child of a node A(i, w) or B(i, w) of layer i, main or side.
 Child child_of(const std::string& module_name, bool is_main) {
-  const std::string ratio = is_main ? "RatioMain" : "RatioSide";
-  const std::string att = is_main ? "AttMain" : "AttSide";
-  ast::Expr length = bin("*", var("l"), var(ratio));
-  ast::Expr width = bin("*", var("w"), at(att, bin("-", var("i"), num(1))));
+  const ast::Expr layer = bin("-", var("i"), num(1));
+  ast::Expr length = at(is_main ? "LengthMain" : "LengthSide", layer);
+  ast::Expr width = bin("*", var("w"), at(is_main ? "AttMain" : "AttSide", layer));
   return Child{module_name, bin("+", var("i"), num(1)), length, width};
 }
 
@@ -346,8 +367,9 @@ std::vector<ast::Statement> node_productions(const std::string& name, const std:
     if (counts.size() > 1 && kind == "Side")
       probability = at("P" + kind + c, bin("-", var("i"), num(1)));
     out.push_back(emit::commented_above(
-        emit::production(emit::pattern(name, {"i", "l", "w"}), bin("<", var("i"), var("Layers")),
-                         sprout(k, true, "MainAngle" + c, "SideAngle" + c, main, side),
+        emit::production(emit::pattern(name, {"i", "w"}), bin("<", var("i"), var("Layers")),
+                         sprout(k, name == "A" ? "LeaderDivergence" : "Divergence", "MainAngle" + c,
+                                "SideAngle" + c, main, side),
                          probability),
         description(kind, k)));
   }
@@ -400,12 +422,9 @@ std::vector<ast::Statement> scalar_defines(const Fit& f) {
   if (f.root_children >= 2)
     out.push_back(define("RootSide", f.root_side,
                          "angle of the root's other segments from the vertical (degrees)"));
-  out.push_back(define("RatioMain", f.ratio_main,
-                       "length of a main child segment / its parent's (geometric mean)"));
-  out.push_back(define("RatioSide", f.ratio_side,
-                       "length of a side child segment / its parent's (geometric mean)"));
-  out.push_back(define("Divergence", f.divergence,
-                       "roll between side branches of successive forks on an axis (degrees)"));
+  out.push_back(define("LeaderDivergence", f.leader_divergence,
+                       "roll between side branches of successive forks on the leader (degrees)"));
+  out.push_back(define("Divergence", f.divergence, "the same on the other axes (degrees)"));
   out.push_back(define("Bend", f.bend, "tropism toward -Z after each segment (e, per radian)"));
   return out;
 }
@@ -415,7 +434,7 @@ ast::Statement root_production(const Fit& f) {
   const Child side{"B", num(2), var("Length0"), var("Width0")};
   return emit::commented_above(
       emit::production(emit::pattern("R", {}), std::nullopt,
-                       sprout(f.root_children, false, "Lean", "RootSide", main, side)),
+                       sprout(f.root_children, "", "Lean", "RootSide", main, side)),
       "the root sprouts the trunk (and any other first segments)");
 }
 
@@ -446,9 +465,13 @@ Grammar compact_grammar(const Tree& tree, const Provenance& from) {
   append(st, angle_defines(f));
   append(st, frequency_defines(f));
   append(st,
-         {emit::table("AttMain", f.att_main,
-                      "AttMain[i - 1]: mean attenuation r / r(parent) of main child segments of "
-                      "layer i"),
+         {emit::table("LengthMain", f.length_main,
+                      "LengthMain[i - 1]: median length of the main child segments of layer i"),
+          emit::table("LengthSide", f.length_side,
+                      "LengthSide[i - 1]: the same for side child segments"),
+          emit::table("AttMain", f.att_main,
+                      "AttMain[i - 1]: median attenuation r / r(parent), at most 1, of main "
+                      "child segments of layer i"),
           emit::table("AttSide", f.att_side, "AttSide[i - 1]: the same for side child segments")});
   append(st, {emit::statement(ast::Tropism{num(0), num(0), num(-1), var("Bend")}),
               emit::statement(ast::DerivationLength{var("Layers")}),

@@ -187,7 +187,7 @@ TEST_CASE("emit: exact grammar of a chain, literally") {
   // Compact mode: the trunk alone, one step as long as its path, drawn by the root.
   const std::string compact = lsys::extract::text(compact_grammar(t, Provenance{}));
   CHECK(has(compact, "\nlsystem: tree\n"));
-  CHECK(has(compact, "\nR --> &(Lean) !(Width0) F(Length0) A(2, Length0, Width0)\n"));
+  CHECK(has(compact, "\nR --> &(Lean) !(Width0) F(Length0) A(2, Width0)\n"));
   const ir::Program p = clean(compact);
   const geom::Geometry g = regrow(p, p.derivation_length);
   REQUIRE(g.segments.size() == 1);
@@ -328,4 +328,10 @@ TEST_CASE("emit: both grammars of the paper's tree") {
   clean(text);
   CHECK(compact.layers == 5);
   CHECK(has(text, "\ndefine Layers = 5"));
+  // Segment lengths by layer, medians worked out by hand: layer 2's main child is N3.1 (5;
+  // both arms reach layer 5 and lean alike, the first wins), its sides 2 and 5; layer 3's
+  // main children 2 and 3, its side 4; layer 4's main children 2 (the straight one of N4.1)
+  // and 1, its sides 5 and 5. Layer 1 has no side segment and takes the median of all.
+  CHECK(has(text, "\ndefine LengthMain = [4, 5, 2.5, 1.5]\n"));
+  CHECK(has(text, "\ndefine LengthSide = [5, 3.5, 4, 5]\n"));
 }
