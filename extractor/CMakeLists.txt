@@ -10,6 +10,7 @@ add_library(lsys_extractor
   src/emit_text.cpp
   src/section.cpp
   src/refine.cpp
+  src/graph.cpp
   src/skeletonize.cpp)
 add_library(lsys::extractor ALIAS lsys_extractor)
 target_include_directories(lsys_extractor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -23,6 +23,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -197,44 +199,51 @@ void fit_divergence(const Tree& tree, const Shape& shape, Fit& f) {
   f.divergence = emit::significant(side.value(leader.value(kGolden)), kDigits);
 }
 
-// LengthMain[i - 1] / LengthSide[i - 1]: the median length of the main / side child
-// segments of layer i; a layer without any takes the median of all. Lengths by layer, not
-// ratios to the parent's: on a real scan's skeleton a fork's stub makes a short parent and a
-// ratio above 1, and ratios compound over the layers.
-void fit_lengths(const Tree& tree, const Shape& shape, Fit& f) {
-  const auto n = static_cast<std::size_t>(f.layers - 1);
+// Medians by segment layer (entry i - 1 for layer i) of what `value` gives for the main and
+// for the side child segments (nothing: the segment does not count); a layer without any
+// takes the median of all, `fallback` when there are none.
+template <class V>
+std::pair<std::vector<double>, std::vector<double>> by_layer(const Tree& tree, const Shape& shape,
+                                                             int layers, double fallback, V value) {
+  const auto n = static_cast<std::size_t>(layers - 1);
   std::vector<Median> main(n), side(n);
   Median all_main, all_side;
   for (const Segment& s : tree.segments) {
+    const std::optional<double> v = value(s);
+    if (!v) continue;
     const bool is_main = shape.main_child(s.start) == s.end;
-    (is_main ? main : side)[static_cast<std::size_t>(s.layer - 1)].add(s.length);
-    (is_main ? all_main : all_side).add(s.length);
+    (is_main ? main : side)[static_cast<std::size_t>(s.layer - 1)].add(*v);
+    (is_main ? all_main : all_side).add(*v);
   }
+  std::pair<std::vector<double>, std::vector<double>> out;
   for (std::size_t i = 0; i < n; ++i) {
-    f.length_main.push_back(emit::significant(main[i].value(all_main.value(0)), kDigits));
-    f.length_side.push_back(emit::significant(side[i].value(all_side.value(0)), kDigits));
+    out.first.push_back(main[i].value(all_main.value(fallback)));
+    out.second.push_back(side[i].value(all_side.value(fallback)));
   }
+  return out;
+}
+
+// LengthMain[i - 1] / LengthSide[i - 1]: the median length of the main / side child
+// segments of layer i. Lengths by layer, not ratios to the parent's: on a real scan's
+// skeleton a fork's stub makes a short parent and a ratio above 1, and ratios compound over
+// the layers.
+void fit_lengths(const Tree& tree, const Shape& shape, Fit& f) {
+  const auto [main, side] = by_layer(
+      tree, shape, f.layers, 0, [](const Segment& s) { return std::optional<double>(s.length); });
+  for (double l : main) f.length_main.push_back(emit::significant(l, kDigits));
+  for (double l : side) f.length_side.push_back(emit::significant(l, kDigits));
 }
 
 // AttMain[i - 1] / AttSide[i - 1]: the median attenuation of the main / side child segments
 // of layer i (1 for layer 1, the first segments), at most 1: a branch is no thicker than what
-// carries it, and a product of factors above 1 over many layers would swell the tree. A
-// layer without any takes the median of all.
+// carries it, and a product of factors above 1 over many layers would swell the tree.
 void fit_attenuation(const Tree& tree, const Shape& shape, Fit& f) {
-  const auto n = static_cast<std::size_t>(f.layers - 1);
-  std::vector<Median> main(n), side(n);
-  Median all_main, all_side;
-  for (const Segment& s : tree.segments) {
-    if (s.start == 0) continue;
-    const bool is_main = shape.main_child(s.start) == s.end;
-    (is_main ? main : side)[static_cast<std::size_t>(s.layer - 1)].add(s.attenuation);
-    (is_main ? all_main : all_side).add(s.attenuation);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const double m = std::min(1.0, main[i].value(all_main.value(1)));
-    const double d = std::min(1.0, side[i].value(all_side.value(1)));
-    f.att_main.push_back(i ? emit::significant(m, kDigits) : 1);
-    f.att_side.push_back(i ? emit::significant(d, kDigits) : 1);
+  const auto [main, side] = by_layer(tree, shape, f.layers, 1, [](const Segment& s) {
+    return s.start == 0 ? std::nullopt : std::optional<double>(s.attenuation);
+  });
+  for (std::size_t i = 0; i < main.size(); ++i) {
+    f.att_main.push_back(i ? emit::significant(std::min(1.0, main[i]), kDigits) : 1);
+    f.att_side.push_back(i ? emit::significant(std::min(1.0, side[i]), kDigits) : 1);
   }
 }
 
