@@ -4,22 +4,25 @@
 //
 //   axiom: R                              the root (layer 1)
 //   R --> [side segments B] &(Lean) !(Width0) F(Length0) A(2, Width0)
-//   A(i, w) : i < Layers --> <class c: side children B, main child A> : PLeader<c>
+//   A(i, w) : i < LeaderLayers --> <class c: side children B, main child A> : PLeader<c>
 //   B(i, w) : i < Layers --> <class c: all children B; a tip: nothing> : PSide<c>[i - 1]
 //
-// A(i, w) and B(i, w) are nodes of layer i whose incoming segment has diameter w. A is the leader,
-// which reaches the last layer: at every fork the main child is the one with the deepest subtree
-// (then the straightest), and the leader follows the main children from the root. A leader node
-// never ends: it forks with the class frequencies of the leader's nodes, constants that the
-// compiler checks sum to 1. A side node ends (a tip) or forks with the frequencies of the side
-// nodes of its layer, tables by layer whose entries sum to 1 layer by layer, so that the expected
-// number of branches per layer follows the measured tree. Derivation step i rewrites the nodes of
-// layer i, so the derivation length is the number of layers and the nodes of the last one stay
-// tips. Also fitted, each a define and each a median: the angle of the main and of the side
-// children from the parent's end direction per class, the divergence (roll) between the side
-// branches of successive forks on an axis, the segment lengths per layer, the radius attenuation
-// per layer (at most 1), and a tropism toward -Z that bends the heading after each segment as the
-// segments bend.
+// A(i, w) and B(i, w) are nodes of layer i whose incoming segment has diameter w. At every fork
+// the main child is the one that carries the most branch length (then the straightest), and
+// the leader A follows the main children from the root to its end, in layer LeaderLayers. A
+// leader node before it never ends: it forks with the class frequencies of the leader's nodes,
+// constants that the compiler checks sum to 1. The leader grows straight along the measured
+// leader's mean direction, each segment as long as the measured one reaches along it (see
+// along_leader). A side node ends (a tip) or forks with the frequencies of the side nodes of
+// its layer, tables by layer whose entries sum to 1 layer by layer, so that the expected
+// number of branches per layer follows the measured tree. Derivation step i rewrites the nodes
+// of layer i, so the derivation length is the number of layers and the nodes of the last one
+// stay tips. Also fitted, each a define and each a median: the angle of the main and of the
+// side children from the parent's end direction per class, the divergence (roll) between the
+// side branches of successive forks on an axis, the segment lengths per layer (the leader's
+// own, the other main children's, the side children's), the radius attenuation per layer (at
+// most 1), and a tropism toward -Z that bends the heading after each segment as the segments
+// bend.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -73,17 +76,21 @@ struct Median {
 class Shape {
  public:
   explicit Shape(const Tree& tree) : tree_(tree), main_(tree.nodes.size(), 0) {
-    std::vector<int> height(tree.nodes.size(), 0);
-    for (std::size_t k = tree.nodes.size(); k-- > 0;) {
-      height[k] = tree.nodes[k].layer;
-      for (std::size_t c : tree.nodes[k].children) height[k] = std::max(height[k], height[c]);
+    std::vector<double> carried(tree.nodes.size(), 0);
+    for (std::size_t k = tree.nodes.size(); k-- > 1;) {
+      carried[k] += tree.segments[k - 1].length;
+      carried[static_cast<std::size_t>(tree.nodes[k].parent)] += carried[k];
     }
-    for (std::size_t k = 0; k < tree.nodes.size(); ++k) main_[k] = pick_main(k, height);
+    for (std::size_t k = 0; k < tree.nodes.size(); ++k) main_[k] = pick_main(k, carried);
     leader_.assign(tree.nodes.size(), false);
+    Eigen::Vector3d reach = Eigen::Vector3d::Zero();
     for (std::size_t k = 0;; k = main_[k]) {
       leader_[k] = true;
+      if (k > 0) reach += tree.segments[k - 1].length * chord(k);
       if (tree.nodes[k].children.empty()) break;
     }
+    leader_direction_ = reach.norm() > 1e-12 ? Eigen::Vector3d(reach.normalized())
+                                             : Eigen::Vector3d::UnitZ();
   }
 
   // The direction the parent segment ends in at node k (+Z at the root): its last quarter.
@@ -100,6 +107,7 @@ class Shape {
   Eigen::Vector3d chord(std::size_t c) const { return tree_.segments[c - 1].frame.col(0); }
   std::size_t main_child(std::size_t k) const { return main_[k]; }
   bool leader(std::size_t k) const { return leader_[k]; }
+  const Eigen::Vector3d& leader_direction() const { return leader_direction_; }
   // The first child of k that is not its main child.
   std::size_t first_side(std::size_t k) const {
     for (std::size_t c : tree_.nodes[k].children)
@@ -111,12 +119,13 @@ class Shape {
   const Eigen::Vector3d& position(std::size_t skeleton) const {
     return tree_.skeleton[skeleton].position;
   }
-  std::size_t pick_main(std::size_t k, const std::vector<int>& height) const {
+  std::size_t pick_main(std::size_t k, const std::vector<double>& carried) const {
     std::size_t best = 0;
     double best_angle = 0;
     for (std::size_t c : tree_.nodes[k].children) {
       const double a = angle(chord(c), axis(k));
-      if (best == 0 || height[c] > height[best] || (height[c] == height[best] && a < best_angle)) {
+      if (best == 0 || carried[c] > carried[best] ||
+          (carried[c] == carried[best] && a < best_angle)) {
         best = c;
         best_angle = a;
       }
@@ -127,21 +136,22 @@ class Shape {
   const Tree& tree_;
   std::vector<std::size_t> main_;
   std::vector<bool> leader_;
+  Eigen::Vector3d leader_direction_;
 };
 
 // A fork class: how many children, and how often it occurs.
 using Frequencies = std::map<std::size_t, std::size_t>;
 
 struct Fit {
-  int layers = 0;
+  int layers = 0, leader_layers = 0;  // the leader_layers: its last node's
   std::size_t root_children = 0;
   double length0 = 0, width0 = 0, lean = 0, root_side = 0;
   double leader_divergence = kGolden, divergence = kGolden, bend = 0;
   std::map<std::size_t, double> main_angle, side_angle;  // by number of children
   Frequencies leader, side;                              // over the layers before the last
   std::vector<Frequencies> side_by_layer;                // by layer, from 1
-  std::vector<double> length_main, length_side;          // by segment layer, from 1
-  std::vector<double> att_main, att_side;                // by segment layer, from 1
+  std::vector<double> length_leader, length_main, length_side;  // by segment layer, from 1
+  std::vector<double> att_leader, att_main, att_side;           // by segment layer, from 1
 };
 
 void fit_classes(const Tree& tree, const Shape& shape, Fit& f) {
@@ -150,6 +160,7 @@ void fit_classes(const Tree& tree, const Shape& shape, Fit& f) {
     const TopoNode& node = tree.nodes[n];
     if (node.layer == f.layers) continue;
     if (shape.leader(n)) {
+      if (node.children.empty()) continue;  // the leader's end
       ++f.leader[node.children.size()];
     } else {
       ++f.side[node.children.size()];
@@ -169,10 +180,7 @@ void fit_angles(const Tree& tree, const Shape& shape, Fit& f) {
   for (const auto& [n, m] : side) f.side_angle[n] = emit::significant(m.value(0), kDigits);
   Median root_side;
   for (std::size_t c : tree.nodes[0].children)
-    if (c == shape.main_child(0))
-      f.lean = emit::significant(angle(shape.chord(c), Eigen::Vector3d::UnitZ()), kDigits);
-    else
-      root_side.add(angle(shape.chord(c), Eigen::Vector3d::UnitZ()));
+    if (c != shape.main_child(0)) root_side.add(angle(shape.chord(c), Eigen::Vector3d::UnitZ()));
   f.root_side = emit::significant(root_side.value(0), kDigits);
 }
 
@@ -199,28 +207,49 @@ void fit_divergence(const Tree& tree, const Shape& shape, Fit& f) {
   f.divergence = emit::significant(side.value(leader.value(kGolden)), kDigits);
 }
 
-// Medians by segment layer (entry i - 1 for layer i) of what `value` gives for the main and
-// for the side child segments (nothing: the segment does not count); a layer without any
-// takes the median of all, `fallback` when there are none.
+// By segment layer (entry i - 1 for layer i), what `value` gives for the leader's segment
+// and the medians for the other main and for the side child segments (nothing: the segment
+// does not count); a layer without any takes the median of all of its kind (the leader: of
+// the main segments), `fallback` when there are none.
+struct ByLayer {
+  std::vector<double> leader, main, side;
+};
+
 template <class V>
-std::pair<std::vector<double>, std::vector<double>> by_layer(const Tree& tree, const Shape& shape,
-                                                             int layers, double fallback, V value) {
+ByLayer by_layer(const Tree& tree, const Shape& shape, int layers, double fallback, V value) {
   const auto n = static_cast<std::size_t>(layers - 1);
-  std::vector<Median> main(n), side(n);
-  Median all_main, all_side;
+  std::vector<Median> leader(n), main(n), side(n);
+  Median all_leader, all_main, all_side;
   for (const Segment& s : tree.segments) {
     const std::optional<double> v = value(s);
     if (!v) continue;
-    const bool is_main = shape.main_child(s.start) == s.end;
-    (is_main ? main : side)[static_cast<std::size_t>(s.layer - 1)].add(*v);
-    (is_main ? all_main : all_side).add(*v);
+    const auto layer = static_cast<std::size_t>(s.layer - 1);
+    if (shape.main_child(s.start) != s.end) {
+      side[layer].add(*v), all_side.add(*v);
+    } else if (shape.leader(s.end)) {
+      leader[layer].add(*v), all_leader.add(*v);
+    } else {
+      main[layer].add(*v), all_main.add(*v);
+    }
   }
-  std::pair<std::vector<double>, std::vector<double>> out;
+  ByLayer out;
+  const double any_main = all_main.value(all_leader.value(fallback));
   for (std::size_t i = 0; i < n; ++i) {
-    out.first.push_back(main[i].value(all_main.value(fallback)));
-    out.second.push_back(side[i].value(all_side.value(fallback)));
+    out.leader.push_back(leader[i].value(main[i].value(any_main)));
+    out.main.push_back(main[i].value(any_main));
+    out.side.push_back(side[i].value(all_side.value(fallback)));
   }
   return out;
+}
+
+// The leader grows straight, along the direction from its first node to its last (the
+// measured leader's mean direction, weighted by length), at Lean from the vertical; each of
+// its segments is as long as the measured one reaches along that direction, so that it ends
+// where the measured leader ends. On a real scan the leader wanders in the crown: the bends
+// of its nodes compensate one another, while the same bends at every node of a grown leader,
+// in directions that turn by the divergence, would compound into a lean.
+double along_leader(const Shape& shape, const Segment& s, std::size_t c) {
+  return std::max(0.0, s.length * shape.chord(c).dot(shape.leader_direction()));
 }
 
 // LengthMain[i - 1] / LengthSide[i - 1]: the median length of the main / side child
@@ -228,22 +257,35 @@ std::pair<std::vector<double>, std::vector<double>> by_layer(const Tree& tree, c
 // skeleton a fork's stub makes a short parent and a ratio above 1, and ratios compound over
 // the layers.
 void fit_lengths(const Tree& tree, const Shape& shape, Fit& f) {
-  const auto [main, side] = by_layer(
+  const ByLayer l = by_layer(
       tree, shape, f.layers, 0, [](const Segment& s) { return std::optional<double>(s.length); });
-  for (double l : main) f.length_main.push_back(emit::significant(l, kDigits));
-  for (double l : side) f.length_side.push_back(emit::significant(l, kDigits));
+  auto digits = [](const std::vector<double>& v) {
+    std::vector<double> out;
+    for (double x : v) out.push_back(emit::significant(x, kDigits));
+    return out;
+  };
+  f.length_leader = digits(l.leader);
+  for (std::size_t c = 1; c < tree.nodes.size(); ++c) {
+    const Segment& s = tree.segments[c - 1];
+    if (shape.leader(c))
+      f.length_leader[static_cast<std::size_t>(s.layer - 1)] =
+          emit::significant(along_leader(shape, s, c), kDigits);
+  }
+  f.length_main = digits(l.main);
+  f.length_side = digits(l.side);
 }
 
 // AttMain[i - 1] / AttSide[i - 1]: the median attenuation of the main / side child segments
 // of layer i (1 for layer 1, the first segments), at most 1: a branch is no thicker than what
 // carries it, and a product of factors above 1 over many layers would swell the tree.
 void fit_attenuation(const Tree& tree, const Shape& shape, Fit& f) {
-  const auto [main, side] = by_layer(tree, shape, f.layers, 1, [](const Segment& s) {
+  const ByLayer a = by_layer(tree, shape, f.layers, 1, [](const Segment& s) {
     return s.start == 0 ? std::nullopt : std::optional<double>(s.attenuation);
   });
-  for (std::size_t i = 0; i < main.size(); ++i) {
-    f.att_main.push_back(i ? emit::significant(std::min(1.0, main[i]), kDigits) : 1);
-    f.att_side.push_back(i ? emit::significant(std::min(1.0, side[i]), kDigits) : 1);
+  for (std::size_t i = 0; i < a.main.size(); ++i) {
+    f.att_leader.push_back(i ? emit::significant(std::min(1.0, a.leader[i]), kDigits) : 1);
+    f.att_main.push_back(i ? emit::significant(std::min(1.0, a.main[i]), kDigits) : 1);
+    f.att_side.push_back(i ? emit::significant(std::min(1.0, a.side[i]), kDigits) : 1);
   }
 }
 
@@ -266,9 +308,14 @@ Fit fit(const Tree& tree) {
   const Shape shape(tree);
   Fit f;
   f.layers = emit::layers(tree);
+  for (std::size_t k = 0; shape.leader(k); k = shape.main_child(k)) {
+    f.leader_layers = tree.nodes[k].layer;
+    if (tree.nodes[k].children.empty()) break;
+  }
   f.root_children = tree.nodes[0].children.size();
   const std::size_t trunk = shape.main_child(0);
-  f.length0 = emit::significant(tree.segments[trunk - 1].length, kDigits);
+  f.length0 = emit::significant(along_leader(shape, tree.segments[trunk - 1], trunk), kDigits);
+  f.lean = emit::significant(angle(shape.leader_direction(), Eigen::Vector3d::UnitZ()), kDigits);
   f.width0 = emit::significant(2 * tree.segments[trunk - 1].radius, kDigits);
   fit_classes(tree, shape, f);
   fit_angles(tree, shape, f);
@@ -336,8 +383,8 @@ std::vector<ast::Module> sprout(std::size_t k, const std::string& roll,
                           module("F", {side.length}), node(side), module("]")})
       out.push_back(std::move(m));
   }
-  for (ast::Module m : {module("&", {var(main_angle)}), module("!", {main.width}),
-                        module("F", {main.length}), node(main)})
+  if (!main_angle.empty()) out.push_back(module("&", {var(main_angle)}));
+  for (ast::Module m : {module("!", {main.width}), module("F", {main.length}), node(main)})
     out.push_back(std::move(m));
   return out;
 }
@@ -346,11 +393,13 @@ std::string class_name(std::size_t k) {
   return k == 0 ? "Tip" : fork_class(k);
 }
 
-// The child of a node A(i, w) or B(i, w) of layer i, main or side.
+// The child of a node A(i, w) or B(i, w) of layer i, main or side: the tables of the leader
+// (the main child of A), of the other main children or of the side children.
 Child child_of(const std::string& module_name, bool is_main) {
   const ast::Expr layer = bin("-", var("i"), num(1));
-  ast::Expr length = at(is_main ? "LengthMain" : "LengthSide", layer);
-  ast::Expr width = bin("*", var("w"), at(is_main ? "AttMain" : "AttSide", layer));
+  const std::string kind = !is_main ? "Side" : module_name == "A" ? "Leader" : "Main";
+  ast::Expr length = at("Length" + kind, layer);
+  ast::Expr width = bin("*", var("w"), at("Att" + kind, layer));
   return Child{module_name, bin("+", var("i"), num(1)), length, width};
 }
 
@@ -376,9 +425,11 @@ std::vector<ast::Statement> node_productions(const std::string& name, const std:
     if (counts.size() > 1 && kind == "Side")
       probability = at("P" + kind + c, bin("-", var("i"), num(1)));
     out.push_back(emit::commented_above(
-        emit::production(emit::pattern(name, {"i", "w"}), bin("<", var("i"), var("Layers")),
-                         sprout(k, name == "A" ? "LeaderDivergence" : "Divergence", "MainAngle" + c,
-                                "SideAngle" + c, main, side),
+        emit::production(emit::pattern(name, {"i", "w"}),
+                         bin("<", var("i"), var(name == "A" ? "LeaderLayers" : "Layers")),
+                         sprout(k, name == "A" ? "LeaderDivergence" : "Divergence",
+                                name == "A" ? "" : "MainAngle" + c, "SideAngle" + c,
+                                main, side),
                          probability),
         description(kind, k)));
   }
@@ -413,8 +464,9 @@ std::vector<ast::Statement> angle_defines(const Fit& f) {
     if (k == 0) continue;
     const std::string c = class_name(k);
     const std::string what = k == 1 ? "I joints: the child" : c + " forks: the main child";
-    out.push_back(define("MainAngle" + c, f.main_angle.at(k),
-                         what + " from its parent's end direction (degrees)"));
+    if (f.side.contains(k))
+      out.push_back(define("MainAngle" + c, f.main_angle.at(k),
+                           what + " from its parent's end direction (degrees)"));
     if (k >= 2)
       out.push_back(define("SideAngle" + c, f.side_angle.at(k),
                            c + " forks: the side children from the same (degrees)"));
@@ -425,9 +477,10 @@ std::vector<ast::Statement> angle_defines(const Fit& f) {
 std::vector<ast::Statement> scalar_defines(const Fit& f) {
   std::vector<ast::Statement> out{
       define("Layers", f.layers, "topological layers n: the derivation length"),
-      define("Length0", f.length0, "length of the trunk, the root's main segment"),
+      define("LeaderLayers", f.leader_layers, "the layer of the leader's last node"),
+      define("Length0", f.length0, "length of the trunk, the root's main segment, along the leader"),
       define("Width0", f.width0, "diameter at the start of the trunk"),
-      define("Lean", f.lean, "angle of the trunk from the vertical (degrees)")};
+      define("Lean", f.lean, "angle of the leader, which grows straight, from the vertical (degrees)")};
   if (f.root_children >= 2)
     out.push_back(define("RootSide", f.root_side,
                          "angle of the root's other segments from the vertical (degrees)"));
@@ -448,16 +501,17 @@ ast::Statement root_production(const Fit& f) {
 }
 
 // Expected F steps: one per segment. Layer by layer, a leader node has one leader child and
-// its other children are side nodes; past layer 2 there is a leader node in every layer but
-// the last, so its frequencies are not empty.
+// its other children are side nodes; from layer 2 there is a leader node in every layer before
+// the leader's last, so its frequencies are not empty there.
 std::size_t expected_steps(const Fit& f) {
   double b = static_cast<double>(f.root_children) - 1, steps = 1 + b;
   for (int i = 2; i < f.layers; ++i) {
     const auto layer = static_cast<std::size_t>(i - 1);
     const double side =
         f.side.empty() ? 0 : mean_children(probabilities(f.side, f.side_by_layer[layer]));
-    b = (mean_children(probabilities(f.leader)) - 1) + b * side;
-    steps += 1 + b;
+    const bool leader = i < f.leader_layers;
+    b = (leader ? mean_children(probabilities(f.leader)) - 1 : 0) + b * side;
+    steps += (leader ? 1 : 0) + b;
   }
   return static_cast<std::size_t>(std::llround(steps));
 }
@@ -474,10 +528,17 @@ Grammar compact_grammar(const Tree& tree, const Provenance& from) {
   append(st, angle_defines(f));
   append(st, frequency_defines(f));
   append(st,
-         {emit::table("LengthMain", f.length_main,
-                      "LengthMain[i - 1]: median length of the main child segments of layer i"),
+         {emit::table("LengthLeader", f.length_leader,
+                      "LengthLeader[i - 1]: how far the leader's segment of layer i reaches "
+                      "along the leader"),
+          emit::table("LengthMain", f.length_main,
+                      "LengthMain[i - 1]: median length of the other main child segments of "
+                      "layer i"),
           emit::table("LengthSide", f.length_side,
                       "LengthSide[i - 1]: the same for side child segments"),
+          emit::table("AttLeader", f.att_leader,
+                      "AttLeader[i - 1]: attenuation r / r(parent), at most 1, of the leader's "
+                      "segment of layer i"),
           emit::table("AttMain", f.att_main,
                       "AttMain[i - 1]: median attenuation r / r(parent), at most 1, of main "
                       "child segments of layer i"),

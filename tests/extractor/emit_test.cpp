@@ -301,6 +301,41 @@ TEST_CASE("emit: compact grammar grows a tree of the same architecture") {
   CHECK(forks_of_class(grown, 3) > 0);
 }
 
+// A leader that zigzags, as on a real scan's crown: ten segments of 1 turning 40 degrees from
+// the vertical to alternate sides, each fork with a short side branch rolled 90 degrees on.
+Tree zigzag_tree() {
+  Tree t;
+  t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.2, -1, 0, false});
+  std::size_t k = add(t, 0, {0, 0, 1}, 0.2);
+  const double s = std::sin(40 * M_PI / 180), c = std::cos(40 * M_PI / 180);
+  for (int i = 0; i < 10; ++i) {
+    const double side = i % 2 ? -1 : 1;
+    const Vector3d at = t.skeleton[k].position;
+    const double azimuth = i * M_PI / 2;
+    add(t, k, at + 0.4 * Vector3d(std::cos(azimuth), std::sin(azimuth), 0.5), 0.05);
+    k = add(t, k, at + Vector3d(side * s, 0, c), 0.2 - 0.01 * i);
+  }
+  build_topology(t);
+  return t;
+}
+
+TEST_CASE("emit: compact grammar grows a wandering leader straight, to its measured height") {
+  const Tree t = zigzag_tree();
+  const std::string text = lsys::extract::text(compact_grammar(t, kFrom));
+  const ir::Program p = clean(text);
+  const Tree grown = topology_of(regrow(p, p.derivation_length));
+  // The measured leader reaches 1 + 10 cos 40 = 8.66 and ends above its root: grown straight
+  // up, it rises as high. Bent 80 degrees at each node (its measured bend) in directions that
+  // roll on, it would lean and rise far less.
+  INFO(text);
+  CHECK(height(t) == doctest::Approx(8.66).epsilon(0.01));
+  CHECK(height(grown) == doctest::Approx(height(t)).epsilon(0.02));
+  double lean = 0;
+  for (const SkeletonNode& n : grown.skeleton)
+    lean = std::max(lean, std::hypot(n.position.x(), n.position.y()));
+  CHECK(lean < 1.5);
+}
+
 TEST_CASE("emit: both grammars of the paper's tree") {
   Tree t;
   t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.5, -1, 0, false});
@@ -328,10 +363,18 @@ TEST_CASE("emit: both grammars of the paper's tree") {
   clean(text);
   CHECK(compact.layers == 5);
   CHECK(has(text, "\ndefine Layers = 5"));
-  // Segment lengths by layer, medians worked out by hand: layer 2's main child is N3.1 (5;
-  // both arms reach layer 5 and lean alike, the first wins), its sides 2 and 5; layer 3's
-  // main children 2 and 3, its side 4; layer 4's main children 2 (the straight one of N4.1)
-  // and 1, its sides 5 and 5. Layer 1 has no side segment and takes the median of all.
-  CHECK(has(text, "\ndefine LengthMain = [4, 5, 2.5, 1.5]\n"));
-  CHECK(has(text, "\ndefine LengthSide = [5, 3.5, 4, 5]\n"));
+  // Worked out by hand. Main children carry the most length: N2.1's is N3.1 (19 against
+  // 13), N3.3's N4.3 (4 against 4, the straighter), N4.1's (-6, 0, 14) (5 against 5 and 2,
+  // leaning like (0, 0, 14), the first wins). The leader, root to (-6, 0, 14) at layer 5,
+  // grows straight along (-6, 0, 14): Lean atan(6 / 14); its segments of layers 1 to 4,
+  // (0, 0, 4), (-3, 0, 4), (0, 0, 2) and (-3, 0, 4), reach 56, 74, 28 and 74 over
+  // sqrt(232) along it. The other main children: N4.3 (3, layer 3) and (3, 0, 12) (1, layer
+  // 4); layers 1 and 2 take their median, 2. Side children: 2 and 5 in layer 2, 4 in layer
+  // 3, 2 and 5 in layer 4; layer 1 takes the median of all, 4.
+  CHECK(has(text, "\ndefine LeaderLayers = 5"));
+  CHECK(has(text, "\ndefine Lean = 23.1986"));
+  CHECK(has(text, "\ndefine Length0 = 3.67658"));
+  CHECK(has(text, "\ndefine LengthLeader = [3.67658, 4.85834, 1.83829, 4.85834]\n"));
+  CHECK(has(text, "\ndefine LengthMain = [2, 2, 3, 1]\n"));
+  CHECK(has(text, "\ndefine LengthSide = [4, 3.5, 4, 3.5]\n"));
 }
