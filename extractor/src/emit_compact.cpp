@@ -89,8 +89,8 @@ class Shape {
       if (k > 0) reach += tree.segments[k - 1].length * chord(k);
       if (tree.nodes[k].children.empty()) break;
     }
-    leader_direction_ = reach.norm() > 1e-12 ? Eigen::Vector3d(reach.normalized())
-                                             : Eigen::Vector3d::UnitZ();
+    leader_direction_ =
+        reach.norm() > 1e-12 ? Eigen::Vector3d(reach.normalized()) : Eigen::Vector3d::UnitZ();
   }
 
   // The direction the parent segment ends in at node k (+Z at the root): its last quarter.
@@ -143,13 +143,13 @@ class Shape {
 using Frequencies = std::map<std::size_t, std::size_t>;
 
 struct Fit {
-  int layers = 0, leader_layers = 0;  // the leader_layers: its last node's
+  int layers = 0, leader_layers = 0;  // leader_layers: the layer of the leader's last node
   std::size_t root_children = 0;
   double length0 = 0, width0 = 0, lean = 0, root_side = 0;
   double leader_divergence = kGolden, divergence = kGolden, bend = 0;
-  std::map<std::size_t, double> main_angle, side_angle;  // by number of children
-  Frequencies leader, side;                              // over the layers before the last
-  std::vector<Frequencies> side_by_layer;                // by layer, from 1
+  std::map<std::size_t, double> main_angle, side_angle;         // by number of children
+  Frequencies leader, side;                                     // over the layers before the last
+  std::vector<Frequencies> side_by_layer;                       // by layer, from 1
   std::vector<double> length_leader, length_main, length_side;  // by segment layer, from 1
   std::vector<double> att_leader, att_main, att_side;           // by segment layer, from 1
 };
@@ -257,8 +257,8 @@ double along_leader(const Shape& shape, const Segment& s, std::size_t c) {
 // skeleton a fork's stub makes a short parent and a ratio above 1, and ratios compound over
 // the layers.
 void fit_lengths(const Tree& tree, const Shape& shape, Fit& f) {
-  const ByLayer l = by_layer(
-      tree, shape, f.layers, 0, [](const Segment& s) { return std::optional<double>(s.length); });
+  const ByLayer l = by_layer(tree, shape, f.layers, 0,
+                             [](const Segment& s) { return std::optional<double>(s.length); });
   auto digits = [](const std::vector<double>& v) {
     std::vector<double> out;
     for (double x : v) out.push_back(emit::significant(x, kDigits));
@@ -428,8 +428,7 @@ std::vector<ast::Statement> node_productions(const std::string& name, const std:
         emit::production(emit::pattern(name, {"i", "w"}),
                          bin("<", var("i"), var(name == "A" ? "LeaderLayers" : "Layers")),
                          sprout(k, name == "A" ? "LeaderDivergence" : "Divergence",
-                                name == "A" ? "" : "MainAngle" + c, "SideAngle" + c,
-                                main, side),
+                                name == "A" ? "" : "MainAngle" + c, "SideAngle" + c, main, side),
                          probability),
         description(kind, k)));
   }
@@ -478,9 +477,11 @@ std::vector<ast::Statement> scalar_defines(const Fit& f) {
   std::vector<ast::Statement> out{
       define("Layers", f.layers, "topological layers n: the derivation length"),
       define("LeaderLayers", f.leader_layers, "the layer of the leader's last node"),
-      define("Length0", f.length0, "length of the trunk, the root's main segment, along the leader"),
+      define("Length0", f.length0,
+             "length of the trunk, the root's main segment, along the leader"),
       define("Width0", f.width0, "diameter at the start of the trunk"),
-      define("Lean", f.lean, "angle of the leader, which grows straight, from the vertical (degrees)")};
+      define("Lean", f.lean,
+             "angle of the leader, which grows straight, from the vertical (degrees)")};
   if (f.root_children >= 2)
     out.push_back(define("RootSide", f.root_side,
                          "angle of the root's other segments from the vertical (degrees)"));
