@@ -147,7 +147,8 @@ int run_extract(const ExtractCommand& c) {
   Json report;
   report["source"] = c.cloud;
   report["points"] = {{"read", cloud.points.size()}, {"skipped_invalid", cloud.skipped},
-                      {"kept", stats.kept}, {"noise", stats.noise}};
+                      {"kept", stats.kept}, {"noise", stats.noise},
+                      {"ground", stats.ground}};
   report["scales"] = {{"spacing", stats.spacing}, {"interval", stats.interval},
                       {"voxel", stats.voxel}};
   report["origin"] = {cloud.origin.x(), cloud.origin.y(), cloud.origin.z()};

@@ -14,7 +14,9 @@
 #include <queue>
 #include <tuple>
 #include <thread>
+#include <unordered_map>
 
+#include <Eigen/Dense>
 #include <fmt/format.h>
 
 #include "graph.hpp"
@@ -56,6 +58,7 @@ class Skeletonizer {
     if (o_.slicing == Slicing::Geodesic) follow_axes(graph_, vox_, threads_);
     removed_.assign(vox_.centers.size(), 0);
     for (std::size_t i = 0; i < vox_.centers.size(); ++i) removed_[i] = graph_.degree(i) < 2;
+    remove_ground();
     progress("distances", 0.3);
     distances();
     progress("layers", 0.5);
@@ -117,12 +120,14 @@ class Skeletonizer {
     const std::size_t n = vox_.centers.size();
     double zmin = kInf;
     for (std::size_t i = 0; i < n; ++i)
-      if (!removed_[i]) zmin = std::min(zmin, vox_.centers[i].z());
+      if (!removed_[i]) zmin = std::min(zmin, up(vox_.centers[i]));
+    if (zmin == kInf && std::find(removed_.begin(), removed_.end(), kGround) != removed_.end())
+      throw CloudError("the cloud is only ground: no stem stands on it");
     if (zmin == kInf) throw CloudError("no point has a neighbour: the cloud is only noise");
     zmin_ = zmin;
     UnionFind base(n);
     auto in_base = [&](std::size_t i) {
-      return !removed_[i] && vox_.centers[i].z() < zmin + st_.interval;
+      return !removed_[i] && up(vox_.centers[i]) < zmin + st_.interval;
     };
     for (std::uint32_t i = 0; i < n; ++i)
       if (in_base(i))
@@ -139,7 +144,7 @@ class Skeletonizer {
     sources_.clear();
     for (std::uint32_t i = 0; i < n; ++i)
       if (in_base(i) && base.find(i) == root)
-        sources_.emplace_back(i, o_.slicing == Slicing::Height ? 0.0 : vox_.centers[i].z() - zmin);
+        sources_.emplace_back(i, o_.slicing == Slicing::Height ? 0.0 : up(vox_.centers[i]) - zmin);
     bridges_.assign(n, {});
     reach();
   }
@@ -197,14 +202,17 @@ class Skeletonizer {
       if (dist_[i] == kInf && !removed_[i]) removed_[i] = 1;
   }
 
-  // The points kept, and those dropped as noise (isolated, or in fragments no bridge reaches).
+  // The points kept, those dropped as ground, and those dropped as noise (isolated, or in
+  // fragments no bridge reaches).
   void count_points() {
     const std::size_t n = vox_.centers.size();
     for (std::size_t i = 0; i < n; ++i) {
-      if (removed_[i]) st_.noise += static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
-      else st_.kept += static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
+      const auto w = static_cast<std::size_t>(weight(static_cast<std::uint32_t>(i)));
+      (removed_[i] == kGround ? st_.ground : removed_[i] ? st_.noise : st_.kept) += w;
     }
   }
+
+  void remove_ground();
 
   // A scan's gap (occlusion) can cut a branch: its part beyond the gap is then reached through
   // whatever touches it (a neighbour's twigs), backwards from its far end, and the near part
@@ -254,8 +262,11 @@ class Skeletonizer {
     return joined;
   }
 
+  // The height above the ground (above z = 0 where no ground was found).
+  double up(const Vec& p) const { return p.z() - ground_.dot(Vec(p.x(), p.y(), 1)); }
+
   double level(std::uint32_t i) const {
-    return o_.slicing == Slicing::Height ? vox_.centers[i].z() - zmin_ : dist_[i];
+    return o_.slicing == Slicing::Height ? up(vox_.centers[i]) - zmin_ : dist_[i];
   }
 
   // Clusters: connected parts of each layer (graph and bridge edges within the layer).
@@ -435,9 +446,11 @@ class Skeletonizer {
   const Options& o_;
   Stats& st_;
   unsigned threads_;
-  double spacing_ = 0, radius_ = 0, thickness_ = 0, zmin_ = 0;
+  double spacing_ = 0, radius_ = 0, thickness_ = 0, zmin_ = 0;  // zmin_: of up()
+  Vec ground_ = Vec::Zero();  // the ground plane z = a x + b y + c as (a, b, c)
   Voxels vox_;
   Graph graph_;
+  static constexpr char kGround = 2;  // removed_: the voxel is ground (else 1: noise)
   std::vector<char> removed_;
   std::vector<std::vector<std::pair<std::uint32_t, double>>> bridges_;
   std::vector<std::pair<std::uint32_t, double>> sources_;
@@ -609,13 +622,89 @@ void Skeletonizer::split_merged(std::vector<Section>& first) {
   }
 }
 
+// A scan of a standing tree often holds the ground around its foot: left in, the lowest layer
+// is a patch of ground metres wide, the root a cross-section of it, and the stem grows out of
+// the ground's far side. The lowest voxels (one layer) spread like the ground when their
+// horizontal extent (twice the larger principal deviation in x, y: a disc's radius) reaches a
+// tenth of the cloud's height, where a stem's foot is a few hundredths. Then a plane is
+// fitted to the lowest voxel of each column (cells of 4 voxels; those within a tenth of the
+// height of the lowest point): least squares over the columns within `tol` of the last
+// plane, from the horizontal one through the lowest point and a tenth of the height, ten
+// times, each time with `tol` 3 robust deviations (1.4826 median absolute residuals) of the
+// columns it kept, at least 2 voxels. If that plane is near level (within 30 degrees), every
+// voxel less than 2 `tol` above it is ground (the columns' lowest voxels lie below the
+// ground's middle), and heights are measured from it from then on: the root is the stem's
+// lowest cross-section above the ground, where a slope leaves the cloud's lowest point far
+// from the foot.
+void Skeletonizer::remove_ground() {
+  const std::size_t n = vox_.centers.size();
+  double z0 = kInf, top = -kInf;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!removed_[i])
+      z0 = std::min(z0, vox_.centers[i].z()), top = std::max(top, vox_.centers[i].z());
+  if (z0 == kInf) return;
+  const double height = top - z0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> base;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!removed_[i] && vox_.centers[i].z() < z0 + st_.interval)
+      base.push_back(vox_.centers[i].head<2>()), mean += base.back();
+  if (base.size() < 3) return;
+  mean /= static_cast<double>(base.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : base) cov += (p - mean) * (p - mean).transpose();
+  cov /= static_cast<double>(base.size());
+  if (2 * std::sqrt(std::max(0.0, cov.eigenvalues().real().maxCoeff())) < 0.1 * height) return;
+  const double cell = 4 * st_.voxel;
+  std::unordered_map<std::uint64_t, Vec> lowest;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec& c = vox_.centers[i];
+    if (removed_[i] || c.z() >= z0 + 0.1 * height) continue;
+    const auto key = (static_cast<std::uint64_t>(std::floor(c.x() / cell) + (1 << 30)) << 32) |
+                     static_cast<std::uint64_t>(std::floor(c.y() / cell) + (1 << 30));
+    auto [it, added] = lowest.try_emplace(key, c);
+    if (!added && c.z() < it->second.z()) it->second = c;
+  }
+  Eigen::Vector3d plane(0, 0, z0);  // z = a x + b y + c
+  double tol = 0.1 * height;
+  auto residual = [&](const Vec& c) { return c.z() - plane.dot(Vec(c.x(), c.y(), 1)); };
+  std::vector<double> deviations;
+  for (int it = 0; it < 10; ++it) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    std::size_t used = 0;
+    for (const auto& entry : lowest) {
+      const Vec& c = entry.second;
+      if (std::abs(residual(c)) >= tol) continue;
+      const Vec row(c.x(), c.y(), 1);
+      A += row * row.transpose(), b += row * c.z(), ++used;
+    }
+    if (used < 3) return;
+    const Eigen::Vector3d next = A.ldlt().solve(b);
+    if (!next.allFinite()) return;
+    plane = next;
+    deviations.clear();
+    for (const auto& entry : lowest)
+      if (const double r = residual(entry.second); std::abs(r) < tol)
+        deviations.push_back(std::abs(r));
+    if (deviations.empty()) return;
+    const auto mid = deviations.begin() + static_cast<std::ptrdiff_t>(deviations.size() / 2);
+    std::nth_element(deviations.begin(), mid, deviations.end());
+    tol = std::max(3 * 1.4826 * *mid, 2 * st_.voxel);
+  }
+  if (Vec(-plane.x(), -plane.y(), 1).normalized().z() < std::cos(std::numbers::pi / 6)) return;
+  ground_ = plane;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!removed_[i] && residual(vox_.centers[i]) < 2 * tol) removed_[i] = kGround;
+}
+
 void Skeletonizer::postprocess(Tree& tree) {
   auto& s = tree.skeleton;
   // The root goes down its axis to the lowest point of the stem.
   if (s.size() > 1) {
     const auto kids = child_lists(s);
     const Vec a = (s[kids[0].empty() ? 0 : kids[0].front()].position - s[0].position).normalized();
-    if (a.z() > 0.3) s[0].position -= a * ((s[0].position.z() - zmin_) / a.z());
+    if (a.z() > 0.3) s[0].position -= a * ((up(s[0].position) - zmin_) / a.z());
   }
   st_.pruned = prune_twigs(s, 0.8 * st_.interval);
   place_forks(s, 4, 2 * st_.interval);

@@ -247,6 +247,40 @@ TEST_CASE("skeletonize: a virtual scan of a small tree against its true skeleton
   }
 }
 
+TEST_CASE("skeletonize: the ground around the tree's foot is removed") {
+  // The small tree's scan, standing on a patch of ground 1.5 m around its foot, sloping 5
+  // degrees, sampled every centimetre with 5 mm of noise.
+  auto [c, truth] = scan_tree(R"(
+    derivation length: 3
+    axiom: !(0.12) F(1.2) A(0.8, 0.08)
+    A(l, w) --> !(w) F(l) [ &(40) A(l * 0.8, w * 0.7) ] /(137.5) [ &(40) A(l * 0.8, w * 0.7) ]
+  )");
+  lsys::extract::Stats bare;
+  lsys::extract::skeletonize(c, {}, &bare);
+  CHECK(bare.ground == 0);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.005);
+  const double slope = std::tan(5 * std::numbers::pi / 180);
+  std::size_t ground = 0;
+  for (double x = -1.5; x <= 1.5; x += 0.01)
+    for (double y = -1.5; y <= 1.5; y += 0.01) {
+      const double r = std::hypot(x, y);
+      if (r > 1.5 || r < 0.06) continue;
+      c.points.emplace_back(x + noise(rng), y + noise(rng), slope * x + noise(rng));
+      ++ground;
+    }
+  lsys::extract::Stats st;
+  Tree t = lsys::extract::skeletonize(c, {}, &st);
+  lsys::extract::build_topology(t);
+  INFO("ground " << st.ground << " of " << ground);
+  CHECK(st.ground > 0.95 * static_cast<double>(ground));
+  CHECK(st.ground < 1.05 * static_cast<double>(ground));
+  CHECK(std::hypot(t.skeleton[0].position.x(), t.skeleton[0].position.y()) < 0.03);
+  const auto k = lsys::skeleton::compare(truth, as_skeleton(t), 0.03);
+  CHECK(k.recall > 0.9);
+  CHECK(k.precision > 0.9);
+}
+
 TEST_CASE("skeletonize: a trunk shaded by whorls of limbs keeps its axis between them") {
   // Whorls of five horizontal limbs shade the trunk above them from the stations below, so
   // that shortest paths over its surface wind around it and layers of equal distance become
@@ -312,5 +346,11 @@ TEST_CASE("skeletonize: clouds with no tree in them are errors") {
                        lsys::extract::CloudError);
   for (int i = 0; i < 50; ++i) c.points.emplace_back(1.f, 2.f, 3.f);
   CHECK_THROWS_WITH_AS(lsys::extract::skeletonize(c, {}), doctest::Contains("same position"),
+                       lsys::extract::CloudError);
+  c.points.clear();
+  for (double x = -1; x <= 1; x += 0.01)
+    for (double y = -1; y <= 1; y += 0.01)
+      c.points.emplace_back(x, y, 0.02 * std::sin(3 * x) * std::cos(2 * y));
+  CHECK_THROWS_WITH_AS(lsys::extract::skeletonize(c, {}), doctest::Contains("only ground"),
                        lsys::extract::CloudError);
 }

@@ -29,6 +29,7 @@ struct Stats {
   double interval = 0, voxel = 0;
   std::size_t points = 0, kept = 0;  // points after downsampling and noise removal
   std::size_t noise = 0;             // points removed as noise
+  std::size_t ground = 0;            // points removed as the ground around the tree's foot
   std::size_t layers = 0;            // slices
   std::size_t sections = 0;          // cross-sections fitted
   std::size_t closed = 0;            // of which closed contours (the rest circle fits)
