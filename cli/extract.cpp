@@ -207,9 +207,11 @@ int run_extract(const ExtractCommand& c) {
   std::size_t forks = 0;
   for (const extract::TopoNode& n : tree.nodes) forks += n.children.size() >= 2;
   std::cerr << fmt::format(
-      "{}: {} points → {} cross-sections, {} forks, {} layers; {} grammar of {} productions "
+      "{}: {} points{} → {} cross-sections, {} forks, {} layers; {} grammar of {} productions "
       "and {} symbols in {:.2f} s\n",
-      c.output, cloud.points.size(), tree.skeleton.size(), forks, layers,
+      c.output, cloud.points.size(),
+      stats.ground > 0 ? fmt::format(" ({} of them ground, removed)", stats.ground) : "",
+      tree.skeleton.size(), forks, layers,
       c.mode == extract::Mode::Exact ? "exact" : "compact", g.productions, g.symbols, seconds);
   return kOk;
 }
