@@ -262,8 +262,13 @@ class Skeletonizer {
     return joined;
   }
 
+  // The height of p above the plane z = a x + b y + c, given as (a, b, c).
+  static double above(const Vec& plane, const Vec& p) {
+    return p.z() - plane.dot(Vec(p.x(), p.y(), 1));
+  }
+
   // The height above the ground (above z = 0 where no ground was found).
-  double up(const Vec& p) const { return p.z() - ground_.dot(Vec(p.x(), p.y(), 1)); }
+  double up(const Vec& p) const { return above(ground_, p); }
 
   double level(std::uint32_t i) const {
     return o_.slicing == Slicing::Height ? up(vox_.centers[i]) - zmin_ : dist_[i];
@@ -655,19 +660,17 @@ void Skeletonizer::remove_ground() {
   for (const Eigen::Vector2d& p : base) cov += (p - mean) * (p - mean).transpose();
   cov /= static_cast<double>(base.size());
   if (2 * std::sqrt(std::max(0.0, cov.eigenvalues().real().maxCoeff())) < 0.1 * height) return;
-  const double cell = 4 * st_.voxel;
-  std::unordered_map<std::uint64_t, Vec> lowest;
+  std::unordered_map<std::uint64_t, Vec> lowest;  // by column of 4 by 4 voxels
   for (std::size_t i = 0; i < n; ++i) {
     const Vec& c = vox_.centers[i];
     if (removed_[i] || c.z() >= z0 + 0.1 * height) continue;
-    const auto key = (static_cast<std::uint64_t>(std::floor(c.x() / cell) + (1 << 30)) << 32) |
-                     static_cast<std::uint64_t>(std::floor(c.y() / cell) + (1 << 30));
-    auto [it, added] = lowest.try_emplace(key, c);
+    const Eigen::Vector3i column =
+        (vox_.cells[i] / st_.voxel).array().round().cast<int>() / 4 * Eigen::Array3i(1, 1, 0);
+    auto [it, added] = lowest.try_emplace(Grid::key(column), c);
     if (!added && c.z() < it->second.z()) it->second = c;
   }
-  Eigen::Vector3d plane(0, 0, z0);  // z = a x + b y + c
+  Vec plane(0, 0, z0);
   double tol = 0.1 * height;
-  auto residual = [&](const Vec& c) { return c.z() - plane.dot(Vec(c.x(), c.y(), 1)); };
   std::vector<double> deviations;
   for (int it = 0; it < 10; ++it) {
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
@@ -675,7 +678,7 @@ void Skeletonizer::remove_ground() {
     std::size_t used = 0;
     for (const auto& entry : lowest) {
       const Vec& c = entry.second;
-      if (std::abs(residual(c)) >= tol) continue;
+      if (std::abs(above(plane, c)) >= tol) continue;
       const Vec row(c.x(), c.y(), 1);
       A += row * row.transpose(), b += row * c.z(), ++used;
     }
@@ -685,7 +688,7 @@ void Skeletonizer::remove_ground() {
     plane = next;
     deviations.clear();
     for (const auto& entry : lowest)
-      if (const double r = residual(entry.second); std::abs(r) < tol)
+      if (const double r = above(plane, entry.second); std::abs(r) < tol)
         deviations.push_back(std::abs(r));
     if (deviations.empty()) return;
     const auto mid = deviations.begin() + static_cast<std::ptrdiff_t>(deviations.size() / 2);
@@ -695,7 +698,7 @@ void Skeletonizer::remove_ground() {
   if (Vec(-plane.x(), -plane.y(), 1).normalized().z() < std::cos(std::numbers::pi / 6)) return;
   ground_ = plane;
   for (std::size_t i = 0; i < n; ++i)
-    if (!removed_[i] && residual(vox_.centers[i]) < 2 * tol) removed_[i] = kGround;
+    if (!removed_[i] && above(plane, vox_.centers[i]) < 2 * tol) removed_[i] = kGround;
 }
 
 void Skeletonizer::postprocess(Tree& tree) {
