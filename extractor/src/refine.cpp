@@ -4,8 +4,16 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <unordered_map>
 
 #include <Eigen/Dense>
+
+#include "grid.hpp"
+#include "section.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -44,6 +52,52 @@ Vec line_direction(const std::vector<Vec>& pts, Vec& mean) {
   Vec d = eig.eigenvectors().col(2);
   if (d.dot(pts.back() - pts.front()) < 0) d = -d;
   return d;
+}
+
+// The median of each node's radius and its neighbours' along its chain, `kMedianReach` each
+// way, leaving out radii of 0 (sections too small to measure: a single point); 0 when all are.
+constexpr int kMedianReach = 3;
+std::vector<double> chain_medians(const std::vector<SkeletonNode>& s,
+                                  const std::vector<std::vector<std::size_t>>& children) {
+  std::vector<double> radius(s.size());
+  std::vector<double> window;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    window.clear();
+    auto add = [&](std::size_t k) {
+      if (s[k].radius > 0) window.push_back(s[k].radius);
+    };
+    add(i);
+    std::size_t a = i, b = i;
+    for (int k = 0; k < kMedianReach; ++k) {
+      if (s[a].parent >= 0 && children[parent_of(s, a)].size() == 1) {
+        a = parent_of(s, a);
+        add(a);
+      }
+      if (children[b].size() == 1) {
+        b = children[b].front();
+        add(b);
+      }
+    }
+    auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
+    if (!window.empty()) std::nth_element(window.begin(), mid, window.end());
+    radius[i] = window.empty() ? 0 : *mid;
+  }
+  return radius;
+}
+
+// The distance from p to the segment ab.
+double segment_distance(const Vec& p, const Vec& a, const Vec& b) {
+  const Vec ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - a - t * ab).norm();
+}
+
+// The median of v (reordered).
+double median(std::vector<double>& v) {
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
 }
 
 }  // namespace
@@ -188,32 +242,7 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
                             : s[i].position;
     for (std::size_t i = 0; i < s.size(); ++i) s[i].position = next[i];
   }
-  // Radii: the median of the node's and its neighbours' along the chain, `reach` each way,
-  // leaving out sections too small to measure (radius 0: a single point); 0 when all are.
-  constexpr int reach = 3;
-  std::vector<double> radius(s.size());
-  std::vector<double> window;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    window.clear();
-    auto add = [&](std::size_t k) {
-      if (s[k].radius > 0) window.push_back(s[k].radius);
-    };
-    add(i);
-    std::size_t a = i, b = i;
-    for (int k = 0; k < reach; ++k) {
-      if (s[a].parent >= 0 && children[parent_of(s, a)].size() == 1) {
-        a = parent_of(s, a);
-        add(a);
-      }
-      if (children[b].size() == 1) {
-        b = children[b].front();
-        add(b);
-      }
-    }
-    auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
-    if (!window.empty()) std::nth_element(window.begin(), mid, window.end());
-    radius[i] = window.empty() ? 0 : *mid;
-  }
+  const std::vector<double> radius = chain_medians(s, children);
   // A branch is no thicker than what carries it (leaf clutter, forks and the noise of thin
   // twigs fit wide sections): each node no thicker than the median of its three nearest
   // ancestors, already capped, so that one section fitted too small does not thin the whole
@@ -240,6 +269,148 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
     s[i].radius = radius[i] >= measured ? std::min(radius[i], largest)
                   : radius[i] > 0       ? std::min(radius[i], cap)
                                         : cap;
+  }
+}
+
+void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
+                const std::vector<std::uint32_t>& points, const ThinFit& o, unsigned threads) {
+  const std::size_t n = s.size();
+  if (n < 2) return;
+  const auto children = child_lists(s);
+  const auto thin = [&](std::size_t i) { return s[i].radius > 0 && s[i].radius < o.measured; };
+  // How far from its axis a point may lie and belong to edge i (from its parent to i).
+  const auto reach = [&](std::size_t i) {
+    return thin(i) ? std::max(3 * s[i].radius, 1.5 * o.spacing) : s[i].radius + 1.5 * o.spacing;
+  };
+  auto edge = [&](std::size_t i) { return std::pair(s[parent_of(s, i)].position, s[i].position); };
+
+  // Every edge in the cells (of the largest thin reach) that its box, grown by its reach,
+  // overlaps; each point belongs to the nearest edge that reaches it, when that is thin.
+  const double cell = std::max(3 * o.measured, 1.5 * o.spacing);
+  Vec lo = s[0].position;
+  for (std::size_t i = 1; i < n; ++i) {
+    const auto [a, b] = edge(i);
+    lo = lo.cwiseMin(a.cwiseMin(b) - Vec::Constant(reach(i)));
+  }
+  auto coords = [&](const Vec& p) -> Eigen::Vector3i {
+    return ((p - lo) / cell).array().floor().cast<int>();
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+  for (std::size_t i = 1; i < n; ++i) {
+    const auto [a, b] = edge(i);
+    const Vec grow = Vec::Constant(reach(i));
+    const Eigen::Vector3i from = coords(a.cwiseMin(b) - grow), to = coords(a.cwiseMax(b) + grow);
+    if ((to.array() >= (1 << Grid::kBits)).any())
+      throw CloudError("the skeleton is too large for a grid of " + std::to_string(cell));
+    for (int x = from.x(); x <= to.x(); ++x)
+      for (int y = from.y(); y <= to.y(); ++y)
+        for (int z = from.z(); z <= to.z(); ++z)
+          cells[Grid::key({x, y, z})].push_back(static_cast<std::uint32_t>(i));
+  }
+  constexpr std::uint32_t kNoEdge = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> owner(points.size(), kNoEdge);
+  parallel_chunks(points.size(), threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const Vec p = cloud[points[k]].cast<double>();
+      const Eigen::Vector3i c = coords(p);
+      if ((c.array() < 0).any() || (c.array() >= (1 << Grid::kBits)).any()) continue;
+      const auto it = cells.find(Grid::key(c));
+      if (it == cells.end()) continue;
+      double best = std::numeric_limits<double>::infinity();
+      std::uint32_t nearest = kNoEdge;
+      for (const std::uint32_t i : it->second) {
+        const auto [a, b] = edge(i);
+        const double d = segment_distance(p, a, b);
+        if (d < reach(i) && d < best) best = d, nearest = i;
+      }
+      if (nearest != kNoEdge && thin(nearest)) owner[k] = nearest;
+    }
+  });
+  std::vector<std::size_t> first(n + 1, 0);
+  for (const std::uint32_t i : owner)
+    if (i != kNoEdge) ++first[i + 1];
+  std::partial_sum(first.begin(), first.end(), first.begin());
+  std::vector<Vec> owned(first[n]);
+  std::vector<std::size_t> next(first.begin(), first.end() - 1);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    if (owner[k] != kNoEdge) owned[next[owner[k]]++] = cloud[points[k]].cast<double>();
+
+  // Each thin node: one cylinder through the points of the straight stretch around it.
+  auto direction = [&](std::size_t i) -> Vec {
+    const auto [a, b] = edge(i);
+    const Vec d = b - a;
+    return d.norm() > 0 ? Vec(d / d.norm()) : Vec::Zero();
+  };
+  const double straight = std::cos(o.turn);
+  std::vector<double> fitted(n, 0);
+  parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end) {
+    std::vector<std::size_t> stretch;
+    std::vector<Vec> pts, nodes;
+    std::vector<double> off;
+    for (std::size_t i = std::max<std::size_t>(begin, 1); i < end; ++i) {
+      if (!thin(i)) continue;
+      stretch.assign(1, i);
+      Vec d = direction(i);
+      double along = 0;
+      for (std::size_t a = i; s[a].parent > 0 && along < o.window / 2;) {
+        const std::size_t p = parent_of(s, a);
+        if (direction(p).dot(d) < straight) break;
+        along += (s[a].position - s[p].position).norm();
+        stretch.push_back(p), d = direction(p), a = p;
+      }
+      d = direction(i), along = 0;
+      for (std::size_t a = i; !children[a].empty() && along < o.window / 2;) {
+        const std::size_t c = *std::max_element(children[a].begin(), children[a].end(),
+                                                [&](std::size_t x, std::size_t y) {
+                                                  return direction(x).dot(d) < direction(y).dot(d);
+                                                });
+        if (direction(c).dot(d) < straight) break;
+        along += (s[c].position - s[a].position).norm();
+        stretch.push_back(c), d = direction(c), a = c;
+      }
+      pts.clear(), nodes.clear();
+      for (const std::size_t k : stretch) {
+        pts.insert(pts.end(), owned.begin() + static_cast<std::ptrdiff_t>(first[k]),
+                   owned.begin() + static_cast<std::ptrdiff_t>(first[k + 1]));
+        const auto [a, b] = edge(k);
+        nodes.push_back(a), nodes.push_back(b);
+      }
+      if (pts.size() < o.min_points) continue;
+      Vec mean;
+      const Vec axis = line_direction(nodes, mean);
+      Vec centroid = Vec::Zero();
+      for (const Vec& p : pts) centroid += p;
+      Cylinder c{centroid / static_cast<double>(pts.size()), axis, s[i].radius};
+      if (!refine_cylinder(pts, c, o.spacing / 2, 12)) continue;
+      // Range noise scatters the points about the surface, and their mean distance from the
+      // axis grows by about the scatter's square over the diameter: the radius is taken back
+      // by the points' robust scatter (1.4826 median absolute deviations).
+      off.clear();
+      for (const Vec& p : pts) {
+        const Vec v = p - c.point;
+        off.push_back((v - v.dot(c.axis) * c.axis).norm() - c.radius);
+      }
+      const double mid = median(off);
+      for (double& f : off) f = std::abs(f - mid);
+      const double scatter = 1.4826 * median(off);
+      const double r =
+          std::sqrt(std::max(c.radius * c.radius - scatter * scatter, c.radius * c.radius / 4));
+      if (r > 0.4 * s[i].radius && r < 2.5 * s[i].radius) fitted[i] = r;
+    }
+  });
+  for (std::size_t i = 1; i < n; ++i)
+    if (fitted[i] > 0) s[i].radius = fitted[i];
+  // Running medians along the chains, each node no thicker than the largest of its ten
+  // nearest ancestors (already capped).
+  const std::vector<double> radius = chain_medians(s, children);
+  s[0].radius = radius[0];
+  for (std::size_t i = 1; i < n; ++i) {
+    double largest = 0;
+    for (std::size_t a = i, k = 0; k < 10 && s[a].parent >= 0; ++k) {
+      a = parent_of(s, a);
+      largest = std::max(largest, s[a].radius);
+    }
+    s[i].radius = std::min(radius[i], largest);
   }
 }
 

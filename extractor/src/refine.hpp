@@ -4,7 +4,11 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <numbers>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "lsys/extractor/tree.hpp"
 
@@ -29,6 +33,23 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured);
 // sections sit to one side. Where two or more nodes lie within two radii of a tip, they
 // move onto the line through the `span` nodes before them (when there are two or more).
 void straighten_tips(std::vector<SkeletonNode>& s, std::size_t span);
+
+// The radii of thin branches, refitted: a cross-section of a twig near the scan's resolution
+// holds a handful of points, too few to fit. Each point of `cloud` listed in `points` belongs
+// to the nearest skeleton edge within three radii of it (at least 1.5 spacings), when that
+// edge is thinner than `measured`. Each node that thin takes the radius of one cylinder
+// (robust: soft-L1 weights at half a spacing) through the points of the straight stretch
+// around it: `window` long, through forks along the child that turns least, ending where a
+// chain turns more than `turn`; with `min_points` points at least, and from 0.4 to 2.5 times
+// the node's radius. The radii then take running medians along the chains again, each no
+// thicker than the largest of its ten nearest ancestors.
+struct ThinFit {
+  double measured = 0, spacing = 0, window = 0;
+  double turn = 25 * std::numbers::pi / 180;  // radians
+  std::size_t min_points = 10;
+};
+void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
+                const std::vector<std::uint32_t>& points, const ThinFit& o, unsigned threads);
 
 // The children of every node.
 std::vector<std::vector<std::size_t>> child_lists(const std::vector<SkeletonNode>& s);

@@ -142,45 +142,52 @@ Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vec
   return s;
 }
 
-Section fit_cylinder(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis,
-                     const Eigen::Vector3d& at) {
+bool refine_cylinder(const std::vector<Eigen::Vector3d>& points, Cylinder& c, double scale,
+                     int iterations) {
   using Vec3 = Eigen::Vector3d;
-  const Section start = fit_section(points, axis);
-  if (!start.fitted || start.closed || points.size() < 12) return start;
-  Vec3 p = start.center, d = axis;
-  double r = start.radius;
   const std::size_t stride = std::max<std::size_t>(1, points.size() / 1024);
-  for (int it = 0; it < 10; ++it) {
-    const auto frame = across(d);
+  for (int it = 0; it < iterations; ++it) {
+    const auto frame = across(c.axis);
     const Vec3 &e1 = frame.first, &e2 = frame.second;
     Eigen::Matrix<double, 5, 5> JtJ = Eigen::Matrix<double, 5, 5>::Zero();
     Eigen::Matrix<double, 5, 1> Jtf = Eigen::Matrix<double, 5, 1>::Zero();
     for (std::size_t i = 0; i < points.size(); i += stride) {
-      const Vec3 v = points[i] - p;
-      const double t = v.dot(d);
-      const Vec3 w = v - t * d;
+      const Vec3 v = points[i] - c.point;
+      const double t = v.dot(c.axis);
+      const Vec3 w = v - t * c.axis;
       const double n = w.norm();
       if (n == 0) continue;
       const Vec3 u = w / n;
       Eigen::Matrix<double, 5, 1> row;
       row << -u.dot(e1), -u.dot(e2), -t * u.dot(e1), -t * u.dot(e2), -1;
-      JtJ += row * row.transpose();
-      Jtf += row * (n - r);
+      const double f = n - c.radius;
+      const double weight = scale > 0 ? 1 / std::sqrt(1 + (f / scale) * (f / scale)) : 1.0;
+      JtJ += weight * row * row.transpose();
+      Jtf += weight * row * f;
     }
     JtJ.diagonal() *= 1.001;
     const Eigen::Matrix<double, 5, 1> step = JtJ.ldlt().solve(-Jtf);
-    if (!step.allFinite()) return start;
-    p += step(0) * e1 + step(1) * e2;
-    d = (d + step(2) * e1 + step(3) * e2).normalized();
-    r += step(4);
-    if (step.norm() < 1e-9 * (1 + r)) break;
+    if (!step.allFinite()) return false;
+    c.point += step(0) * e1 + step(1) * e2;
+    c.axis = (c.axis + step(2) * e1 + step(3) * e2).normalized();
+    c.radius += step(4);
+    if (step.norm() < 1e-9 * (1 + c.radius)) break;
   }
-  if (!(r > 0) || !p.allFinite() || std::abs(d.dot(axis)) < std::cos(std::numbers::pi / 6) ||
-      r > 2 * start.radius || 2 * r < start.radius)
+  return c.radius > 0 && c.point.allFinite() && c.axis.allFinite();
+}
+
+Section fit_cylinder(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis,
+                     const Eigen::Vector3d& at) {
+  const Section start = fit_section(points, axis);
+  if (!start.fitted || start.closed || points.size() < 12) return start;
+  Cylinder c{start.center, axis, start.radius};
+  if (!refine_cylinder(points, c, 0, 10) ||
+      std::abs(c.axis.dot(axis)) < std::cos(std::numbers::pi / 6) || c.radius > 2 * start.radius ||
+      2 * c.radius < start.radius)
     return start;
   Section s = start;
-  s.center = p + (at - p).dot(d) * d;
-  s.radius = r;
+  s.center = c.point + (at - c.point).dot(c.axis) * c.axis;
+  s.radius = c.radius;
   return s;
 }
 

@@ -21,6 +21,19 @@ struct Section {
 // `points` of one cross-section; `axis` a unit vector along the branch.
 Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis);
 
+// A cylinder: its axis line (through `point`, along the unit `axis`) and radius.
+struct Cylinder {
+  Eigen::Vector3d point, axis;
+  double radius = 0;
+};
+
+// Gauss-Newton on the distances of `points` to c's axis line, over its position, direction
+// and radius: at most `iterations` steps, each point weighed 1 / sqrt(1 + (d / scale)^2) by
+// its distance d off the surface (soft L1: robust to points of something else), or all
+// alike when scale is 0. False when a step is not finite or the radius ends not positive.
+bool refine_cylinder(const std::vector<Eigen::Vector3d>& points, Cylinder& c, double scale,
+                     int iterations);
+
 // A least-squares cylinder through `points` (a short piece of branch): fit_section's circle
 // across `axis`, then Gauss-Newton on the points' distances to the axis line, over its
 // position, direction and radius. The section is where the axis passes nearest `at`. Keeps

@@ -713,6 +713,12 @@ void Skeletonizer::postprocess(Tree& tree) {
   place_forks(s, 4, 2 * st_.interval);
   smooth(s, 3, 4 * spacing_);
   straighten_tips(s, 4);
+  std::vector<std::uint32_t> kept;
+  for (std::size_t v = 0; v < vox_.centers.size(); ++v)
+    if (!removed_[v])
+      kept.insert(kept.end(), vox_.order.begin() + vox_.first[v],
+                  vox_.order.begin() + vox_.first[v + 1]);
+  refit_thin(s, cloud_.points, kept, {4 * spacing_, spacing_, 2.5 * st_.interval}, threads_);
 }
 
 }  // namespace

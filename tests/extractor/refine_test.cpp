@@ -1,5 +1,13 @@
-// Skeleton refinement on skeletons built in code: radii along chains.
+// Skeleton refinement on skeletons built in code: radii along chains, thin twigs' radii
+// refitted to their points.
 #include "refine.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include <Eigen/Geometry>
+
 #include "support.hpp"
 
 namespace {
@@ -70,4 +78,67 @@ TEST_CASE("refine: the nodes at a thick branch's end move onto its axis") {
   s[9].position.x() = 0.05;
   lsys::extract::straighten_tips(s, 4);
   CHECK(s[9].position.x() == doctest::Approx(0.05));
+}
+
+namespace {
+
+// `count` points on a cylinder of `radius` about the segment ab, on the halves that face
+// three scanners around it (120 degrees apart across ab), each with range noise along its
+// view.
+void twig_points(std::vector<Eigen::Vector3f>& out, const Eigen::Vector3d& a,
+                 const Eigen::Vector3d& b, double radius, int count, std::mt19937& rng) {
+  const Eigen::Vector3d d = (b - a).normalized();
+  const Eigen::Vector3d e1 = (Eigen::Vector3d::UnitX() - d.x() * d).normalized(), e2 = d.cross(e1);
+  std::uniform_real_distribution<double> t(0, 1), angle(-1.4, 1.4);
+  std::normal_distribution<double> noise(0, 0.001);
+  for (int i = 0; i < count; ++i) {
+    const double view = 2.0944 * (i % 3), w = view + angle(rng);
+    const Eigen::Vector3d p = a + t(rng) * (b - a) + radius * (std::cos(w) * e1 + std::sin(w) * e2);
+    out.push_back((p + noise(rng) * (std::cos(view) * e1 + std::sin(view) * e2)).cast<float>());
+  }
+}
+
+std::vector<std::uint32_t> all(std::size_t n) {
+  std::vector<std::uint32_t> v(n);
+  std::iota(v.begin(), v.end(), 0u);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("refine: a thin twig's radius is fitted over the points of its straight stretch") {
+  // A twig of radius 3 mm, 7 points per 2 cm section with 1 mm of range noise: its sections
+  // were fitted 1.5 times too wide.
+  auto s = chain(std::vector<double>(21, 0.0045));
+  for (std::size_t i = 0; i < s.size(); ++i) s[i].position.z() = 0.02 * static_cast<double>(i);
+  std::mt19937 rng(11);
+  std::vector<Eigen::Vector3f> cloud;
+  twig_points(cloud, s.front().position, s.back().position, 0.003, 140, rng);
+  lsys::extract::refit_thin(s, cloud, all(cloud.size()), {0.02, 0.004, 0.05}, 1);
+  for (std::size_t i = 2; i + 2 < s.size(); ++i) {
+    INFO("node " << i << " radius " << s[i].radius);
+    CHECK(std::abs(s[i].radius - 0.003) < 0.1 * 0.003);
+  }
+}
+
+TEST_CASE("refine: a refitted twig is no thicker than what carries it") {
+  // A stem of radius 2.5 mm with no points near it, and a twig turning 60 degrees off it
+  // whose points lie on a cylinder of 3 mm: the twig keeps 2.5 mm.
+  auto s = chain(std::vector<double>(11, 0.0025));
+  for (std::size_t i = 0; i < s.size(); ++i) s[i].position.z() = 0.02 * static_cast<double>(i);
+  const Eigen::Vector3d top = s.back().position, d(std::sin(1.05), 0, std::cos(1.05));
+  for (int k = 1; k <= 10; ++k) {
+    lsys::extract::SkeletonNode n;
+    n.position = top + 0.02 * k * d;
+    n.radius = 0.002;
+    n.parent = static_cast<std::ptrdiff_t>(s.size()) - 1;
+    s.push_back(n);
+  }
+  std::mt19937 rng(12);
+  std::vector<Eigen::Vector3f> cloud;
+  twig_points(cloud, top + 0.02 * d, s.back().position, 0.003, 70, rng);
+  lsys::extract::refit_thin(s, cloud, all(cloud.size()), {0.02, 0.004, 0.05}, 1);
+  for (std::size_t i = 0; i < 11; ++i) CHECK(s[i].radius == doctest::Approx(0.0025));
+  for (std::size_t i = 11; i < s.size(); ++i) CHECK(s[i].radius <= 0.0025 + 1e-12);
+  CHECK(s[15].radius > 0.002);
 }
