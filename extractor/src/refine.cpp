@@ -278,25 +278,27 @@ void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>
   if (n < 2) return;
   const auto children = child_lists(s);
   const auto thin = [&](std::size_t i) { return s[i].radius > 0 && s[i].radius < o.measured; };
-  // How far from its axis a point may lie and belong to edge i (from its parent to i).
-  const auto reach = [&](std::size_t i) {
-    return thin(i) ? std::max(3 * s[i].radius, 1.5 * o.spacing) : s[i].radius + 1.5 * o.spacing;
-  };
+  // How far from its axis a point may lie and belong to thin edge i (from its parent to i).
+  const auto reach = [&](std::size_t i) { return std::max(3 * s[i].radius, 1.5 * o.spacing); };
   auto edge = [&](std::size_t i) { return std::pair(s[parent_of(s, i)].position, s[i].position); };
 
-  // Every edge in the cells (of the largest thin reach) that its box, grown by its reach,
-  // overlaps; each point belongs to the nearest edge that reaches it, when that is thin.
+  // Every thin edge in the cells (of the largest reach) that its box, grown by its reach,
+  // overlaps; each point belongs to the nearest that reaches it. (Thick stems are left out:
+  // their boxes would fill too many cells, and a point near a twig is nearer its axis.)
   const double cell = std::max(3 * o.measured, 1.5 * o.spacing);
-  Vec lo = s[0].position;
+  Vec lo = Vec::Constant(std::numeric_limits<double>::infinity());
   for (std::size_t i = 1; i < n; ++i) {
+    if (!thin(i)) continue;
     const auto [a, b] = edge(i);
     lo = lo.cwiseMin(a.cwiseMin(b) - Vec::Constant(reach(i)));
   }
+  if (!lo.allFinite()) return;
   auto coords = [&](const Vec& p) -> Eigen::Vector3i {
     return ((p - lo) / cell).array().floor().cast<int>();
   };
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
   for (std::size_t i = 1; i < n; ++i) {
+    if (!thin(i)) continue;
     const auto [a, b] = edge(i);
     const Vec grow = Vec::Constant(reach(i));
     const Eigen::Vector3i from = coords(a.cwiseMin(b) - grow), to = coords(a.cwiseMax(b) + grow);
@@ -323,7 +325,7 @@ void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>
         const double d = segment_distance(p, a, b);
         if (d < reach(i) && d < best) best = d, nearest = i;
       }
-      if (nearest != kNoEdge && thin(nearest)) owner[k] = nearest;
+      owner[k] = nearest;
     }
   });
   std::vector<std::size_t> first(n + 1, 0);
