@@ -100,6 +100,67 @@ double median(std::vector<double>& v) {
   return *mid;
 }
 
+constexpr std::uint32_t kNoEdge = std::numeric_limits<std::uint32_t>::max();
+
+// Skeleton edges (edge i: from node i's parent to i) in the cells of a uniform grid that
+// their boxes, grown by their reach, overlap; cells as large as the largest reach, so that a
+// point's own cell lists every edge that reaches it.
+class EdgeCells {
+ public:
+  template <class Reach>
+  EdgeCells(const std::vector<SkeletonNode>& s, const std::vector<std::size_t>& edges,
+            Reach&& reach)
+      : s_(s), reach_(s.size(), 0) {
+    lo_ = Vec::Constant(std::numeric_limits<double>::infinity());
+    for (const std::size_t i : edges) {
+      reach_[i] = reach(i);
+      cell_ = std::max(cell_, reach_[i]);
+      lo_ = lo_.cwiseMin(ends(i).first.cwiseMin(ends(i).second) - Vec::Constant(reach_[i]));
+    }
+    for (const std::size_t i : edges) {
+      const auto [a, b] = ends(i);
+      const Vec grow = Vec::Constant(reach_[i]);
+      const Eigen::Vector3i from = coords(a.cwiseMin(b) - grow), to = coords(a.cwiseMax(b) + grow);
+      if ((to.array() >= (1 << Grid::kBits)).any())
+        throw CloudError("the skeleton is too large for a grid of " + std::to_string(cell_));
+      for (int x = from.x(); x <= to.x(); ++x)
+        for (int y = from.y(); y <= to.y(); ++y)
+          for (int z = from.z(); z <= to.z(); ++z)
+            cells_[Grid::key({x, y, z})].push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+
+  // The edge nearest p among those that reach it (kNoEdge when none), and its distance.
+  std::pair<std::uint32_t, double> nearest(const Vec& p) const {
+    std::pair<std::uint32_t, double> best{kNoEdge, std::numeric_limits<double>::infinity()};
+    if (cells_.empty()) return best;
+    const Eigen::Vector3i c = coords(p);
+    if ((c.array() < 0).any() || (c.array() >= (1 << Grid::kBits)).any()) return best;
+    const auto it = cells_.find(Grid::key(c));
+    if (it == cells_.end()) return best;
+    for (const std::uint32_t i : it->second) {
+      const auto [a, b] = ends(i);
+      const double d = segment_distance(p, a, b);
+      if (d < reach_[i] && d < best.second) best = {i, d};
+    }
+    return best;
+  }
+
+ private:
+  std::pair<Vec, Vec> ends(std::size_t i) const {
+    return {s_[parent_of(s_, i)].position, s_[i].position};
+  }
+  Eigen::Vector3i coords(const Vec& p) const {
+    return ((p - lo_) / cell_).array().floor().cast<int>();
+  }
+
+  const std::vector<SkeletonNode>& s_;
+  std::vector<double> reach_;
+  double cell_ = 0;
+  Vec lo_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
+
 }  // namespace
 
 std::vector<std::vector<std::size_t>> child_lists(const std::vector<SkeletonNode>& s) {
@@ -272,60 +333,32 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
   }
 }
 
-void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
-                const std::vector<std::uint32_t>& points, const ThinFit& o, unsigned threads) {
+void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
+                     const std::vector<std::uint32_t>& points, const StretchFit& o,
+                     unsigned threads) {
   const std::size_t n = s.size();
   if (n < 2) return;
   const auto children = child_lists(s);
-  const auto thin = [&](std::size_t i) { return s[i].radius > 0 && s[i].radius < o.measured; };
-  // How far from its axis a point may lie and belong to thin edge i (from its parent to i).
-  const auto reach = [&](std::size_t i) { return std::max(3 * s[i].radius, 1.5 * o.spacing); };
+  const auto thin = [&](std::size_t i) { return s[i].radius < o.measured; };
   auto edge = [&](std::size_t i) { return std::pair(s[parent_of(s, i)].position, s[i].position); };
 
-  // Every thin edge in the cells (of the largest reach) that its box, grown by its reach,
-  // overlaps; each point belongs to the nearest that reaches it. (Thick stems are left out:
-  // their boxes would fill too many cells, and a point near a twig is nearer its axis.)
-  const double cell = std::max(3 * o.measured, 1.5 * o.spacing);
-  Vec lo = Vec::Constant(std::numeric_limits<double>::infinity());
-  for (std::size_t i = 1; i < n; ++i) {
-    if (!thin(i)) continue;
-    const auto [a, b] = edge(i);
-    lo = lo.cwiseMin(a.cwiseMin(b) - Vec::Constant(reach(i)));
-  }
-  if (!lo.allFinite()) return;
-  auto coords = [&](const Vec& p) -> Eigen::Vector3i {
-    return ((p - lo) / cell).array().floor().cast<int>();
-  };
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
-  for (std::size_t i = 1; i < n; ++i) {
-    if (!thin(i)) continue;
-    const auto [a, b] = edge(i);
-    const Vec grow = Vec::Constant(reach(i));
-    const Eigen::Vector3i from = coords(a.cwiseMin(b) - grow), to = coords(a.cwiseMax(b) + grow);
-    if ((to.array() >= (1 << Grid::kBits)).any())
-      throw CloudError("the skeleton is too large for a grid of " + std::to_string(cell));
-    for (int x = from.x(); x <= to.x(); ++x)
-      for (int y = from.y(); y <= to.y(); ++y)
-        for (int z = from.z(); z <= to.z(); ++z)
-          cells[Grid::key({x, y, z})].push_back(static_cast<std::uint32_t>(i));
-  }
-  constexpr std::uint32_t kNoEdge = std::numeric_limits<std::uint32_t>::max();
+  // Each point belongs to the nearest edge whose axis it lies near: within three radii of a
+  // thin one (at least 1.5 spacings), within 1.5 radii plus 2 spacings of a thick one. Thin
+  // and thick edges are kept in grids of their own: a thick stem grown by its reach would
+  // fill as many cells as its volume holds at the twig scale.
+  std::vector<std::size_t> thin_edges, thick_edges;
+  for (std::size_t i = 1; i < n; ++i)
+    if (s[i].radius > 0) (thin(i) ? thin_edges : thick_edges).push_back(i);
+  const EdgeCells thin_cells(
+      s, thin_edges, [&](std::size_t i) { return std::max(3 * s[i].radius, 1.5 * o.spacing); });
+  const EdgeCells thick_cells(s, thick_edges,
+                              [&](std::size_t i) { return 1.5 * s[i].radius + 2 * o.spacing; });
   std::vector<std::uint32_t> owner(points.size(), kNoEdge);
   parallel_chunks(points.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
       const Vec p = cloud[points[k]].cast<double>();
-      const Eigen::Vector3i c = coords(p);
-      if ((c.array() < 0).any() || (c.array() >= (1 << Grid::kBits)).any()) continue;
-      const auto it = cells.find(Grid::key(c));
-      if (it == cells.end()) continue;
-      double best = std::numeric_limits<double>::infinity();
-      std::uint32_t nearest = kNoEdge;
-      for (const std::uint32_t i : it->second) {
-        const auto [a, b] = edge(i);
-        const double d = segment_distance(p, a, b);
-        if (d < reach(i) && d < best) best = d, nearest = i;
-      }
-      owner[k] = nearest;
+      const auto a = thin_cells.nearest(p), b = thick_cells.nearest(p);
+      owner[k] = a.second <= b.second ? a.first : b.first;
     }
   });
   std::vector<std::size_t> first(n + 1, 0);
@@ -337,20 +370,21 @@ void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>
   for (std::size_t k = 0; k < points.size(); ++k)
     if (owner[k] != kNoEdge) owned[next[owner[k]]++] = cloud[points[k]].cast<double>();
 
-  // Each thin node: one cylinder through the points of the straight stretch around it.
+  // Each node: one cylinder through the points of the straight stretch around it.
   auto direction = [&](std::size_t i) -> Vec {
     const auto [a, b] = edge(i);
     const Vec d = b - a;
     return d.norm() > 0 ? Vec(d / d.norm()) : Vec::Zero();
   };
   const double straight = std::cos(o.turn);
-  std::vector<double> fitted(n, 0);
+  std::vector<double> radius(n, 0);
+  std::vector<Vec> position(n, Vec::Constant(std::numeric_limits<double>::quiet_NaN()));
   parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end) {
     std::vector<std::size_t> stretch;
     std::vector<Vec> pts, nodes;
     std::vector<double> off;
     for (std::size_t i = std::max<std::size_t>(begin, 1); i < end; ++i) {
-      if (!thin(i)) continue;
+      if (!(s[i].radius > 0)) continue;
       stretch.assign(1, i);
       Vec d = direction(i);
       double along = 0;
@@ -377,9 +411,20 @@ void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>
         const auto [a, b] = edge(k);
         nodes.push_back(a), nodes.push_back(b);
       }
-      if (pts.size() < o.min_points) continue;
+      if (pts.size() < (thin(i) ? o.min_points : 2 * o.min_points)) continue;
       Vec mean;
       const Vec axis = line_direction(nodes, mean);
+      if (!thin(i)) {
+        // A thick branch's sections sit off its axis where they hold part of its ring (one
+        // side shaded, or arms meeting at a fork): the node moves onto the cylinder's axis.
+        Cylinder c{mean, axis, s[i].radius};
+        if (!refine_cylinder(pts, c, o.spacing / 2, 12) || c.radius < s[i].radius / 2 ||
+            c.radius > 2 * s[i].radius)
+          continue;
+        const Vec onto = c.point + (s[i].position - c.point).dot(c.axis) * c.axis;
+        if ((onto - s[i].position).norm() <= s[i].radius) position[i] = onto;
+        continue;
+      }
       Vec centroid = Vec::Zero();
       for (const Vec& p : pts) centroid += p;
       Cylinder c{centroid / static_cast<double>(pts.size()), axis, s[i].radius};
@@ -397,22 +442,24 @@ void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>
       const double scatter = 1.4826 * median(off);
       const double r =
           std::sqrt(std::max(c.radius * c.radius - scatter * scatter, c.radius * c.radius / 4));
-      if (r > 0.4 * s[i].radius && r < 2.5 * s[i].radius) fitted[i] = r;
+      if (r > 0.4 * s[i].radius && r < 2.5 * s[i].radius) radius[i] = r;
     }
   });
-  for (std::size_t i = 1; i < n; ++i)
-    if (fitted[i] > 0) s[i].radius = fitted[i];
+  for (std::size_t i = 1; i < n; ++i) {
+    if (radius[i] > 0) s[i].radius = radius[i];
+    if (position[i].allFinite()) s[i].position = position[i];
+  }
   // Running medians along the chains, each node no thicker than the largest of its ten
   // nearest ancestors (already capped).
-  const std::vector<double> radius = chain_medians(s, children);
-  s[0].radius = radius[0];
+  const std::vector<double> medians = chain_medians(s, children);
+  s[0].radius = medians[0];
   for (std::size_t i = 1; i < n; ++i) {
     double largest = 0;
     for (std::size_t a = i, k = 0; k < 10 && s[a].parent >= 0; ++k) {
       a = parent_of(s, a);
       largest = std::max(largest, s[a].radius);
     }
-    s[i].radius = std::min(radius[i], largest);
+    s[i].radius = std::min(medians[i], largest);
   }
 }
 

@@ -34,22 +34,29 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured);
 // move onto the line through the `span` nodes before them (when there are two or more).
 void straighten_tips(std::vector<SkeletonNode>& s, std::size_t span);
 
-// The radii of thin branches, refitted: a cross-section of a twig near the scan's resolution
-// holds a handful of points, too few to fit. Each point of `cloud` listed in `points` belongs
-// to the nearest skeleton edge within three radii of it (at least 1.5 spacings), when that
-// edge is thinner than `measured`. Each node that thin takes the radius of one cylinder
-// (robust: soft-L1 weights at half a spacing) through the points of the straight stretch
-// around it: `window` long, through forks along the child that turns least, ending where a
-// chain turns more than `turn`; with `min_points` points at least, and from 0.4 to 2.5 times
-// the node's radius. The radii then take running medians along the chains again, each no
-// thicker than the largest of its ten nearest ancestors.
-struct ThinFit {
+// Refits each node to the points of the straight stretch of branch around it: `window`
+// long, through forks along the child that turns least, ending where a chain turns more than
+// `turn`. Each point of `cloud` listed in `points` belongs to the nearest edge whose axis it
+// lies near: within three radii of a thin one (thinner than `measured`; at least 1.5
+// spacings), within 1.5 radii plus 2 spacings of a thick one. One cylinder is fitted
+// through the stretch's points (robust: soft-L1 weights at half a spacing).
+// - A thin node (a twig's cross-section near the scan's resolution holds a handful of
+//   points, too few to fit) with `min_points` points takes the cylinder's radius less the
+//   points' robust scatter s, sqrt(r^2 - s^2) (range noise widens a thin fit), when that is
+//   0.4 to 2.5 times its radius.
+// - A thick node (its section may hold part of its ring, off the axis) with twice as many
+//   points moves onto the cylinder's axis, when the cylinder's radius is within a factor 2
+//   of the node's and the move is at most the node's radius.
+// The radii then take running medians along the chains again, each no thicker than the
+// largest of its ten nearest ancestors.
+struct StretchFit {
   double measured = 0, spacing = 0, window = 0;
   double turn = 25 * std::numbers::pi / 180;  // radians
   std::size_t min_points = 10;
 };
-void refit_thin(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
-                const std::vector<std::uint32_t>& points, const ThinFit& o, unsigned threads);
+void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
+                     const std::vector<std::uint32_t>& points, const StretchFit& o,
+                     unsigned threads);
 
 // The children of every node.
 std::vector<std::vector<std::size_t>> child_lists(const std::vector<SkeletonNode>& s);

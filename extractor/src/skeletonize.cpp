@@ -718,7 +718,7 @@ void Skeletonizer::postprocess(Tree& tree) {
     if (!removed_[v])
       kept.insert(kept.end(), vox_.order.begin() + vox_.first[v],
                   vox_.order.begin() + vox_.first[v + 1]);
-  refit_thin(s, cloud_.points, kept, {4 * spacing_, spacing_, 2.5 * st_.interval}, threads_);
+  refit_stretches(s, cloud_.points, kept, {4 * spacing_, spacing_, 2.5 * st_.interval}, threads_);
 }
 
 }  // namespace

@@ -114,7 +114,7 @@ TEST_CASE("refine: a thin twig's radius is fitted over the points of its straigh
   std::mt19937 rng(11);
   std::vector<Eigen::Vector3f> cloud;
   twig_points(cloud, s.front().position, s.back().position, 0.003, 140, rng);
-  lsys::extract::refit_thin(s, cloud, all(cloud.size()), {0.02, 0.004, 0.05}, 1);
+  lsys::extract::refit_stretches(s, cloud, all(cloud.size()), {0.02, 0.004, 0.05}, 1);
   for (std::size_t i = 2; i + 2 < s.size(); ++i) {
     INFO("node " << i << " radius " << s[i].radius);
     CHECK(std::abs(s[i].radius - 0.003) < 0.1 * 0.003);
@@ -137,8 +137,30 @@ TEST_CASE("refine: a refitted twig is no thicker than what carries it") {
   std::mt19937 rng(12);
   std::vector<Eigen::Vector3f> cloud;
   twig_points(cloud, top + 0.02 * d, s.back().position, 0.003, 70, rng);
-  lsys::extract::refit_thin(s, cloud, all(cloud.size()), {0.02, 0.004, 0.05}, 1);
+  lsys::extract::refit_stretches(s, cloud, all(cloud.size()), {0.02, 0.004, 0.05}, 1);
   for (std::size_t i = 0; i < 11; ++i) CHECK(s[i].radius == doctest::Approx(0.0025));
   for (std::size_t i = 11; i < s.size(); ++i) CHECK(s[i].radius <= 0.0025 + 1e-12);
   CHECK(s[15].radius > 0.002);
+}
+
+TEST_CASE("refine: a thick branch's nodes move onto the axis of the cylinder through its points") {
+  // A stem of radius 5 cm scanned from one side only: its sections, half rings, were centred
+  // 2.5 cm off the axis, towards the scanner.
+  auto s = chain(std::vector<double>(11, 0.05));
+  for (auto& n : s) n.position.x() = 0.025;
+  std::mt19937 rng(13);
+  std::vector<Eigen::Vector3f> cloud;
+  std::uniform_real_distribution<double> z(0, 1), angle(-1.4, 1.4);
+  std::normal_distribution<double> noise(0, 0.002);
+  for (int i = 0; i < 4000; ++i) {
+    const double w = angle(rng);
+    cloud.emplace_back(static_cast<float>(0.05 * std::cos(w) + noise(rng)),
+                       static_cast<float>(0.05 * std::sin(w)), static_cast<float>(z(rng)));
+  }
+  lsys::extract::refit_stretches(s, cloud, all(cloud.size()), {0.02, 0.004, 0.25}, 1);
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    INFO("node " << i << " at " << s[i].position.transpose());
+    CHECK(s[i].position.head<2>().norm() < 0.005);
+    CHECK(s[i].position.z() == doctest::Approx(0.1 * static_cast<double>(i)).epsilon(0.01));
+  }
 }
