@@ -78,9 +78,7 @@ std::vector<double> chain_medians(const std::vector<SkeletonNode>& s,
         add(b);
       }
     }
-    auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
-    if (!window.empty()) std::nth_element(window.begin(), mid, window.end());
-    radius[i] = window.empty() ? 0 : *mid;
+    radius[i] = window.empty() ? 0 : median(window);
   }
   return radius;
 }
@@ -93,11 +91,20 @@ double segment_distance(const Vec& p, const Vec& a, const Vec& b) {
   return (p - a - t * ab).norm();
 }
 
-// The median of v (reordered).
-double median(std::vector<double>& v) {
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+// The ends of edge i: from node i's parent to i.
+std::pair<Vec, Vec> edge_ends(const std::vector<SkeletonNode>& s, std::size_t i) {
+  return {s[parent_of(s, i)].position, s[i].position};
+}
+
+// The largest radius of node i's ten nearest ancestors (0 for the root).
+constexpr std::size_t kCapReach = 10;
+double largest_ancestor(const std::vector<SkeletonNode>& s, std::size_t i) {
+  double largest = 0;
+  for (std::size_t a = i, k = 0; k < kCapReach && s[a].parent >= 0; ++k) {
+    a = parent_of(s, a);
+    largest = std::max(largest, s[a].radius);
+  }
+  return largest;
 }
 
 constexpr std::uint32_t kNoEdge = std::numeric_limits<std::uint32_t>::max();
@@ -115,10 +122,11 @@ class EdgeCells {
     for (const std::size_t i : edges) {
       reach_[i] = reach(i);
       cell_ = std::max(cell_, reach_[i]);
-      lo_ = lo_.cwiseMin(ends(i).first.cwiseMin(ends(i).second) - Vec::Constant(reach_[i]));
+      const auto [a, b] = edge_ends(s, i);
+      lo_ = lo_.cwiseMin(a.cwiseMin(b) - Vec::Constant(reach_[i]));
     }
     for (const std::size_t i : edges) {
-      const auto [a, b] = ends(i);
+      const auto [a, b] = edge_ends(s, i);
       const Vec grow = Vec::Constant(reach_[i]);
       const Eigen::Vector3i from = coords(a.cwiseMin(b) - grow), to = coords(a.cwiseMax(b) + grow);
       if ((to.array() >= (1 << Grid::kBits)).any())
@@ -139,7 +147,7 @@ class EdgeCells {
     const auto it = cells_.find(Grid::key(c));
     if (it == cells_.end()) return best;
     for (const std::uint32_t i : it->second) {
-      const auto [a, b] = ends(i);
+      const auto [a, b] = edge_ends(s_, i);
       const double d = segment_distance(p, a, b);
       if (d < reach_[i] && d < best.second) best = {i, d};
     }
@@ -147,9 +155,6 @@ class EdgeCells {
   }
 
  private:
-  std::pair<Vec, Vec> ends(std::size_t i) const {
-    return {s_[parent_of(s_, i)].position, s_[i].position};
-  }
   Eigen::Vector3i coords(const Vec& p) const {
     return ((p - lo_) / cell_).array().floor().cast<int>();
   }
@@ -312,17 +317,15 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
   // is capped only by the largest of its ten nearest ancestors: capped by the median of
   // three, a stretch of stem shaded down to a partial arc (fitted small) would thin the whole
   // stem above it, while a leafy crown's wide sections still take their branches' radii.
-  constexpr std::size_t kReach = 10;
   s[0].radius = radius[0];
   for (std::size_t i = 1; i < s.size(); ++i) {
     std::array<double, 3> up{};
     std::size_t n = 0;
-    double largest = 0;
-    for (std::size_t a = i, k = 0; k < kReach && s[a].parent >= 0; ++k) {
+    for (std::size_t a = i; n < up.size() && s[a].parent >= 0;) {
       a = parent_of(s, a);
-      if (n < up.size()) up[n++] = s[a].radius;
-      largest = std::max(largest, s[a].radius);
+      up[n++] = s[a].radius;
     }
+    const double largest = largest_ancestor(s, i);
     // The median (of two, the larger).
     double cap = up[0];
     if (n == 2) cap = std::max(up[0], up[1]);
@@ -340,7 +343,6 @@ void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vect
   if (n < 2) return;
   const auto children = child_lists(s);
   const auto thin = [&](std::size_t i) { return s[i].radius < o.measured; };
-  auto edge = [&](std::size_t i) { return std::pair(s[parent_of(s, i)].position, s[i].position); };
 
   // Each point belongs to the nearest edge whose axis it lies near: within three radii of a
   // thin one (at least 1.5 spacings), within 1.5 radii plus 2 spacings of a thick one. Thin
@@ -372,7 +374,7 @@ void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vect
 
   // Each node: one cylinder through the points of the straight stretch around it.
   auto direction = [&](std::size_t i) -> Vec {
-    const auto [a, b] = edge(i);
+    const auto [a, b] = edge_ends(s, i);
     const Vec d = b - a;
     return d.norm() > 0 ? Vec(d / d.norm()) : Vec::Zero();
   };
@@ -408,7 +410,7 @@ void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vect
       for (const std::size_t k : stretch) {
         pts.insert(pts.end(), owned.begin() + static_cast<std::ptrdiff_t>(first[k]),
                    owned.begin() + static_cast<std::ptrdiff_t>(first[k + 1]));
-        const auto [a, b] = edge(k);
+        const auto [a, b] = edge_ends(s, k);
         nodes.push_back(a), nodes.push_back(b);
       }
       if (pts.size() < (thin(i) ? o.min_points : 2 * o.min_points)) continue;
@@ -421,7 +423,7 @@ void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vect
         if (!refine_cylinder(pts, c, o.spacing / 2, 12) || c.radius < s[i].radius / 2 ||
             c.radius > 2 * s[i].radius)
           continue;
-        const Vec onto = c.point + (s[i].position - c.point).dot(c.axis) * c.axis;
+        const Vec onto = c.foot(s[i].position);
         if ((onto - s[i].position).norm() <= s[i].radius) position[i] = onto;
         continue;
       }
@@ -433,10 +435,7 @@ void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vect
       // axis grows by about the scatter's square over the diameter: the radius is taken back
       // by the points' robust scatter (1.4826 median absolute deviations).
       off.clear();
-      for (const Vec& p : pts) {
-        const Vec v = p - c.point;
-        off.push_back((v - v.dot(c.axis) * c.axis).norm() - c.radius);
-      }
+      for (const Vec& p : pts) off.push_back(c.distance(p) - c.radius);
       const double mid = median(off);
       for (double& f : off) f = std::abs(f - mid);
       const double scatter = 1.4826 * median(off);
@@ -453,14 +452,7 @@ void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vect
   // nearest ancestors (already capped).
   const std::vector<double> medians = chain_medians(s, children);
   s[0].radius = medians[0];
-  for (std::size_t i = 1; i < n; ++i) {
-    double largest = 0;
-    for (std::size_t a = i, k = 0; k < 10 && s[a].parent >= 0; ++k) {
-      a = parent_of(s, a);
-      largest = std::max(largest, s[a].radius);
-    }
-    s[i].radius = std::min(medians[i], largest);
-  }
+  for (std::size_t i = 1; i < n; ++i) s[i].radius = std::min(medians[i], largest_ancestor(s, i));
 }
 
 }  // namespace lsys::extract

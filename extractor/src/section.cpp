@@ -142,6 +142,12 @@ Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vec
   return s;
 }
 
+double median(std::vector<double>& v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
 bool refine_cylinder(const std::vector<Eigen::Vector3d>& points, Cylinder& c, double scale,
                      int iterations) {
   using Vec3 = Eigen::Vector3d;
@@ -186,7 +192,7 @@ Section fit_cylinder(const std::vector<Eigen::Vector3d>& points, const Eigen::Ve
       2 * c.radius < start.radius)
     return start;
   Section s = start;
-  s.center = c.point + (at - c.point).dot(c.axis) * c.axis;
+  s.center = c.foot(at);
   s.radius = c.radius;
   return s;
 }

@@ -21,10 +21,22 @@ struct Section {
 // `points` of one cross-section; `axis` a unit vector along the branch.
 Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis);
 
+// The median of v (its upper middle value when v has an even size), reordering v; v must not
+// be empty.
+double median(std::vector<double>& v);
+
 // A cylinder: its axis line (through `point`, along the unit `axis`) and radius.
 struct Cylinder {
   Eigen::Vector3d point, axis;
   double radius = 0;
+  // The point of the axis line nearest p, and p's distance from the line.
+  Eigen::Vector3d foot(const Eigen::Vector3d& p) const {
+    return point + (p - point).dot(axis) * axis;
+  }
+  double distance(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d v = p - point;
+    return (v - v.dot(axis) * axis).norm();
+  }
 };
 
 // Gauss-Newton on the distances of `points` to c's axis line, over its position, direction

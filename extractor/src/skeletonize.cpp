@@ -691,9 +691,7 @@ void Skeletonizer::remove_ground() {
       if (const double r = above(plane, entry.second); std::abs(r) < tol)
         deviations.push_back(std::abs(r));
     if (deviations.empty()) return;
-    const auto mid = deviations.begin() + static_cast<std::ptrdiff_t>(deviations.size() / 2);
-    std::nth_element(deviations.begin(), mid, deviations.end());
-    tol = std::max(3 * 1.4826 * *mid, 2 * st_.voxel);
+    tol = std::max(3 * 1.4826 * median(deviations), 2 * st_.voxel);
   }
   if (Vec(-plane.x(), -plane.y(), 1).normalized().z() < std::cos(std::numbers::pi / 6)) return;
   ground_ = plane;
