@@ -31,6 +31,7 @@ if(LSYS_WERROR)
   target_compile_options(lsys_warnings INTERFACE -Werror)
 endif()
 
+add_subdirectory(core)
 add_subdirectory(grammar)
 add_subdirectory(compiler)
 add_subdirectory(runtime)

@@ -15,7 +15,7 @@
 
 #include <fmt/format.h>
 
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 
 namespace {
 
@@ -86,7 +86,7 @@ void measure(const std::string& name, const std::string& path, std::uint64_t n) 
   }
   const long before = status_kb("VmRSS");
   const auto start = std::chrono::steady_clock::now();
-  const lsys::extract::Cloud c = lsys::extract::read_cloud(path);
+  const lsys::core::PointCloud c = lsys::core::read_cloud(path);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double growth = 1024.0 * static_cast<double>(status_kb("VmHWM") - before);

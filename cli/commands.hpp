@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "common.hpp"
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/extractor/skeletonize.hpp"
 #include "lsys/mesh/mesh.hpp"
@@ -59,7 +59,7 @@ struct RenderCommand {
   int supersample = 2;
   bool steps = false;       // a contact sheet of every derivation step
   bool same_scale = false;  // its panels framed alike
-  extract::Up up = extract::Up::Z;  // of the point clouds drawn
+  core::Up up = core::Up::Z;  // of the point clouds drawn
 };
 int run_render(const RenderCommand& c);
 
@@ -82,7 +82,7 @@ int run_compare(const CompareCommand& c);
 struct ExtractCommand {
   std::string cloud, output, tables, skeleton, report;
   extract::Mode mode = extract::Mode::Compact;
-  extract::ReadOptions read;
+  core::ReadOptions read;
   extract::Options options;
 };
 int run_extract(const ExtractCommand& c);

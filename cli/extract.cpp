@@ -13,7 +13,7 @@
 
 #include "commands.hpp"
 #include "lsys/extractor/emit.hpp"
-#include "lsys/ir/files.hpp"
+#include "lsys/core/files.hpp"
 #include "lsys/derive/derive.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/turtle.hpp"
@@ -55,12 +55,12 @@ class Progress {
   bool shown_ = false;
 };
 
-skeleton::Skeleton file_skeleton(const extract::Tree& tree, const extract::Cloud& cloud) {
+skeleton::Skeleton file_skeleton(const extract::Tree& tree, const core::PointCloud& cloud) {
   skeleton::Skeleton s;
   for (std::size_t i = 0; i < tree.skeleton.size(); ++i) {
     const extract::SkeletonNode& n = tree.skeleton[i];
     s.nodes.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(n.parent),
-                       extract::to_file_frame(cloud, n.position), n.radius});
+                       core::to_file_frame(cloud, n.position), n.radius});
   }
   return s;
 }
@@ -88,7 +88,7 @@ Json regrowth(const std::string& text, const extract::Tree& tree, double tol) {
 }
 
 // The header's account of where the grammar came from and how.
-extract::Provenance from(const ExtractCommand& c, const extract::Cloud& cloud,
+extract::Provenance from(const ExtractCommand& c, const core::PointCloud& cloud,
                          const extract::Stats& stats) {
   extract::Provenance p;
   p.source = std::filesystem::path(c.cloud).filename().string();
@@ -99,8 +99,8 @@ extract::Provenance from(const ExtractCommand& c, const extract::Cloud& cloud,
                                              : "geodesic"),
                fmt::format("interval {:.4g}", stats.interval),
                fmt::format("voxel {:.4g}", stats.voxel)};
-  if (c.read.up != extract::Up::Z)
-    p.options.push_back(fmt::format("up {}", c.read.up == extract::Up::Y ? "y" : "x"));
+  if (c.read.up != core::Up::Z)
+    p.options.push_back(fmt::format("up {}", c.read.up == core::Up::Y ? "y" : "x"));
   return p;
 }
 
@@ -118,10 +118,10 @@ int run_extract(const ExtractCommand& c) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress;
   progress("reading", 0);
-  extract::Cloud cloud;
+  core::PointCloud cloud;
   try {
-    cloud = extract::read_cloud(c.cloud, c.read);
-  } catch (const extract::CloudUnreadable& e) {
+    cloud = core::read_cloud(c.cloud, c.read);
+  } catch (const core::CloudUnreadable& e) {
     throw IoError(e.what());
   }
   if (cloud.skipped > 0)
@@ -139,8 +139,8 @@ int run_extract(const ExtractCommand& c) {
     progress("writing the grammar", 0.9);
     g = c.mode == extract::Mode::Exact ? extract::exact_grammar(tree, from(c, cloud, stats))
                                        : extract::compact_grammar(tree, from(c, cloud, stats));
-  } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: {}", c.cloud, e.what()));  // a cloud with no tree in it
+  } catch (const core::InputError& e) {
+    throw core::InputError(fmt::format("{}: {}", c.cloud, e.what()));  // a cloud with no tree in it
   }
   const std::string text = extract::text(g);
 
@@ -152,7 +152,7 @@ int run_extract(const ExtractCommand& c) {
   report["scales"] = {{"spacing", stats.spacing}, {"interval", stats.interval},
                       {"voxel", stats.voxel}};
   report["origin"] = {cloud.origin.x(), cloud.origin.y(), cloud.origin.z()};
-  const Eigen::Vector3d root = extract::to_file_frame(cloud, tree.skeleton.front().position);
+  const Eigen::Vector3d root = core::to_file_frame(cloud, tree.skeleton.front().position);
   report["root"] = {root.x(), root.y(), root.z()};
   report["layers"] = stats.layers;
   report["sections"] = {{"fitted", stats.sections}, {"closed_contours", stats.closed},
@@ -186,7 +186,7 @@ int run_extract(const ExtractCommand& c) {
   report["seconds"] = seconds;
 
   Outputs out;
-  out.write(c.output, [&] { write_file_atomically(c.output, text); });
+  out.write(c.output, [&] { core::write_file_atomically(c.output, text); });
   if (!c.skeleton.empty()) {
     try {
       out.write(c.skeleton, [&] { skeleton::write_csv(file_skeleton(tree, cloud), c.skeleton); });
@@ -197,11 +197,11 @@ int run_extract(const ExtractCommand& c) {
   if (!c.tables.empty())
     out.write(c.tables, [&] {
       extract::write_tables(tree, c.tables, [&](const Eigen::Vector3d& p) {
-        return extract::to_file_frame(cloud, p);
+        return core::to_file_frame(cloud, p);
       });
     });
   if (!c.report.empty())
-    out.write(c.report, [&] { write_file_atomically(c.report, report.dump(2) + "\n"); });
+    out.write(c.report, [&] { core::write_file_atomically(c.report, report.dump(2) + "\n"); });
   out.keep();
   progress.clear();
   std::size_t forks = 0;

@@ -6,7 +6,7 @@
 
 #include "commands.hpp"
 #include "lsys/export/export.hpp"
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/render/render.hpp"
 #include "lsys/turtle/turtle.hpp"
@@ -47,26 +47,26 @@ bool is_cloud(const std::string& path) {
 
 // A cloud's points to draw: .xyz .txt .asc and .ply with their colours (the renderer's
 // reader), the other formats through the extractor's readers; turned so that `up` is Z.
-void cloud_points(const std::string& path, extract::Up up, std::vector<float>& xyz,
+void cloud_points(const std::string& path, core::Up up, std::vector<float>& xyz,
                   std::vector<float>& rgb) {
   const std::string e = lower_extension(path);
   if (e == ".xyz" || e == ".txt" || e == ".asc" || e == ".ply") {
     render::read_points(path, xyz, rgb);
   } else {
-    extract::Cloud cloud;
+    core::PointCloud cloud;
     try {
-      cloud = extract::read_cloud(path);
-    } catch (const extract::CloudUnreadable& error) {
+      cloud = core::read_cloud(path);
+    } catch (const core::CloudUnreadable& error) {
       throw IoError(error.what());
     }
     for (const Eigen::Vector3f& p : cloud.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
   }
   if (xyz.empty()) throw render::RenderError(fmt::format("{}: the cloud has no points", path));
   // Turned as `extract --up` turns it, so that it stands beside the grammar extracted from it.
-  extract::Cloud frame;
+  core::PointCloud frame;
   frame.up = up;
   for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) {
-    const Eigen::Vector3d p = extract::from_file_frame(frame, {xyz[i], xyz[i + 1], xyz[i + 2]});
+    const Eigen::Vector3d p = core::from_file_frame(frame, {xyz[i], xyz[i + 1], xyz[i + 2]});
     xyz[i] = static_cast<float>(p.x()), xyz[i + 1] = static_cast<float>(p.y());
     xyz[i + 2] = static_cast<float>(p.z());
   }

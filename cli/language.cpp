@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "lsys/compiler/printer.hpp"
-#include "lsys/ir/files.hpp"
+#include "lsys/core/files.hpp"
 
 namespace lsys::cli {
 
@@ -66,7 +66,7 @@ int run_fmt(const std::string& file, bool in_place, bool check_only) {
     return 1;
   }
   if (in_place) {
-    if (text != original) write_file_atomically(file, text);
+    if (text != original) core::write_file_atomically(file, text);
     return kOk;
   }
   std::cout << text;

@@ -8,8 +8,8 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "lsys/ir/error.hpp"
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/error.hpp"
+#include "lsys/core/point_cloud.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/scan/scan.hpp"
 
@@ -53,8 +53,8 @@ CLI::Option* add_choice(CLI::App& app, const std::string& name, E& target,
 }
 
 // The values of --up (extract, render).
-std::vector<std::pair<std::string, lsys::extract::Up>> up_axes() {
-  return {{"z", lsys::extract::Up::Z}, {"y", lsys::extract::Up::Y}, {"x", lsys::extract::Up::X}};
+std::vector<std::pair<std::string, lsys::core::Up>> up_axes() {
+  return {{"z", lsys::core::Up::Z}, {"y", lsys::core::Up::Y}, {"x", lsys::core::Up::X}};
 }
 
 }  // namespace
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   render->add_flag("--perspective", r.perspective, "Perspective instead of orthographic");
   render->add_option("--background", r.background, "R,G,B (0-1 or 0-255), white or black");
   render->add_option("--ssaa", r.supersample, "Supersampling factor")->check(CLI::Range(1, 4));
-  add_choice<lsys::extract::Up>(*render, "--up", r.up,
+  add_choice<lsys::core::Up>(*render, "--up", r.up,
                                 up_axes(),
                                 "A point cloud's up axis, as for extract: z (default), y or x");
   render->add_flag("--steps", r.steps, "Draw every derivation step 0..n into one contact sheet");
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
   extract->add_option("--skeleton", ex.skeleton,
                       "SKELETON.csv: node_id,parent_id,x,y,z,radius in the cloud's frame");
   extract->add_option("--report", ex.report, "REPORT.json: what was measured and written");
-  add_choice<lsys::extract::Up>(*extract, "--up", ex.read.up,
+  add_choice<lsys::core::Up>(*extract, "--up", ex.read.up,
                                 up_axes(),
                                 "The cloud's up axis: z (default), y or x");
   extract->add_flag("--skip-invalid", ex.read.skip_invalid,
@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
   extract->add_option("--max-points", ex.read.max_points,
                       fmt::format("Stop with an error when the cloud has more than N points "
                                   "(default {}, sized to this machine's memory)",
-                                  lsys::extract::default_max_points()))
+                                  lsys::core::default_max_points()))
       ->check(CLI::PositiveNumber);
   extract->add_option("--threads", ex.options.threads, "Worker threads (default: all cores)");
   extract->footer(kExitStatus);
@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "lsys: " << e.what() << "\n";
     return kUsage;
-  } catch (const lsys::InputError& e) {  // derivation, turtle, mesh, render, point cloud
+  } catch (const lsys::core::InputError& e) {  // derivation, turtle, mesh, render, point cloud
     std::cerr << "lsys: error: " << e.what() << "\n";
     return kInvalid;
   } catch (const IoError& e) {

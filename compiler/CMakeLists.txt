@@ -1,6 +1,7 @@
 add_library(lsys_ir INTERFACE)
 add_library(lsys::ir ALIAS lsys_ir)
 target_include_directories(lsys_ir INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/ir/include)
+target_link_libraries(lsys_ir INTERFACE lsys::core)
 
 add_library(lsys_compiler
   src/ast.cpp

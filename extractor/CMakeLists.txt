@@ -1,8 +1,4 @@
 add_library(lsys_extractor
-  io/read.cpp
-  io/text.cpp
-  io/ply.cpp
-  io/las.cpp
   src/topology.cpp
   src/tables.cpp
   src/emit_exact.cpp

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <string>
 
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 #include "lsys/render/render.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -25,17 +25,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
   }
-  lsys::extract::ReadOptions options;
-  options.up = static_cast<lsys::extract::Up>((selector / 6) % 3);
+  lsys::core::ReadOptions options;
+  options.up = static_cast<lsys::core::Up>((selector / 6) % 3);
   options.skip_invalid = (selector / 18) % 2 != 0;
   try {
-    lsys::extract::Cloud cloud = lsys::extract::read_cloud(path, options);
+    lsys::core::PointCloud cloud = lsys::core::read_cloud(path, options);
     for (const Eigen::Vector3f& p : cloud.points)
       if (!p.allFinite()) {
         std::fprintf(stderr, "cloud_fuzz: a point that is not finite was read\n");
         std::abort();
       }
-  } catch (const lsys::extract::CloudError&) {
+  } catch (const lsys::core::CloudError&) {
   }
   try {
     std::vector<float> xyz, rgb;

@@ -1,6 +1,6 @@
 // Fuzz target: the extractor on tiny clouds. The first byte picks the slicing and whether the
 // layer interval is left to the extractor; the rest are points, three signed 16-bit
-// coordinates of a millimetre each. A cloud with no tree may be refused (InputError); a
+// coordinates of a millimetre each. A cloud with no tree may be refused (lsys::core::InputError); a
 // grammar that is written must compile with no diagnostic at all and be formatted.
 #include <cstdint>
 #include <cstdio>
@@ -34,7 +34,7 @@ void check_clean(const std::string& text) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const unsigned selector = data[0];
-  lsys::extract::Cloud cloud;
+  lsys::core::PointCloud cloud;
   for (std::size_t i = 1; i + 6 <= size; i += 6) {
     std::int16_t c[3];
     std::memcpy(c, data + i, sizeof c);
@@ -50,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const lsys::extract::Provenance from{"fuzz.xyz", cloud.points.size(), {}};
     check_clean(lsys::extract::text(lsys::extract::exact_grammar(tree, from)));
     check_clean(lsys::extract::text(lsys::extract::compact_grammar(tree, from)));
-  } catch (const lsys::InputError&) {
+  } catch (const lsys::core::InputError&) {
   }
   return 0;
 }

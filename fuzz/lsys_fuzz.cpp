@@ -1,7 +1,7 @@
 // Fuzz target: the .lsys front end and what runs after it. Any text is compiled (parse and
 // check, with its diagnostics rendered); a text that compiles is derived, interpreted, drawn
 // by the turtle and meshed under small limits; a text that parses is formatted, and the
-// formatted text must parse clean and format to itself. A user error (InputError) is a
+// formatted text must parse clean and format to itself. A user error (lsys::core::InputError) is a
 // correct outcome; anything else that escapes, or a broken formatter, is a finding.
 #include <algorithm>
 #include <cstdint>
@@ -69,7 +69,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!c.program) return 0;
   try {
     run(*c.program);
-  } catch (const lsys::InputError&) {
+  } catch (const lsys::core::InputError&) {
   }
   return 0;
 }

@@ -17,14 +17,14 @@ add_executable(lsys_tests
   render/render_test.cpp
   skeleton/skeleton_test.cpp
   scan/scan_test.cpp
-  extractor/io_test.cpp
+  core/io_test.cpp
   extractor/topology_test.cpp
   extractor/emit_test.cpp
   extractor/skeletonize_test.cpp
   extractor/refine_test.cpp
   extractor/section_test.cpp)
 target_link_libraries(lsys_tests PRIVATE lsys::compiler lsys::derive lsys::grammar lsys::turtle
-  lsys::mesh lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor doctest::doctest fmt::fmt lsys_warnings)
+  lsys::core lsys::mesh lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor doctest::doctest fmt::fmt lsys_warnings)
 # refine_test and section_test reach the extractor's internal steps.
 target_include_directories(lsys_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/extractor/src)
 target_compile_definitions(lsys_tests PRIVATE

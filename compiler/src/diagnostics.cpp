@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 namespace lsys {
 
@@ -34,7 +34,7 @@ std::string format_diagnostic(const Diagnostic& d, const SourceSet& sources) {
   out += "  " + before;
   // Control characters (a binary file) are shown as '?'; tabs are kept so that the caret
   // lines up under the source line.
-  for (char c : shown) out += is_control(c) ? '?' : c;
+  for (char c : shown) out += core::is_control(c) ? '?' : c;
   if (first + shown.size() < line.size()) out += "...";
   out += "\n  " + std::string(before.size(), ' ');
   for (std::size_t i = first; i < column && i < first + shown.size(); ++i)

@@ -33,7 +33,7 @@
 
 #include "emit_support.hpp"
 #include "lsys/extractor/emit.hpp"
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -520,7 +520,7 @@ std::size_t expected_steps(const Fit& f) {
 }  // namespace
 
 Grammar compact_grammar(const Tree& tree, const Provenance& from) {
-  if (tree.segments.empty()) throw InputError("the tree has no branch to write a grammar of");
+  if (tree.segments.empty()) throw core::InputError("the tree has no branch to write a grammar of");
   const Fit f = fit(tree);
   std::vector<ast::Statement> st;
   st.push_back(emit::statement(ast::LsystemName{emit::lsystem_name(from.source)}));

@@ -24,7 +24,7 @@
 
 #include "emit_support.hpp"
 #include "lsys/extractor/emit.hpp"
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -199,7 +199,7 @@ std::vector<ast::Statement> productions(const Tree& tree) {
 }  // namespace
 
 Grammar exact_grammar(const Tree& tree, const Provenance& from) {
-  if (tree.segments.empty()) throw InputError("the tree has no branch to write a grammar of");
+  if (tree.segments.empty()) throw core::InputError("the tree has no branch to write a grammar of");
   const std::vector<std::size_t> kids = first_children(tree), first = first_pieces(tree);
   Regrowth regrowth(tree, first);
   const Pieces p = regrowth.run();

@@ -23,13 +23,13 @@ constexpr double kAcross = 0.2;  // see follow_axes()
 
 }  // namespace
 
-Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
+Voxels voxelize(const core::PointCloud& cloud, double size, unsigned threads) {
   const std::size_t n = cloud.points.size();
   Eigen::Vector3f min = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
   for (const auto& p : cloud.points) min = min.cwiseMin(p);
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
   bool too_large = false;
-  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
+  core::parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const Eigen::Vector3d c = ((cloud.points[i] - min).cast<double>() / size).array().floor();
       if ((c.array() >= (1 << Grid::kBits)).any()) too_large = true;
@@ -38,7 +38,7 @@ Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
     }
   });
   if (too_large)
-    throw CloudError(fmt::format("the cloud spans more than 2^21 voxels of {} across", size));
+    throw core::CloudError(fmt::format("the cloud spans more than 2^21 voxels of {} across", size));
   std::sort(keyed.begin(), keyed.end());
   Voxels v;
   v.order.resize(n);
@@ -57,7 +57,7 @@ Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
   return v;
 }
 
-double point_spacing(const Cloud& cloud) {
+double point_spacing(const core::PointCloud& cloud) {
   const std::size_t n = cloud.points.size();
   const std::size_t stride = std::max<std::size_t>(1, n / 100000);
   std::vector<Vec> sample;
@@ -91,7 +91,7 @@ Graph neighbourhood(const Voxels& v, double r, double reach, unsigned threads) {
   };
   {
     const Grid grid(pts, r);
-    parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e) {
+    core::parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i)
         grid.within(pts[i], r, [&](std::uint32_t j, double) {
           if (j != i) lists[i].emplace_back(j, weight(i, j));
@@ -101,7 +101,7 @@ Graph neighbourhood(const Voxels& v, double r, double reach, unsigned threads) {
   if (reach > r) {
     const Grid grid(pts, reach);
     std::vector<List> extra(pts.size());
-    parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e) {
+    core::parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
         if (lists[i].size() >= kSparse) continue;
         List& near = extra[i];
@@ -141,7 +141,7 @@ void follow_axes(Graph& g, const Voxels& v, unsigned threads) {
   };
   // The normal of each surface voxel: its neighbourhood spreads in two directions, not one.
   std::vector<Vec> normal(n, Vec::Zero());
-  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
+  core::parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       if (g.degree(i) < 4) continue;
       Vec mean = v.centers[i];
@@ -160,7 +160,7 @@ void follow_axes(Graph& g, const Voxels& v, unsigned threads) {
   // out (summed over paths), where they turn around it (a surface that curves one way only).
   std::vector<Eigen::Matrix3f> near(n, Eigen::Matrix3f::Zero());
   std::vector<int> count(n, 0);
-  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
+  core::parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       if (normal[i].isZero()) continue;
       Eigen::Matrix3d m = normal[i] * normal[i].transpose();
@@ -171,7 +171,7 @@ void follow_axes(Graph& g, const Voxels& v, unsigned threads) {
     }
   });
   std::vector<Vec> axis(n, Vec::Zero());
-  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
+  core::parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       if (normal[i].isZero()) continue;
       Matrix3d m = normal[i] * normal[i].transpose();

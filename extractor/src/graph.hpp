@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 
 namespace lsys::extract {
 
@@ -40,11 +40,11 @@ struct Voxels {
 };
 
 // The cloud downsampled to voxels of `size`.
-Voxels voxelize(const Cloud& cloud, double size, unsigned threads);
+Voxels voxelize(const core::PointCloud& cloud, double size, unsigned threads);
 
 // The median distance from a point to its nearest neighbour, estimated on a subsample of
 // at most 100 000 points and scaled back to the whole cloud as for a surface.
-double point_spacing(const Cloud& cloud);
+double point_spacing(const core::PointCloud& cloud);
 
 // The neighbourhood graph (CSR) of the voxel centers: every pair within radius r, and for
 // points with fewer than 4 such neighbours (thin twigs, far from the scanner) their 4

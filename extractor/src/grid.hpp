@@ -7,35 +7,22 @@
 #include <cstddef>
 #include <cstdint>
 #include <numeric>
-#include <thread>
+#include "lsys/core/parallel.hpp"
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 
 namespace lsys::extract {
-
-// Calls f(begin, end) on `threads` contiguous chunks of [0, n), one thread each.
-template <class F>
-void parallel_chunks(std::size_t n, unsigned threads, F&& f) {
-  threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(n / 1024 + 1)));
-  if (threads == 1) {
-    f(std::size_t{0}, n);
-    return;
-  }
-  std::vector<std::jthread> pool;
-  for (unsigned t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] { f(n * t / threads, n * (t + 1) / threads); });
-}
 
 class Grid {
  public:
   static constexpr int kBits = 21;
 
-  // `points` must outlive the grid. Throws CloudError when the extent needs more cells per
+  // `points` must outlive the grid. Throws core::CloudError when the extent needs more cells per
   // axis than the key holds.
   Grid(const std::vector<Eigen::Vector3d>& points, double cell) : points_(points), cell_(cell) {
     min_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -90,7 +77,7 @@ class Grid {
   Eigen::Vector3i coords(const Eigen::Vector3d& p) const {
     Eigen::Vector3d c = ((p - min_) / cell_).array().floor();
     if ((c.array() >= (1 << kBits)).any())
-      throw CloudError("the cloud is too large for a grid of " + std::to_string(cell_) +
+      throw core::CloudError("the cloud is too large for a grid of " + std::to_string(cell_) +
                        " (more than 2^21 cells across)");
     return c.cast<int>();
   }

@@ -130,7 +130,7 @@ class EdgeCells {
       const Vec grow = Vec::Constant(reach_[i]);
       const Eigen::Vector3i from = coords(a.cwiseMin(b) - grow), to = coords(a.cwiseMax(b) + grow);
       if ((to.array() >= (1 << Grid::kBits)).any())
-        throw CloudError("the skeleton is too large for a grid of " + std::to_string(cell_));
+        throw core::CloudError("the skeleton is too large for a grid of " + std::to_string(cell_));
       for (int x = from.x(); x <= to.x(); ++x)
         for (int y = from.y(); y <= to.y(); ++y)
           for (int z = from.z(); z <= to.z(); ++z)
@@ -356,7 +356,7 @@ void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vect
   const EdgeCells thick_cells(s, thick_edges,
                               [&](std::size_t i) { return 1.5 * s[i].radius + 2 * o.spacing; });
   std::vector<std::uint32_t> owner(points.size(), kNoEdge);
-  parallel_chunks(points.size(), threads, [&](std::size_t begin, std::size_t end) {
+  core::parallel_chunks(points.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
       const Vec p = cloud[points[k]].cast<double>();
       const auto a = thin_cells.nearest(p), b = thick_cells.nearest(p);
@@ -381,7 +381,7 @@ void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vect
   const double straight = std::cos(o.turn);
   std::vector<double> radius(n, 0);
   std::vector<Vec> position(n, Vec::Constant(std::numeric_limits<double>::quiet_NaN()));
-  parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end) {
+  core::parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end) {
     std::vector<std::size_t> stretch;
     std::vector<Vec> pts, nodes;
     std::vector<double> off;

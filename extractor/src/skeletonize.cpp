@@ -40,14 +40,14 @@ struct Cluster {
 
 class Skeletonizer {
  public:
-  Skeletonizer(const Cloud& cloud, const Options& o, Stats& st)
+  Skeletonizer(const core::PointCloud& cloud, const Options& o, Stats& st)
       : cloud_(cloud), o_(o), st_(st),
         threads_(o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency())) {}
 
   Tree run() {
     st_.points = cloud_.points.size();
     if (cloud_.points.size() < 10)
-      throw CloudError(fmt::format("{} point{} too few to extract a tree from",
+      throw core::CloudError(fmt::format("{} point{} too few to extract a tree from",
                                    cloud_.points.size(),
                                    cloud_.points.size() == 1 ? " is" : "s are"));
     choose_scales();
@@ -87,7 +87,7 @@ class Skeletonizer {
     Eigen::Vector3f lo = cloud_.points[0], hi = lo;
     for (const auto& p : cloud_.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     const double height = hi.z() - lo.z(), size = (hi - lo).cast<double>().norm();
-    if (!(size > 0)) throw CloudError("all points are at the same position");
+    if (!(size > 0)) throw core::CloudError("all points are at the same position");
     spacing_ = st_.spacing = point_spacing(cloud_);
     st_.interval = o_.interval > 0 ? o_.interval
                                    : std::max(5 * spacing_, std::max(height, size / 2) / 300);
@@ -122,8 +122,8 @@ class Skeletonizer {
     for (std::size_t i = 0; i < n; ++i)
       if (!removed_[i]) zmin = std::min(zmin, up(vox_.centers[i]));
     if (zmin == kInf && std::find(removed_.begin(), removed_.end(), kGround) != removed_.end())
-      throw CloudError("the cloud is only ground: no stem stands on it");
-    if (zmin == kInf) throw CloudError("no point has a neighbour: the cloud is only noise");
+      throw core::CloudError("the cloud is only ground: no stem stands on it");
+    if (zmin == kInf) throw core::CloudError("no point has a neighbour: the cloud is only noise");
     zmin_ = zmin;
     UnionFind base(n);
     auto in_base = [&](std::size_t i) {
@@ -397,7 +397,7 @@ class Skeletonizer {
     std::vector<Section> first(clusters_.size());
     {
       const std::vector<std::uint32_t> order = breadth_first();
-      parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
+      core::parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
         for (std::size_t k = b; k < e; ++k)
           first[order[k]] = fit_alone(clusters_[order[k]].voxels, axis(clusters_[order[k]]));
       });
@@ -408,7 +408,7 @@ class Skeletonizer {
     std::vector<std::uint32_t> index(clusters_.size(), kNone);
     for (std::size_t k = 0; k < order.size(); ++k) index[order[k]] = static_cast<std::uint32_t>(k);
     std::vector<Section> sections(order.size());
-    parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
+    core::parallel_chunks(order.size(), threads_, [&](std::size_t b, std::size_t e) {
       std::vector<Vec> pts;
       for (std::size_t k = b; k < e; ++k) {
         const Cluster& c = clusters_[order[k]];
@@ -447,7 +447,7 @@ class Skeletonizer {
 
   void postprocess(Tree& tree);
 
-  const Cloud& cloud_;
+  const core::PointCloud& cloud_;
   const Options& o_;
   Stats& st_;
   unsigned threads_;
@@ -721,7 +721,7 @@ void Skeletonizer::postprocess(Tree& tree) {
 
 }  // namespace
 
-Tree skeletonize(const Cloud& cloud, const Options& options, Stats* stats) {
+Tree skeletonize(const core::PointCloud& cloud, const Options& options, Stats* stats) {
   Stats local;
   Stats& st = stats ? *stats : local;
   st = Stats{};

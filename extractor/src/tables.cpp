@@ -17,7 +17,7 @@
 #include <fmt/format.h>
 
 #include "lsys/extractor/emit.hpp"
-#include "lsys/ir/files.hpp"
+#include "lsys/core/files.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -92,10 +92,10 @@ std::string parameter_table(const Tree& tree, const ToFile& to_file) {
 void write_tables(const Tree& tree, const std::string& dir, const ToFile& to_file) {
   const fs::path folder(dir);
   fs::create_directories(folder);
-  write_file_atomically((folder / "nodes.csv").string(), node_table(tree, to_file));
-  write_file_atomically((folder / "segments.csv").string(), segment_table(tree));
-  write_file_atomically((folder / "segment-nodes.csv").string(), segment_node_table(tree));
-  write_file_atomically((folder / "parameters.csv").string(), parameter_table(tree, to_file));
+  core::write_file_atomically((folder / "nodes.csv").string(), node_table(tree, to_file));
+  core::write_file_atomically((folder / "segments.csv").string(), segment_table(tree));
+  core::write_file_atomically((folder / "segment-nodes.csv").string(), segment_node_table(tree));
+  core::write_file_atomically((folder / "parameters.csv").string(), parameter_table(tree, to_file));
 }
 
 }  // namespace lsys::extract

@@ -169,7 +169,7 @@ bool has(const std::string& text, const std::string& part) {
 }  // namespace
 
 TEST_CASE("emit: exact grammar of a chain, literally") {
-  // Up 1, then 1 along +Y. The first piece needs no rotation; the second, seen from the
+  // lsys::core::Up 1, then 1 along +Y. The first piece needs no rotation; the second, seen from the
   // frame H = Z, L = -X, U = -Y, lies along -U: a pitch down of 90 degrees.
   Tree t;
   t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.1, -1, 0, false});
@@ -197,8 +197,8 @@ TEST_CASE("emit: exact grammar of a chain, literally") {
   Tree lone;
   lone.skeleton.push_back(SkeletonNode{});
   build_topology(lone);
-  CHECK_THROWS_AS(exact_grammar(lone, kFrom), InputError);
-  CHECK_THROWS_AS(compact_grammar(lone, kFrom), InputError);
+  CHECK_THROWS_AS(exact_grammar(lone, kFrom), lsys::core::InputError);
+  CHECK_THROWS_AS(compact_grammar(lone, kFrom), lsys::core::InputError);
 }
 
 TEST_CASE("emit: exact grammar regrows a curved, branching skeleton") {

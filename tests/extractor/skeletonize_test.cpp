@@ -18,7 +18,7 @@
 namespace {
 
 using Eigen::Vector3d;
-using lsys::extract::Cloud;
+using lsys::core::PointCloud;
 using lsys::extract::Options;
 using lsys::extract::Slicing;
 using lsys::extract::Tree;
@@ -26,7 +26,7 @@ using lsys::extract::Tree;
 // Points on the surface of the cylinder from a to b (radius r) on a regular grid of
 // `spacing` around and along it, as a scanner's rows and columns give, with Gaussian noise of
 // `noise` along the normal.
-void add_cylinder(Cloud& c, const Vector3d& a, const Vector3d& b, double r, double spacing,
+void add_cylinder(lsys::core::PointCloud& c, const Vector3d& a, const Vector3d& b, double r, double spacing,
                   double noise, std::mt19937& rng) {
   const Vector3d axis = (b - a).normalized();
   const Vector3d helper = std::abs(axis.z()) < 0.9 ? Vector3d::UnitZ() : Vector3d::UnitX();
@@ -44,7 +44,7 @@ void add_cylinder(Cloud& c, const Vector3d& a, const Vector3d& b, double r, doub
     }
 }
 
-Tree extract_tree(const Cloud& c, Options o = {}) {
+Tree extract_tree(const lsys::core::PointCloud& c, Options o = {}) {
   Tree t = lsys::extract::skeletonize(c, o);
   lsys::extract::build_topology(t);
   return t;
@@ -76,7 +76,7 @@ struct Truth {
 
 // A virtual scan of the tree that `source` grows (3 stations, 2 mm noise, 0.05 degree steps,
 // 24-sided tubes), and its true skeleton.
-std::pair<Cloud, lsys::skeleton::Skeleton> scan_tree(const std::string& source) {
+std::pair<lsys::core::PointCloud, lsys::skeleton::Skeleton> scan_tree(const std::string& source) {
   const auto p = lsys::test::compile_ok(source);
   lsys::derive::Options d;
   d.steps = p.derivation_length;
@@ -87,7 +87,7 @@ std::pair<Cloud, lsys::skeleton::Skeleton> scan_tree(const std::string& source) 
   so.noise_sigma = 0.002;
   so.angular_step_deg = 0.05;
   const auto scanned = lsys::scan::scan(lsys::mesh::build(g, mo), so);
-  Cloud c;
+  lsys::core::PointCloud c;
   for (std::size_t i = 0; i + 2 < scanned.xyz.size(); i += 3)
     c.points.emplace_back(scanned.xyz[i], scanned.xyz[i + 1], scanned.xyz[i + 2]);
   lsys::skeleton::Skeleton truth;
@@ -100,7 +100,7 @@ std::pair<Cloud, lsys::skeleton::Skeleton> scan_tree(const std::string& source) 
 
 TEST_CASE("skeletonize: a straight cylinder gives one segment of the right radius") {
   std::mt19937 rng(1);
-  Cloud c;
+  lsys::core::PointCloud c;
   add_cylinder(c, {0, 0, 0}, {0, 0, 2}, 0.05, 0.006, 0.001, rng);
   const Tree t = extract_tree(c);
   REQUIRE(t.segments.size() == 1);
@@ -119,7 +119,7 @@ TEST_CASE("skeletonize: a stem whose layers come apart into arcs stays one chain
   // Two opposite 40-degree strips of a 0.1 m stem are not scanned over half a metre (as a
   // sparse or shaded scan leaves them): there each layer is two arcs.
   std::mt19937 rng(7);
-  Cloud full, c;
+  lsys::core::PointCloud full, c;
   add_cylinder(full, {0, 0, 0}, {0, 0, 2}, 0.1, 0.006, 0.001, rng);
   for (const auto& p : full.points) {
     const double a = std::abs(std::atan2(p.y(), p.x()));
@@ -136,7 +136,7 @@ TEST_CASE("skeletonize: Y and K forks built in code are classified right") {
   for (std::size_t arms : {2u, 3u}) {
     CAPTURE(arms);
     std::mt19937 rng(2);
-    Cloud c;
+    lsys::core::PointCloud c;
     const Vector3d fork(0, 0, 1.5);
     add_cylinder(c, {0, 0, 0}, fork, 0.06, 0.006, 0.001, rng);
     Truth truth;
@@ -178,9 +178,9 @@ TEST_CASE("skeletonize: a whorl of thick arms is found where the axes part") {
                        0.05);
     truth.add(f, std::get<1>(parts.back()), 0.05);
   }
-  Cloud c;
+  lsys::core::PointCloud c;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    Cloud one;
+    lsys::core::PointCloud one;
     const auto& [a, b, r] = parts[i];
     add_cylinder(one, a, b, r, 0.006, 0.001, rng);
     for (const auto& p : one.points) {
@@ -204,7 +204,7 @@ TEST_CASE("skeletonize: a whorl of thick arms is found where the axes part") {
 
 TEST_CASE("skeletonize: geodesic slicing keeps a horizontal branch whole; height slicing cuts it") {
   std::mt19937 rng(3);
-  Cloud c;
+  lsys::core::PointCloud c;
   add_cylinder(c, {0, 0, 0}, {0, 0, 2}, 0.06, 0.006, 0.001, rng);
   add_cylinder(c, {0, 0, 1.5}, {1.5, 0, 1.5}, 0.04, 0.006, 0.001, rng);
   Truth truth;
@@ -318,7 +318,7 @@ TEST_CASE("skeletonize: a limb cut by a gap in the scan is grown from its base a
   // from the stem's top touches its tip. Without a bridge across the gap, the limb beyond it
   // is reached through the twig and grows backwards, from its tip down to the gap.
   std::mt19937 rng(5);
-  Cloud c, limb;
+  lsys::core::PointCloud c, limb;
   add_cylinder(c, {0, 0, 0}, {0, 0, 1.5}, 0.04, 0.006, 0.001, rng);
   const Vector3d base(0, 0, 0.5), d = Vector3d(1, 0, 1).normalized(), tip = base + d;
   add_cylinder(limb, base, tip, 0.025, 0.006, 0.001, rng);
@@ -341,16 +341,16 @@ TEST_CASE("skeletonize: a limb cut by a gap in the scan is grown from its base a
 }
 
 TEST_CASE("skeletonize: clouds with no tree in them are errors") {
-  Cloud c;
+  lsys::core::PointCloud c;
   CHECK_THROWS_WITH_AS(lsys::extract::skeletonize(c, {}), doctest::Contains("too few"),
-                       lsys::extract::CloudError);
+                       lsys::core::CloudError);
   for (int i = 0; i < 50; ++i) c.points.emplace_back(1.f, 2.f, 3.f);
   CHECK_THROWS_WITH_AS(lsys::extract::skeletonize(c, {}), doctest::Contains("same position"),
-                       lsys::extract::CloudError);
+                       lsys::core::CloudError);
   c.points.clear();
   for (double x = -1; x <= 1; x += 0.01)
     for (double y = -1; y <= 1; y += 0.01)
       c.points.emplace_back(x, y, 0.02 * std::sin(3 * x) * std::cos(2 * y));
   CHECK_THROWS_WITH_AS(lsys::extract::skeletonize(c, {}), doctest::Contains("only ground"),
-                       lsys::extract::CloudError);
+                       lsys::core::CloudError);
 }

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <thread>
 
-#include "lsys/ir/memory.hpp"
+#include "lsys/core/limits.hpp"
 #include "rewriter.hpp"
 
 namespace lsys::derive {
@@ -34,7 +34,7 @@ unsigned thread_count(const Options& o) {
 
 StepLimits limits(const Options& o) {
   return StepLimits{o.max_modules ? o.max_modules : default_max_modules(),
-                    physical_memory() / 4 * 3, thread_count(o)};
+                    core::physical_memory() / 4 * 3, thread_count(o)};
 }
 
 // Applies a rule set repeatedly, at most `depth` times, while some module is rewritten.
@@ -99,7 +99,7 @@ bool narrow(const ir::Program& p) {
 
 std::uint64_t default_max_modules() {
   // Half the memory for the new string at 9 bytes a module (a symbol and a parameter).
-  return physical_memory() / 2 / 9;
+  return core::items_in_memory(2, 9);
 }
 
 Result derive(const ir::Program& p, const Options& o) {

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "lsys/derive/derive.hpp"
-#include "random.hpp"
+#include "lsys/core/random.hpp"
 
 namespace lsys::derive {
 
@@ -15,7 +15,7 @@ inline constexpr std::uint32_t kMaxStack = 256;
 
 // Throws DerivationError on a table index out of range.
 inline double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals,
-                       Random* random) {
+                       core::Random* random) {
   std::array<double, kMaxStack> stack;
   std::uint32_t sp = 0;
   const ir::Instr* code = p.code.data();

@@ -11,8 +11,8 @@
 
 #include "eval.hpp"
 #include "lsys/derive/derive.hpp"
-#include "parallel.hpp"
-#include "random.hpp"
+#include "lsys/core/parallel.hpp"
+#include "lsys/core/random.hpp"
 
 namespace lsys::derive {
 
@@ -104,7 +104,7 @@ class Rewriter {
       return in.checkpoints[m / kCheckpoint];
     };
     try {
-      parallel_for(limits.threads, chunks, [&](std::size_t c) {
+      core::parallel_for(limits.threads, chunks, [&](std::size_t c) {
         counts[c] = size_chunk(in, begin_of(c), begin_of(c + 1), param_of(c), step, seed);
       });
     } catch (const DerivationError& e) {
@@ -136,7 +136,7 @@ class Rewriter {
     if (parametric_) out.checkpoints = Buffer<std::uint64_t>(total / kCheckpoint + 1);
     peak_bytes = std::max<std::uint64_t>(peak_bytes, in.bytes() + out.bytes());
     try {
-      parallel_for(limits.threads, chunks, [&](std::size_t c) {
+      core::parallel_for(limits.threads, chunks, [&](std::size_t c) {
         write_chunk(in, begin_of(c), begin_of(c + 1), param_of(c), step, seed,
                     out.symbols.data() + om[c], out.params.data() + op[c]);
         if (parametric_) checkpoint(out, om[c], om[c + 1], op[c]);
@@ -182,7 +182,7 @@ class Rewriter {
 
   // The rule drawn for module i of a Draw symbol: the same draw as choose() makes, from the
   // module's own random stream, or -1 when every weight is 0.
-  std::ptrdiff_t draw(Sym s, Random& rng) const {
+  std::ptrdiff_t draw(Sym s, core::Random& rng) const {
     const double total = draw_total_[s];
     if (total <= 0) return -1;
     double u = rng.uniform() * total;
@@ -237,7 +237,7 @@ class Rewriter {
     return d;
   }
 
-  double compute(const Compiled& c, const Dynamic& d, const double* formals, Random* rng) const {
+  double compute(const Compiled& c, const Dynamic& d, const double* formals, core::Random* rng) const {
     if (d.op == ir::Op::Const) return eval_rule(c, d.expr, formals, rng);
     double f = formals[d.formal];
     double a = d.constant_first ? d.constant : f, b = d.constant_first ? f : d.constant;
@@ -402,7 +402,7 @@ class Rewriter {
 
   // Whether rule k applies to module i; fills `formals`.
   bool applies(const Compiled& c, const Sym* S, const double* P, std::size_t n, std::size_t i,
-               std::uint64_t po, double* formals, Random& rng) const {
+               std::uint64_t po, double* formals, core::Random& rng) const {
     if (!c.left.empty() && !match_left(c, S, P, i, po, formals)) return false;
     if (!c.right.empty() && !match_right(c, S, P, n, i, po, formals)) return false;
     std::copy(P + po, P + po + arity_[S[i]], formals + c.pred_slot);
@@ -414,7 +414,7 @@ class Rewriter {
   // The rule that rewrites module i (first match; a draw among the applicable stochastic
   // ones), or -1. `formals` holds the chosen rule's formals.
   std::ptrdiff_t choose(const ModuleString<Sym>& in, std::size_t i, std::uint64_t po,
-                        double* formals, Random& rng) const {
+                        double* formals, core::Random& rng) const {
     const Sym* S = in.symbols.data();
     const double* P = in.params.data();
     const std::size_t n = in.size();
@@ -470,7 +470,7 @@ class Rewriter {
         out.params += size_params_[s];
         out.applied += kind_[s] == Kind::Fixed;
       } else {
-        Random rng(seed, step, i);
+        core::Random rng(seed, step, i);
         std::ptrdiff_t r =
             kind_[s] == Kind::Draw ? draw(s, rng) : choose(in, i, po, formals.data(), rng);
         if (r < 0) {
@@ -487,7 +487,7 @@ class Rewriter {
     return out;
   }
 
-  void emit(const Compiled& c, const double* formals, Random* rng, Sym*& os, double*& opar) const {
+  void emit(const Compiled& c, const double* formals, core::Random* rng, Sym*& os, double*& opar) const {
     copy(os, c.symbols.data(), c.symbols.size());
     os += c.symbols.size();
     if (!c.params.empty()) {
@@ -524,7 +524,7 @@ class Rewriter {
         case Kind::Fixed: {
           const Compiled& c = rules_[fixed_rule_[s]];
           if (c.random) {
-            Random rng(seed, step, i);
+            core::Random rng(seed, step, i);
             emit(c, P + po, &rng, os, opar);
           } else if (!c.dynamic.empty()) {
             emit(c, P + po, nullptr, os, opar);
@@ -540,7 +540,7 @@ class Rewriter {
         }
         case Kind::Draw:
         case Kind::General: {
-          Random rng(seed, step, i);
+          core::Random rng(seed, step, i);
           std::ptrdiff_t r =
               kind_[s] == Kind::Draw ? draw(s, rng) : choose(in, i, po, formals.data(), rng);
           if (r < 0) {
@@ -559,7 +559,7 @@ class Rewriter {
   }
 
   // Evaluates an expression of a production, naming the production in a DerivationError.
-  double eval_rule(const Compiled& c, std::uint32_t e, const double* formals, Random* rng) const {
+  double eval_rule(const Compiled& c, std::uint32_t e, const double* formals, core::Random* rng) const {
     try {
       return evaluate(p_, p_.exprs[e], formals, rng);
     } catch (const DerivationError& error) {

@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 
 #include "formats.hpp"
-#include "lsys/ir/ply.hpp"
+#include "lsys/core/ply.hpp"
 
 namespace lsys::exporter::detail {
 
@@ -46,17 +46,17 @@ std::string encode_ply(const mesh::Mesh& m) {
 
 namespace {
 
-using ply::Element;
-using ply::Encoding;
-using ply::Header;
-using ply::Property;
-using ply::Type;
-using ply::size_of;
+using core::ply::Element;
+using core::ply::Encoding;
+using core::ply::Header;
+using core::ply::Property;
+using core::ply::Type;
+using core::ply::size_of;
 
 Header parse_header(std::string_view bytes) {
   try {
-    return ply::parse_header(bytes);
-  } catch (const ply::HeaderError& e) {
+    return core::ply::parse_header(bytes);
+  } catch (const core::ply::HeaderError& e) {
     if (e.line == 0) fail(e.what());
     fail(fmt::format("header line {}: {}", e.line, e.what()));
   }
@@ -97,7 +97,7 @@ class Values {
       fail(fmt::format("truncated: {} needs {} bytes at offset {}, the file has {} left", what, n,
                        pos_, remaining()));
     }
-    const double v = ply::load(bytes_.data() + pos_, t, ply::swapped(encoding_));
+    const double v = core::ply::load(bytes_.data() + pos_, t, core::ply::swapped(encoding_));
     pos_ += n;
     return v;
   }

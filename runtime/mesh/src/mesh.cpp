@@ -18,7 +18,7 @@
 #include <fmt/format.h>
 
 #include "branches.hpp"
-#include "lsys/ir/memory.hpp"
+#include "lsys/core/limits.hpp"
 #include "polygons.hpp"
 #include "spheres.hpp"
 #include "writer.hpp"
@@ -60,7 +60,7 @@ double largest_coordinate(const geom::Geometry& g) {
 std::uint64_t default_max_triangles() {
   // Half the memory at 64 bytes a triangle: its share of the vertices (position, normal and
   // colour in float) and of the indices, twice over for an exporter's buffers.
-  return physical_memory() / 2 / 64;
+  return core::items_in_memory(2, 64);
 }
 
 Mesh build(const geom::Geometry& g, const Options& options) {

@@ -24,7 +24,7 @@
 
 #include <fmt/format.h>
 
-#include "lsys/ir/ply.hpp"
+#include "lsys/core/ply.hpp"
 #include "lsys/render/render.hpp"
 
 namespace lsys::render {
@@ -144,11 +144,11 @@ void read_text(const std::string& path, const std::string& data, std::vector<flo
 
 // ---- PLY ----
 
-using ply::Element;
-using ply::Encoding;
-using ply::Property;
-using ply::Type;
-using ply::size_of;
+using core::ply::Element;
+using core::ply::Encoding;
+using core::ply::Property;
+using core::ply::Type;
+using core::ply::size_of;
 
 // The colour scale of a type: 1 for floats, the maximum for unsigned integers.
 double color_scale(Type t) {
@@ -213,10 +213,10 @@ void add_vertex(const std::string& path, std::uint64_t index, const std::vector<
 
 void read_ply(const std::string& path, const std::string& data, std::vector<float>& xyz,
               std::vector<float>& rgb) {
-  ply::Header header;
+  core::ply::Header header;
   try {
-    header = ply::parse_header(data);
-  } catch (const ply::HeaderError& e) {
+    header = core::ply::parse_header(data);
+  } catch (const core::ply::HeaderError& e) {
     if (e.line == 0) throw RenderError(fmt::format("{}: {}", path, e.what()));
     throw RenderError(fmt::format("{}:{}: {}", path, e.line, e.what()));
   }
@@ -274,7 +274,7 @@ void read_ply(const std::string& path, const std::string& data, std::vector<floa
     return;
   }
 
-  const bool swap = ply::swapped(header.encoding);
+  const bool swap = core::ply::swapped(header.encoding);
   for (const Element& e : elements) {
     const bool vertex = e.name == "vertex";
     Layout l;
@@ -303,7 +303,7 @@ void read_ply(const std::string& path, const std::string& data, std::vector<floa
         };
         if (prop.list) {
           need(size_of(prop.count_type));
-          double n = ply::load(data.data() + pos, prop.count_type, swap);
+          double n = core::ply::load(data.data() + pos, prop.count_type, swap);
           pos += size_of(prop.count_type);
           if (n < 0) throw RenderError(fmt::format("{}: negative list length", path));
           std::size_t bytes = static_cast<std::size_t>(n) * size_of(prop.type);
@@ -312,7 +312,7 @@ void read_ply(const std::string& path, const std::string& data, std::vector<floa
           values[p] = n;
         } else {
           need(size_of(prop.type));
-          values[p] = ply::load(data.data() + pos, prop.type, swap);
+          values[p] = core::ply::load(data.data() + pos, prop.type, swap);
           pos += size_of(prop.type);
         }
       }

@@ -20,12 +20,12 @@
 
 #include <fmt/format.h>
 
-#include "lsys/ir/memory.hpp"
+#include "lsys/core/limits.hpp"
 
 namespace lsys::scan {
 
 using detail::RayStream;
-using detail::splitmix64;
+using core::splitmix64;
 
 namespace {
 
@@ -294,7 +294,7 @@ std::vector<Vector3d> station_positions(const mesh::Mesh& m, const ScanOptions& 
 std::uint64_t default_max_points() {
   // Half the memory at 32 bytes a point: its coordinates while tracing and in the cloud, its
   // station, and the writer's copy.
-  return physical_memory() / 2 / 32;
+  return core::items_in_memory(2, 32);
 }
 
 Cloud scan(const mesh::Mesh& m, const ScanOptions& given) {

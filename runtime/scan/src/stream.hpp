@@ -6,22 +6,17 @@
 #include <cstdint>
 #include <numbers>
 
-namespace lsys::scan::detail {
+#include "lsys/core/random.hpp"
 
-inline std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
+namespace lsys::scan::detail {
 
 // The random stream of one ray: draw k is splitmix64(key + k), uniform in [0, 1).
 struct RayStream {
   std::uint64_t key;
   RayStream(std::uint64_t seed, std::uint64_t station, std::uint64_t ray)
-      : key(splitmix64(splitmix64(splitmix64(seed) ^ station) ^ ray)) {}
+      : key(core::splitmix64(core::splitmix64(core::splitmix64(seed) ^ station) ^ ray)) {}
   double uniform(std::uint64_t k) const {
-    return static_cast<double>(splitmix64(key + k) >> 11) * 0x1.0p-53;
+    return static_cast<double>(core::splitmix64(key + k) >> 11) * 0x1.0p-53;
   }
   double gaussian(std::uint64_t k) const {
     const double u1 = uniform(k), u2 = uniform(k + 1);

@@ -12,7 +12,7 @@
 
 #include <fmt/format.h>
 
-#include "lsys/ir/files.hpp"
+#include "lsys/core/files.hpp"
 
 namespace lsys::skeleton {
 namespace {
@@ -113,7 +113,7 @@ Skeleton read_csv(const std::string& path) {
                 f[4] == "z" && f[5] == "radius";
       if (!ok) {
         fail(line_no,
-             fmt::format("bad header {} (expected node_id,parent_id,x,y,z,radius)", quoted(line)));
+             fmt::format("bad header {} (expected node_id,parent_id,x,y,z,radius)", core::quoted(line)));
       }
       header = true;
       continue;
@@ -125,7 +125,7 @@ Skeleton read_csv(const std::string& path) {
       std::int64_t x = 0;
       auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
       if (v.empty() || ec != std::errc() || end != v.data() + v.size()) {
-        fail(line_no, fmt::format("{} {} is not an integer", name, quoted(v)));
+        fail(line_no, fmt::format("{} {} is not an integer", name, core::quoted(v)));
       }
       return x;
     };
@@ -133,9 +133,9 @@ Skeleton read_csv(const std::string& path) {
       double x = 0;
       auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
       if (v.empty() || ec != std::errc() || end != v.data() + v.size()) {
-        fail(line_no, fmt::format("{} {} is not a number", name, quoted(v)));
+        fail(line_no, fmt::format("{} {} is not a number", name, core::quoted(v)));
       }
-      if (!std::isfinite(x)) fail(line_no, fmt::format("{} {} is not finite", name, quoted(v)));
+      if (!std::isfinite(x)) fail(line_no, fmt::format("{} {} is not finite", name, core::quoted(v)));
       return x;
     };
     Node n;
@@ -170,7 +170,7 @@ void write_csv(const Skeleton& s, const std::string& path) {
     }
   }
   try {
-    write_file_atomically(path, buffer);
+    core::write_file_atomically(path, buffer);
   } catch (const fs::filesystem_error& e) {
     throw SkeletonError(e.what());
   }

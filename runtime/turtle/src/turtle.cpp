@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 
-#include "lsys/ir/memory.hpp"
+#include "lsys/core/limits.hpp"
 
 namespace lsys::turtle {
 
@@ -293,7 +293,7 @@ geom::Color palette(std::int64_t index) {
 
 std::uint64_t default_max_elements() {
   // Half the memory for elements as large as a segment.
-  return physical_memory() / 2 / sizeof(geom::Segment);
+  return core::items_in_memory(2, sizeof(geom::Segment));
 }
 
 geom::Geometry interpret(const ir::Program& program, const derive::String& string,

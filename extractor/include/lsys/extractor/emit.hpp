@@ -30,11 +30,11 @@ struct Grammar {
 
 // Exact mode: regrows the measured skeleton, one derivation step per topological layer, with
 // the measured parameters in constant tables. The tree grows from the origin; the root's
-// position is in the header. Throws InputError when the tree has no segment.
+// position is in the header. Throws core::InputError when the tree has no segment.
 Grammar exact_grammar(const Tree& tree, const Provenance& from);
 
 // Compact mode: a few parametric productions per fork class (Y, K, n-ary) with fitted
-// statistics that grow a tree of the same architecture. Throws InputError when the tree has
+// statistics that grow a tree of the same architecture. Throws core::InputError when the tree has
 // no segment.
 Grammar compact_grammar(const Tree& tree, const Provenance& from);
 

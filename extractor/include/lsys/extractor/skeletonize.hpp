@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 #include "lsys/extractor/tree.hpp"
 
 namespace lsys::extract {
@@ -36,7 +36,7 @@ struct Stats {
   std::size_t pruned = 0;            // spurious twigs removed
 };
 
-// Throws CloudError when there is no tree to extract (too few points, no stem).
-Tree skeletonize(const Cloud& cloud, const Options& options, Stats* stats = nullptr);
+// Throws core::CloudError when there is no tree to extract (too few points, no stem).
+Tree skeletonize(const core::PointCloud& cloud, const Options& options, Stats* stats = nullptr);
 
 }  // namespace lsys::extract

@@ -3,7 +3,7 @@
 // forks and tips; i is the layer, i.e. the topological depth from 1 at the root, j the
 // serial number within the layer) and branch segments L_ij between them, each with its
 // parameters F_ij(d, l, r, a). Positions are in the working frame of the cloud (Z up,
-// relative to Cloud::origin), in the cloud's units.
+// relative to core::PointCloud::origin), in the cloud's units.
 #pragma once
 
 #include <cstddef>

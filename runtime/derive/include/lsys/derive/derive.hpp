@@ -9,7 +9,7 @@
 // (seed, step, position).
 #pragma once
 
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -99,8 +99,8 @@ struct Result {
 };
 
 // A derivation that cannot go on: a limit passed, a table index out of range. A user error.
-struct DerivationError : InputError {
-  using InputError::InputError;
+struct DerivationError : core::InputError {
+  using core::InputError::InputError;
 };
 
 // The default module limit: what fits in about half of this machine's memory.

@@ -1,7 +1,7 @@
 // Triangle meshes: flat arrays that go straight into GL buffers and into the exporters.
 #pragma once
 
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 #include <cstdint>
 #include <stdexcept>
@@ -39,8 +39,8 @@ std::uint64_t default_max_triangles();
 // Meshes every segment, polygon and sphere. Throws MeshError past options.max_triangles.
 Mesh build(const geom::Geometry& g, const Options& options = {});
 
-struct MeshError : InputError {
-  using InputError::InputError;
+struct MeshError : core::InputError {
+  using core::InputError::InputError;
 };
 
 }  // namespace lsys::mesh

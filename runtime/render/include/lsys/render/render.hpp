@@ -2,7 +2,7 @@
 // RGB images, composed into sheets and written as PNG. The only code that links OSMesa.
 #pragma once
 
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 #include <array>
 #include <cstdint>
@@ -38,8 +38,8 @@ struct Options {
   std::optional<std::array<double, 6>> frame;
 };
 
-struct RenderError : InputError {
-  using InputError::InputError;
+struct RenderError : core::InputError {
+  using core::InputError::InputError;
 };
 
 // A mesh shaded with a directional light and hemispheric ambient light; the camera frames

@@ -18,7 +18,7 @@
 // row order: the cloud is identical for any thread count.
 #pragma once
 
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 #include <cstdint>
 #include <string>
@@ -66,8 +66,8 @@ struct Cloud {
 };
 
 // Bad options, an empty mesh, a limit passed, or a file that cannot be written.
-struct ScanError : InputError {
-  using InputError::InputError;
+struct ScanError : core::InputError {
+  using core::InputError::InputError;
 };
 
 // What fits in about half of this machine's memory, with room for writing it.

@@ -3,7 +3,7 @@
 // --truth` exchange (see /work/shared/data/README.md). A skeleton may have several roots.
 #pragma once
 
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -38,8 +38,8 @@ struct Skeleton {
 };
 
 // A malformed file or skeleton. Messages read `path:line: what`.
-struct SkeletonError : InputError {
-  using InputError::InputError;
+struct SkeletonError : core::InputError {
+  using core::InputError::InputError;
 };
 
 // Reads `node_id,parent_id,x,y,z,radius` (the header line is required; PypeTree's

@@ -12,7 +12,7 @@
 // so seen from the front, '+' turns counter-clockwise, as in the figures of ABOP.
 #pragma once
 
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -35,8 +35,8 @@ struct Options {
 
 // A module whose parameter is not finite or that takes the turtle to a point or width that is
 // not finite (named with its position and the step), or a limit passed. A user error.
-struct TurtleError : InputError {
-  using InputError::InputError;
+struct TurtleError : core::InputError {
+  using core::InputError::InputError;
 };
 
 // The colour of ';(i)': the default palette (bark browns, leaf greens, flower colours),

@@ -12,7 +12,7 @@
 
 #include "readers.hpp"
 
-namespace lsys::extract::io {
+namespace lsys::core::io {
 namespace {
 
 std::uint64_t uint_at(const unsigned char* b, int bytes) {
@@ -135,4 +135,4 @@ void read_las(MappedFile& file, Sink& sink) {
   }
 }
 
-}  // namespace lsys::extract::io
+}  // namespace lsys::core::io

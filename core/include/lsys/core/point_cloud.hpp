@@ -1,4 +1,4 @@
-// Point clouds as the extractor reads them: XYZ/TXT/CSV/ASC, PTS, PTX, PLY and LAS. The
+// Point clouds as every command reads them (one reader per format): XYZ/TXT/CSV/ASC, PTS, PTX, PLY and LAS. The
 // coordinates are kept as floats relative to a double-precision origin, so that UTM-sized
 // offsets lose nothing (12 bytes a point), and are turned so that Z is up.
 #pragma once
@@ -10,9 +10,9 @@
 
 #include <Eigen/Core>
 
-#include "lsys/ir/error.hpp"
+#include "lsys/core/error.hpp"
 
-namespace lsys::extract {
+namespace lsys::core {
 
 // Which axis of the file points up. The extractor works with Z up; `Up::Y` and `Up::X` files
 // are turned by a proper rotation (no mirror) on reading, and turned back on writing:
@@ -32,7 +32,7 @@ struct CloudUnreadable : CloudError {
   using CloudError::CloudError;
 };
 
-struct Cloud {
+struct PointCloud {
   // File coordinates = origin + rotate_back(point). The origin is a point near the cloud, in
   // file coordinates (for LAS, its header offset unless the first point lies more than 10 km
   // from it; else the first valid point, rounded to a metre).
@@ -53,10 +53,10 @@ std::uint64_t default_max_points();
 
 // Reads a cloud, choosing the format by extension (.xyz .txt .csv .asc .pts .ptx .ply .las;
 // .laz and .e57 are refused with a message saying how to convert them). Throws CloudError.
-Cloud read_cloud(const std::string& path, const ReadOptions& options = {});
+PointCloud read_cloud(const std::string& path, const ReadOptions& options = {});
 
 // A point of the working frame (Z up, relative to the origin) in the file's frame, and back.
-Eigen::Vector3d to_file_frame(const Cloud& c, const Eigen::Vector3d& p);
-Eigen::Vector3d from_file_frame(const Cloud& c, const Eigen::Vector3d& file_point);
+Eigen::Vector3d to_file_frame(const PointCloud& c, const Eigen::Vector3d& p);
+Eigen::Vector3d from_file_frame(const PointCloud& c, const Eigen::Vector3d& file_point);
 
-}  // namespace lsys::extract
+}  // namespace lsys::core

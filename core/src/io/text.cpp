@@ -11,7 +11,7 @@
 
 #include "readers.hpp"
 
-namespace lsys::extract::io {
+namespace lsys::core::io {
 namespace {
 
 // The lines of a text file, numbered from 1, without their '\n' or "\r\n".
@@ -244,4 +244,4 @@ void read_ptx(MappedFile& file, Sink& sink) {
   }
 }
 
-}  // namespace lsys::extract::io
+}  // namespace lsys::core::io

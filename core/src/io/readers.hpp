@@ -12,9 +12,9 @@
 
 #include <Eigen/Core>
 
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 
-namespace lsys::extract::io {
+namespace lsys::core::io {
 
 [[noreturn]] void fail(const std::string& message);
 
@@ -63,10 +63,10 @@ class Sink {
   // where. Past ReadOptions::max_points every valid point is refused. Otherwise nullptr.
   const char* add(const Eigen::Vector3d& p);
   static constexpr double kMaxReach = 1e7;
-  Cloud take() { return std::move(cloud_); }
+  PointCloud take() { return std::move(cloud_); }
 
  private:
-  Cloud cloud_;
+  PointCloud cloud_;
   bool skip_invalid_;
   std::uint64_t max_points_;
   std::string too_many_;
@@ -93,4 +93,4 @@ void read_ptx(MappedFile& file, Sink& sink);
 void read_ply(MappedFile& file, Sink& sink);
 void read_las(MappedFile& file, Sink& sink);
 
-}  // namespace lsys::extract::io
+}  // namespace lsys::core::io

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <system_error>
 
-namespace lsys {
+namespace lsys::core {
 
 // On failure the temporary is removed, the target is left as it was, and
 // std::filesystem::filesystem_error names the target and the cause.
@@ -38,4 +38,4 @@ inline void write_file_atomically(const std::string& path, std::string_view byte
   if (ec) fail("cannot rename a temporary file to", ec);
 }
 
-}  // namespace lsys
+}  // namespace lsys::core

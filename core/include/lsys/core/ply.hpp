@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-namespace lsys::ply {
+namespace lsys::core::ply {
 
 enum class Type : std::uint8_t { I8, U8, I16, U16, I32, U32, F32, F64 };
 enum class Encoding : std::uint8_t { Ascii, BinaryLittle, BinaryBig };
@@ -193,4 +193,4 @@ inline bool swapped(Encoding e) {
   return (e == Encoding::BinaryBig) != (std::endian::native == std::endian::big);
 }
 
-}  // namespace lsys::ply
+}  // namespace lsys::core::ply

@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "lsys/ir/ply.hpp"
+#include "lsys/core/ply.hpp"
 #include "readers.hpp"
 
-namespace lsys::extract::io {
+namespace lsys::core::io {
 namespace {
 
 using ply::Element;
@@ -206,4 +206,4 @@ void read_ply(MappedFile& file, Sink& sink) {
   }
 }
 
-}  // namespace lsys::extract::io
+}  // namespace lsys::core::io

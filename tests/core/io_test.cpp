@@ -18,10 +18,10 @@
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>
 
-#include "lsys/extractor/cloud.hpp"
+#include "lsys/core/point_cloud.hpp"
 
 namespace fs = std::filesystem;
-using namespace lsys::extract;
+using namespace lsys::core;
 using Eigen::Vector3d;
 
 namespace {
@@ -56,13 +56,13 @@ std::string error_of(const std::string& path, const ReadOptions& options = {}) {
 }
 
 // The points of `c` back in file coordinates.
-std::vector<Vector3d> file_points(const Cloud& c) {
+std::vector<Vector3d> file_points(const PointCloud& c) {
   std::vector<Vector3d> out;
   for (const Eigen::Vector3f& p : c.points) out.push_back(to_file_frame(c, p.cast<double>()));
   return out;
 }
 
-void check_points(const Cloud& c, const std::vector<Vector3d>& expected, double tolerance) {
+void check_points(const PointCloud& c, const std::vector<Vector3d>& expected, double tolerance) {
   std::vector<Vector3d> got = file_points(c);
   REQUIRE(got.size() == expected.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -184,7 +184,7 @@ TEST_CASE("read_cloud: xyz with comments, a header line, commas, semicolons, ext
       {10.5, 20.25, 3}, {11.5, 21.25, 4}, {12.5, 22.25, 5}, {13.5, 23.25, 6}, {14.5, -10, 7}};
   for (const char* name : {"a.xyz", "a.TXT", "a.csv", "a.Asc"}) {
     CAPTURE(name);
-    Cloud c = read_cloud(dir.file(name, text));
+    PointCloud c = read_cloud(dir.file(name, text));
     CHECK(c.up == Up::Z);
     CHECK(c.skipped == 0);
     CHECK(c.origin == Vector3d(11, 20, 3));  // the first point, rounded to a metre
@@ -237,7 +237,7 @@ TEST_CASE("read_cloud: xyz errors name the line") {
   CHECK(error_of(nan) == nan + ":3: coordinate is not finite");
   ReadOptions skip;
   skip.skip_invalid = true;
-  Cloud c = read_cloud(nan, skip);
+  PointCloud c = read_cloud(nan, skip);
   CHECK(c.skipped == 3);
   check_points(c, {{1, 2, 3}, {9, 9, 9}}, 0);
   // The origin comes from the first valid point.
@@ -248,7 +248,7 @@ TEST_CASE("read_cloud: xyz errors name the line") {
 
 TEST_CASE("read_cloud: pts counts, blocks and counts that lie") {
   TempDir dir("pts");
-  Cloud c = read_cloud(dir.file("a.pts",
+  PointCloud c = read_cloud(dir.file("a.pts",
                                 "3\n1 2 3 -120 255 0 0\n4 5 6 10 0 255 0\n7 8 9 0 0 0 255\n"
                                 "1\n10 11 12\n\n"));
   check_points(c, {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}, {10, 11, 12}}, 0);
@@ -280,7 +280,7 @@ TEST_CASE("read_cloud: ptx applies each scan's matrix and drops the missing retu
       "0 0 1 0.7\n"
       "1\n1\n5 5 5\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"
       "4 5 6 0.2\n";
-  Cloud c = read_cloud(dir.file("a.ptx", scans));
+  PointCloud c = read_cloud(dir.file("a.ptx", scans));
   check_points(c, {{8, 21, 33}, {9.5, 19, 32}, {10, 20, 31}, {4, 5, 6}}, 1e-6);
 
   const std::string truncated = dir.file("t.ptx", scans.substr(0, scans.find("0 0 1 0.7")));
@@ -347,7 +347,7 @@ TEST_CASE("read_cloud: malformed ply") {
   CHECK(error_of(f) == f + ": point 2: coordinate is not finite");
   ReadOptions skip;
   skip.skip_invalid = true;
-  Cloud c = read_cloud(f, skip);
+  PointCloud c = read_cloud(f, skip);
   CHECK(c.skipped == 1);
   check_points(c, {kPlyPoints[0], kPlyPoints[2]}, 1e-6);
   f = dir.file("word.ply", ascii + "5.5 200 four -3 6.125 9\n8 200 7 -3 9.5 9\n");
@@ -383,7 +383,7 @@ TEST_CASE("read_cloud: las 1.2 to 1.4, formats 0 3 6 7, extra bytes, UTM offsets
     las.offset = offset;
     las.points = ints;
     if (k.minor >= 4) las.legacy = 0;
-    Cloud c = read_cloud(dir.file("a.las", las.bytes()));
+    PointCloud c = read_cloud(dir.file("a.las", las.bytes()));
     CHECK(c.origin == offset);
     check_points(c, expected, 1e-3);
     CHECK(std::abs(to_file_frame(c, c.points[0].cast<double>()).x() - 500000.123) < 1e-3);
@@ -392,7 +392,7 @@ TEST_CASE("read_cloud: las 1.2 to 1.4, formats 0 3 6 7, extra bytes, UTM offsets
   Las zero;
   zero.scale = Vector3d(0.01, 0.01, 0.01);
   zero.points = {{50000012, 520000034, 25000}, {50000112, 520000000, 25100}};
-  Cloud c = read_cloud(dir.file("zero.las", zero.bytes()));
+  PointCloud c = read_cloud(dir.file("zero.las", zero.bytes()));
   CHECK(c.origin == Vector3d(500000, 5200000, 250));
   check_points(c, {{500000.12, 5200000.34, 250}, {500001.12, 5200000, 251}}, 1e-3);
   // A 1.4 file whose legacy count agrees with the 64-bit one.
@@ -481,7 +481,7 @@ TEST_CASE("read_cloud: up Y and up X turn the file's up axis to +Z, properly and
     CAPTURE(static_cast<int>(up));
     ReadOptions o;
     o.up = up;
-    Cloud c = read_cloud(path, o);
+    PointCloud c = read_cloud(path, o);
     CHECK(c.up == up);
     CHECK(c.origin == Vector3d(10, 20, 30));  // the origin stays in file coordinates
     REQUIRE(c.points.size() == 4);
@@ -497,7 +497,7 @@ TEST_CASE("read_cloud: up Y and up X turn the file's up axis to +Z, properly and
   }
   ReadOptions y;
   y.up = Up::Y;
-  Cloud c = read_cloud(path, y);
+  PointCloud c = read_cloud(path, y);
   CHECK(c.points[1] == Eigen::Vector3f(1, 0, 0));   // x stays
   CHECK(c.points[3] == Eigen::Vector3f(0, -1, 0));  // z turns to -y
   ReadOptions x;

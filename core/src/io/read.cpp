@@ -15,10 +15,10 @@
 
 #include <fmt/format.h>
 
-#include "lsys/ir/memory.hpp"
+#include "lsys/core/limits.hpp"
 #include "readers.hpp"
 
-namespace lsys::extract {
+namespace lsys::core {
 namespace io {
 
 void fail(const std::string& message) {
@@ -116,10 +116,10 @@ std::string lowercase(std::string s) {
 }  // namespace
 
 std::uint64_t default_max_points() {
-  return physical_memory() / 4 / sizeof(Eigen::Vector3f);
+  return items_in_memory(4, sizeof(Eigen::Vector3f));
 }
 
-Cloud read_cloud(const std::string& path, const ReadOptions& options) {
+PointCloud read_cloud(const std::string& path, const ReadOptions& options) {
   const std::string ext = lowercase(std::filesystem::path(path).extension().string());
   void (*reader)(io::MappedFile&, io::Sink&) = nullptr;
   if (ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".asc") {
@@ -154,7 +154,7 @@ Cloud read_cloud(const std::string& path, const ReadOptions& options) {
     io::MappedFile file(path);
     reader(file, sink);
   }
-  Cloud cloud = sink.take();
+  PointCloud cloud = sink.take();
   if (cloud.points.capacity() - cloud.points.size() > cloud.points.size() / 4) {
     cloud.points.shrink_to_fit();
   }
@@ -163,7 +163,7 @@ Cloud read_cloud(const std::string& path, const ReadOptions& options) {
 
 // The turns: Up::Y is 90 degrees about x, (x, y, z) -> (x, -z, y); Up::X is -90 degrees about
 // y, (x, y, z) -> (-z, y, x).
-Eigen::Vector3d to_file_frame(const Cloud& c, const Eigen::Vector3d& p) {
+Eigen::Vector3d to_file_frame(const PointCloud& c, const Eigen::Vector3d& p) {
   switch (c.up) {
     case Up::X: return c.origin + Eigen::Vector3d(p.z(), p.y(), -p.x());
     case Up::Y: return c.origin + Eigen::Vector3d(p.x(), p.z(), -p.y());
@@ -172,7 +172,7 @@ Eigen::Vector3d to_file_frame(const Cloud& c, const Eigen::Vector3d& p) {
   return c.origin + p;
 }
 
-Eigen::Vector3d from_file_frame(const Cloud& c, const Eigen::Vector3d& file_point) {
+Eigen::Vector3d from_file_frame(const PointCloud& c, const Eigen::Vector3d& file_point) {
   const Eigen::Vector3d d = file_point - c.origin;
   switch (c.up) {
     case Up::X: return {-d.z(), d.y(), d.x()};
@@ -182,4 +182,4 @@ Eigen::Vector3d from_file_frame(const Cloud& c, const Eigen::Vector3d& file_poin
   return d;
 }
 
-}  // namespace lsys::extract
+}  // namespace lsys::core

@@ -1,11 +1,12 @@
-// Random draws keyed by (seed, step, position): the stream of a module depends on nothing
-// else, so any chunking and thread count give the same draws.
+// Keyed random draws: a stream depends only on its key, never on threads or the order of
+// work, so any chunking and thread count give the same draws. mix64 is the finalizer of
+// splitmix64 (Steele, Lea and Flood 2014); splitmix64(x) is one step of that generator.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 
-namespace lsys::derive {
+namespace lsys::core {
 
 inline std::uint64_t mix64(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -13,6 +14,12 @@ inline std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
+inline std::uint64_t splitmix64(std::uint64_t x) {
+  return mix64(x + 0x9e3779b97f4a7c15ULL);
+}
+
+// The stream keyed by (seed, step, position): the derivation engine's draws for the module
+// at `position` in step `step`.
 class Random {
  public:
   Random(std::uint64_t seed, std::uint64_t step, std::uint64_t position)
@@ -35,4 +42,4 @@ class Random {
   std::uint64_t state_;
 };
 
-}  // namespace lsys::derive
+}  // namespace lsys::core
