@@ -1,4 +1,5 @@
-add_executable(lsys main.cpp common.cpp language.cpp geometry.cpp compare.cpp scan.cpp extract.cpp demo.cpp)
+add_executable(lsys main.cpp common.cpp derive.cpp check.cpp fmt.cpp mesh.cpp render.cpp
+  scan.cpp extract.cpp compare.cpp demo.cpp)
 target_link_libraries(lsys PRIVATE lsys::compiler lsys::derive lsys::turtle lsys::mesh
   lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json lsys_warnings)
 target_compile_definitions(lsys PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"

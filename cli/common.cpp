@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "lsys/turtle/turtle.hpp"
+
 namespace lsys::cli {
 
 namespace fs = std::filesystem;
@@ -72,6 +74,49 @@ derive::Options DeriveArgs::derive_options(const ir::Program& p) const {
     };
   }
   return o;
+}
+
+void add_geometry(CLI::App& app, GeometryArgs& g) {
+  g.derive.add_to(app);
+  CLI::Option* frustums =
+      app.add_flag("--frustums", g.frustums, "One truncated cone per segment, as the paper does");
+  app.add_flag("--tubes", g.tubes, "Generalized cylinders along each unbranched chain (default)")
+      ->excludes(frustums);
+  app.add_option("--tube-sides", g.tube_sides, "Vertices around a branch")
+      ->check(CLI::Range(3, 64));
+  app.add_option("--width-scale", g.width_scale, "Multiply every '!' width by S")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-triangles", g.max_triangles,
+                 fmt::format("Stop with an error when the mesh would pass N triangles (default "
+                             "{}, sized to this machine's memory)",
+                             mesh::default_max_triangles()))
+      ->check(CLI::PositiveNumber);
+}
+
+geom::Geometry geometry_of(const ir::Program& p, const GeometryArgs& g, std::uint32_t steps) {
+  derive::Options o = g.derive.derive_options(p);
+  o.steps = steps;
+  derive::Result r = derive::derive(p, o);
+  turtle::Options t;
+  t.width_scale = g.width_scale;
+  t.derivation_step = steps;
+  return turtle::interpret(p, derive::interpret(p, r.string, o), t);
+}
+
+mesh::Options mesh_options(const GeometryArgs& g) {
+  mesh::Options m;
+  m.style = g.frustums ? mesh::BranchStyle::Frustums : mesh::BranchStyle::Tubes;
+  m.tube_sides = g.tube_sides;
+  m.max_triangles = g.max_triangles;
+  return m;
+}
+
+mesh::Mesh mesh_of(const ir::Program& p, const GeometryArgs& g, std::uint32_t steps) {
+  return mesh::build(geometry_of(p, g, steps), mesh_options(g));
+}
+
+std::vector<std::pair<std::string, extract::Up>> up_axes() {
+  return {{"z", extract::Up::Z}, {"y", extract::Up::Y}, {"x", extract::Up::X}};
 }
 
 std::optional<int> compile(const std::string& file, const CompileOptions& options,

@@ -1,5 +1,6 @@
-// What the subcommands share: exit statuses, error types, the derive options every
-// subcommand that derives takes, and compiling with diagnostics printed.
+// What the subcommands share: the Command each one is, exit statuses, error types, the option
+// groups (derive, geometry) and option helpers (add_choice, up_axes) several take, compiling
+// with diagnostics printed, and the checks and cleanup of output files.
 #pragma once
 
 #include <cstdint>
@@ -9,10 +10,14 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include "lsys/compiler/compile.hpp"
 #include "lsys/derive/derive.hpp"
+#include "lsys/extractor/cloud.hpp"
+#include "lsys/mesh/mesh.hpp"
+#include "lsys/turtle/geometry.hpp"
 
 namespace lsys::cli {
 
@@ -21,6 +26,14 @@ constexpr int kOk = 0, kUsage = 2, kInvalid = 65, kInternal = 70, kIo = 74;
 inline constexpr const char* kExitStatus =
     "Exit status: 0 success, 2 bad command-line usage, 65 invalid input (a .lsys error, a bad\n"
     "point cloud, a limit passed), 74 a file could not be read or written, 70 an internal error.";
+
+// A subcommand of `lsys`: its name, its one-line help, and add_flags, which registers its
+// positionals and flags on the subcommand's CLI::App (in the order --help lists them) and
+// returns what runs the command once they are parsed.
+struct Command {
+  std::string name, help;
+  std::function<std::function<int()>(CLI::App&)> add_flags;
+};
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -41,6 +54,46 @@ struct DeriveArgs {
   CompileOptions compile_options() const;
   derive::Options derive_options(const ir::Program& p) const;
 };
+
+// Options of the subcommands that make geometry from a .lsys file.
+struct GeometryArgs {
+  DeriveArgs derive;
+  bool frustums = false;  // --frustums
+  bool tubes = false;     // --tubes, the default, accepted for symmetry
+  int tube_sides = 8;
+  double width_scale = 1;
+  std::uint64_t max_triangles = 0;  // 0: mesh::default_max_triangles()
+};
+
+// The derive options, then the geometry options, on `app`.
+void add_geometry(CLI::App& app, GeometryArgs& g);
+
+// The derived, interpreted string of `p` after `steps` steps, read by the turtle.
+geom::Geometry geometry_of(const ir::Program& p, const GeometryArgs& g, std::uint32_t steps);
+mesh::Options mesh_options(const GeometryArgs& g);
+// The mesh of geometry_of().
+mesh::Mesh mesh_of(const ir::Program& p, const GeometryArgs& g, std::uint32_t steps);
+
+// An option taking one of `choices` (in any case) into an enum; anything else is an error
+// that lists them.
+template <class E>
+CLI::Option* add_choice(CLI::App& app, const std::string& name, E& target,
+                        std::vector<std::pair<std::string, E>> choices, const std::string& help) {
+  std::string names;
+  for (const auto& choice : choices) names += (names.empty() ? "" : "|") + choice.first;
+  auto set = [&target, choices, name, names](const std::string& text) {
+    for (const auto& [choice, value] : choices)
+      if (CLI::detail::to_lower(text) == choice) {
+        target = value;
+        return;
+      }
+    throw CLI::ValidationError(name, fmt::format("'{}' is not one of {}", text, names));
+  };
+  return app.add_option_function<std::string>(name, set, help)->type_name(names);
+}
+
+// The values of --up (extract, render).
+std::vector<std::pair<std::string, extract::Up>> up_axes();
 
 // Compiles `file`, printing its diagnostics; the exit status to stop with, if any.
 std::optional<int> compile(const std::string& file, const CompileOptions& options,

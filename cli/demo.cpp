@@ -3,16 +3,22 @@
 // the true skeleton, and render "cloud | reconstruction" side by side.
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "extract.hpp"
 #include "lsys/skeleton/compare.hpp"
 #include "lsys/skeleton/skeleton.hpp"
+#include "render.hpp"
+#include "scan.hpp"
 
 namespace lsys::cli {
 
 namespace fs = std::filesystem;
+
+namespace {
 
 int run_demo(const std::string& dir) {
   const fs::path tree = fs::path(trees_dir()) / "honda.lsys";
@@ -42,8 +48,8 @@ int run_demo(const std::string& dir) {
   extract.report = at("report.json");
   if (int status = run_extract(extract)) return status;
 
-  const skeleton::Comparison k = skeleton::compare(skeleton::read_csv(scan.truth),
-                                                   skeleton::read_csv(extract.skeleton), 0.02);
+  const skeleton::Comparison k =
+      skeleton::compare(skeleton::read_csv(scan.truth), skeleton::read_csv(extract.skeleton), 0.02);
   std::cout << fmt::format(
       "  against the true skeleton (tol 2 cm): length recall {:.3f}, precision {:.3f}, fork "
       "recall {:.3f}, median radius error {:.3f}\n",
@@ -57,6 +63,23 @@ int run_demo(const std::string& dir) {
   std::cout << fmt::format("  {}: cloud | reconstruction; grammars {} (exact) and {} (compact)\n",
                            render.output, at("tree-exact.lsys"), at("tree.lsys"));
   return kOk;
+}
+
+std::function<int()> add_flags(CLI::App& app) {
+  auto output = std::make_shared<std::string>("lsys-demo");
+  app.add_option("-o,--output", *output,
+                 "DIR for the cloud, skeletons, grammars, tables, reports and demo.png "
+                 "(default lsys-demo)");
+  return [output] { return run_demo(*output); };
+}
+
+}  // namespace
+
+Command make_demo() {
+  return {"demo",
+          "The main job on a built-in example: grow a tree, scan it, extract it, and render cloud "
+          "| reconstruction",
+          add_flags};
 }
 
 }  // namespace lsys::cli

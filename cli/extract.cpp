@@ -1,24 +1,27 @@
 // lsys extract: a point cloud → skeleton, topology tables and a .lsys grammar (exact or
 // compact), with a progress bar on a terminal, a one-line summary and a JSON report. In exact
 // mode the grammar is derived again and its skeleton compared with the extracted one.
+#include "extract.hpp"
+
 #include <unistd.h>
 
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "lsys/derive/derive.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/ir/files.hpp"
-#include "lsys/derive/derive.hpp"
 #include "lsys/scan/scan.hpp"
-#include "lsys/turtle/turtle.hpp"
 #include "lsys/skeleton/compare.hpp"
 #include "lsys/skeleton/skeleton.hpp"
+#include "lsys/turtle/turtle.hpp"
 
 namespace lsys::cli {
 namespace {
@@ -83,8 +86,8 @@ Json regrowth(const std::string& text, const extract::Tree& tree, double tol) {
                               static_cast<std::int64_t>(tree.skeleton[i].parent),
                               tree.skeleton[i].position - root, tree.skeleton[i].radius});
   skeleton::Comparison k = skeleton::compare(measured, grown, tol);
-  return {{"tolerance", tol}, {"modules", r.stats.modules}, {"recall", k.recall},
-          {"precision", k.precision}, {"hausdorff", k.hausdorff}, {"fork_recall", k.fork_recall}};
+  return {{"tolerance", tol},         {"modules", r.stats.modules}, {"recall", k.recall},
+          {"precision", k.precision}, {"hausdorff", k.hausdorff},   {"fork_recall", k.fork_recall}};
 }
 
 // The header's account of where the grammar came from and how.
@@ -94,14 +97,54 @@ extract::Provenance from(const ExtractCommand& c, const extract::Cloud& cloud,
   p.source = std::filesystem::path(c.cloud).filename().string();
   p.points = cloud.points.size();
   p.options = {fmt::format("mode {}", c.mode == extract::Mode::Exact ? "exact" : "compact"),
-               fmt::format("slicing {}", c.options.slicing == extract::Slicing::Height
-                                             ? "height"
-                                             : "geodesic"),
+               fmt::format("slicing {}",
+                           c.options.slicing == extract::Slicing::Height ? "height" : "geodesic"),
                fmt::format("interval {:.4g}", stats.interval),
                fmt::format("voxel {:.4g}", stats.voxel)};
   if (c.read.up != extract::Up::Z)
     p.options.push_back(fmt::format("up {}", c.read.up == extract::Up::Y ? "y" : "x"));
   return p;
+}
+
+std::function<int()> add_flags(CLI::App& app) {
+  auto c = std::make_shared<ExtractCommand>();
+  app.add_option("cloud", c->cloud, "The point cloud")->required();
+  app.add_option("-o,--output", c->output, "TREE.lsys: the grammar written")->required();
+  add_choice<extract::Mode>(app, "--mode", c->mode,
+                            {{"compact", extract::Mode::Compact}, {"exact", extract::Mode::Exact}},
+                            "compact (default): a few productions per fork class with "
+                            "fitted statistics; exact: regrows the measured skeleton");
+  add_choice<extract::Slicing>(
+      app, "--slicing", c->options.slicing,
+      {{"geodesic", extract::Slicing::Geodesic}, {"height", extract::Slicing::Height}},
+      "geodesic (default): layers of distance from the root along the cloud; height: "
+      "horizontal layers, as the paper does");
+  app.add_option("--interval", c->options.interval,
+                 "Layer interval in the cloud's units (default: 5 point spacings)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--thickness", c->options.thickness,
+                 "Height slicing: the part of each layer fitted (default: the interval)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--voxel", c->options.voxel,
+                 "Downsampling voxel (default: a quarter of the interval)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--tables", c->tables,
+                 "DIR: write the paper's Tables 1-3 and the F(d,l,r,a) parameters as CSV");
+  app.add_option("--skeleton", c->skeleton,
+                 "SKELETON.csv: node_id,parent_id,x,y,z,radius in the cloud's frame");
+  app.add_option("--report", c->report, "REPORT.json: what was measured and written");
+  add_choice<extract::Up>(app, "--up", c->read.up, up_axes(),
+                          "The cloud's up axis: z (default), y or x");
+  app.add_flag("--skip-invalid", c->read.skip_invalid,
+               "Drop points with a coordinate that is not finite or more than 1e7 from "
+               "the origin (and say how many) instead of stopping");
+  app.add_option("--max-points", c->read.max_points,
+                 fmt::format("Stop with an error when the cloud has more than N points "
+                             "(default {}, sized to this machine's memory)",
+                             extract::default_max_points()))
+      ->check(CLI::PositiveNumber);
+  app.add_option("--threads", c->options.threads, "Worker threads (default: all cores)");
+  return [c] { return run_extract(*c); };
 }
 
 }  // namespace
@@ -126,8 +169,8 @@ int run_extract(const ExtractCommand& c) {
   }
   if (cloud.skipped > 0)
     std::cerr << fmt::format(
-        "{}: skipped {} invalid points (a coordinate not finite or more than 1e7 away)\n",
-        c.cloud, cloud.skipped);
+        "{}: skipped {} invalid points (a coordinate not finite or more than 1e7 away)\n", c.cloud,
+        cloud.skipped);
   extract::Options o = c.options;
   o.progress = [&](const std::string& stage, double f) { progress(stage, 0.05 + 0.8 * f); };
   extract::Stats stats;
@@ -146,16 +189,19 @@ int run_extract(const ExtractCommand& c) {
 
   Json report;
   report["source"] = c.cloud;
-  report["points"] = {{"read", cloud.points.size()}, {"skipped_invalid", cloud.skipped},
-                      {"kept", stats.kept}, {"noise", stats.noise},
+  report["points"] = {{"read", cloud.points.size()},
+                      {"skipped_invalid", cloud.skipped},
+                      {"kept", stats.kept},
+                      {"noise", stats.noise},
                       {"ground", stats.ground}};
-  report["scales"] = {{"spacing", stats.spacing}, {"interval", stats.interval},
-                      {"voxel", stats.voxel}};
+  report["scales"] = {
+      {"spacing", stats.spacing}, {"interval", stats.interval}, {"voxel", stats.voxel}};
   report["origin"] = {cloud.origin.x(), cloud.origin.y(), cloud.origin.z()};
   const Eigen::Vector3d root = extract::to_file_frame(cloud, tree.skeleton.front().position);
   report["root"] = {root.x(), root.y(), root.z()};
   report["layers"] = stats.layers;
-  report["sections"] = {{"fitted", stats.sections}, {"closed_contours", stats.closed},
+  report["sections"] = {{"fitted", stats.sections},
+                        {"closed_contours", stats.closed},
                         {"pruned_twigs", stats.pruned}};
   Json classes = Json::object();
   int layers = 0;
@@ -211,9 +257,16 @@ int run_extract(const ExtractCommand& c) {
       "and {} symbols in {:.2f} s\n",
       c.output, cloud.points.size(),
       stats.ground > 0 ? fmt::format(" ({} of them ground, removed)", stats.ground) : "",
-      tree.skeleton.size(), forks, layers,
-      c.mode == extract::Mode::Exact ? "exact" : "compact", g.productions, g.symbols, seconds);
+      tree.skeleton.size(), forks, layers, c.mode == extract::Mode::Exact ? "exact" : "compact",
+      g.productions, g.symbols, seconds);
   return kOk;
+}
+
+Command make_extract() {
+  return {"extract",
+          "Extract a tree's skeleton, topology tables and L-system from a point cloud (.xyz .txt "
+          ".csv .asc .pts .ptx .ply .las)",
+          add_flags};
 }
 
 }  // namespace lsys::cli

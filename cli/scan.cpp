@@ -1,12 +1,53 @@
 // lsys scan: a virtual laser scan of a derived tree and its true skeleton.
+#include "scan.hpp"
+
 #include <iostream>
+#include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "lsys/scan/scan.hpp"
 
 namespace lsys::cli {
+namespace {
+
+std::function<int()> add_flags(CLI::App& app) {
+  auto c = std::make_shared<ScanCommand>();
+  app.add_option("file", c->file, "The .lsys file")->required();
+  app.add_option("-o,--output", c->output, "CLOUD.ply (binary) or CLOUD.xyz")->required();
+  app.add_option("--truth", c->truth, "SKELETON.csv: node_id,parent_id,x,y,z,radius")->required();
+  app.add_option("--max-points", c->options.max_points,
+                 fmt::format("Stop with an error when the cloud would pass N points (default "
+                             "{}, sized to this machine's memory)",
+                             scan::default_max_points()))
+      ->check(CLI::PositiveNumber);
+  app.add_option("--stations", c->options.stations, "Scanner stations around the tree")
+      ->check(CLI::Range(1, 255));
+  app.add_option("--distance", c->options.distance,
+                 "Radius of the stations' circle (default: from the tree's size)");
+  app.add_option("--angular-step", c->options.angular_step_deg, "Degrees between rays")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--noise", c->options.noise_sigma, "Gaussian range noise, sigma")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--dropout", c->options.dropout, "Probability that a return is lost")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--mixed-pixels", c->options.mixed_pixels, "Mixed-pixel points at silhouettes");
+  add_choice<scan::Foliage>(app, "--foliage", c->foliage.mode,
+                            {{"grammar", scan::Foliage::Grammar},
+                             {"none", scan::Foliage::None},
+                             {"synthetic", scan::Foliage::Synthetic}},
+                            "Leaf clutter: grammar (its own leaves, default), none, or "
+                            "synthetic leaves around twigs");
+  app.add_option("--leaf-size", c->foliage.leaf_size, "Length of synthetic leaves")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--twig-radius", c->foliage.twig_radius,
+                 "Synthetic leaves grow on segments thinner than this radius")
+      ->check(CLI::PositiveNumber);
+  add_geometry(app, c->geometry);
+  return [c] { return run_scan(*c); };
+}
+
+}  // namespace
 
 int run_scan(const ScanCommand& c) {
   std::string ext = lower_extension(c.output);
@@ -40,6 +81,12 @@ int run_scan(const ScanCommand& c) {
       c.output, cloud.xyz.size() / 3, c.options.stations, cloud.stats.rays, cloud.stats.seconds,
       c.truth);
   return kOk;
+}
+
+Command make_scan() {
+  return {"scan",
+          "Scan a derived tree with a virtual laser scanner; write the cloud and true skeleton",
+          add_flags};
 }
 
 }  // namespace lsys::cli

@@ -1,46 +1,27 @@
-// lsys mesh, render: .lsys → derivation → turtle → mesh → file or picture.
+// lsys render: .lsys files or point clouds → a PNG picture, two side by side, or a contact
+// sheet of every derivation step.
+#include "render.hpp"
+
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "lsys/export/export.hpp"
 #include "lsys/extractor/cloud.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/render/render.hpp"
-#include "lsys/turtle/turtle.hpp"
 
 namespace lsys::cli {
 
 namespace fs = std::filesystem;
 
-geom::Geometry geometry_of(const ir::Program& p, const GeometryArgs& g, std::uint32_t steps) {
-  derive::Options o = g.derive.derive_options(p);
-  o.steps = steps;
-  derive::Result r = derive::derive(p, o);
-  turtle::Options t;
-  t.width_scale = g.width_scale;
-  t.derivation_step = steps;
-  return turtle::interpret(p, derive::interpret(p, r.string, o), t);
-}
-
-mesh::Options mesh_options(const GeometryArgs& g) {
-  mesh::Options m;
-  m.style = g.frustums ? mesh::BranchStyle::Frustums : mesh::BranchStyle::Tubes;
-  m.tube_sides = g.tube_sides;
-  m.max_triangles = g.max_triangles;
-  return m;
-}
-
 namespace {
 
-mesh::Mesh mesh_of(const ir::Program& p, const GeometryArgs& g, std::uint32_t steps) {
-  return mesh::build(geometry_of(p, g, steps), mesh_options(g));
-}
-
 bool is_cloud(const std::string& path) {
-  for (const char* e : {".xyz", ".txt", ".asc", ".csv", ".ply", ".pts", ".ptx", ".las", ".laz", ".e57"})
+  for (const char* e :
+       {".xyz", ".txt", ".asc", ".csv", ".ply", ".pts", ".ptx", ".las", ".laz", ".e57"})
     if (lower_extension(path) == e) return true;
   return false;
 }
@@ -124,26 +105,28 @@ void save_png(const render::Image& image, const std::string& path) {
   }
 }
 
-}  // namespace
-
-int run_mesh(const MeshCommand& c) {
-  std::optional<exporter::Format> format = exporter::format_of(c.output);
-  if (!format)
-    throw UsageError(
-        fmt::format("-o {}: the extension must be .obj, .ply, .stl, .glb or .gltf", c.output));
-  check_output("-o", c.output, {c.file});
-  Compilation comp;
-  if (auto status = compile(c.file, c.geometry.derive.compile_options(), comp)) return *status;
-  mesh::Mesh m = mesh_of(*comp.program, c.geometry, comp.program->derivation_length);
-  try {
-    exporter::write(m, c.output, *format);
-  } catch (const exporter::ExportError& e) {
-    throw IoError(e.what());
-  }
-  std::cerr << fmt::format("{}: {} triangles, {} vertices\n", c.output, m.triangle_count(),
-                           m.vertex_count());
-  return kOk;
+std::function<int()> add_flags(CLI::App& app) {
+  auto c = std::make_shared<RenderCommand>();
+  app.add_option("inputs", c->inputs, "One or two .lsys files or point clouds")->required();
+  app.add_option("-o,--output", c->output, "OUT.png")->required();
+  app.add_option("--size", c->size, "Image size WxH (default 800x800)");
+  app.add_option("--view", c->view, "front, side, top or iso")
+      ->check(CLI::IsMember({"front", "side", "top", "iso"}));
+  app.add_option("--azimuth", c->azimuth, "Camera angle around Z from the front, degrees");
+  app.add_option("--elevation", c->elevation, "Camera angle above the horizon, degrees");
+  app.add_flag("--perspective", c->perspective, "Perspective instead of orthographic");
+  app.add_option("--background", c->background, "R,G,B (0-1 or 0-255), white or black");
+  app.add_option("--ssaa", c->supersample, "Supersampling factor")->check(CLI::Range(1, 4));
+  add_choice<extract::Up>(app, "--up", c->up, up_axes(),
+                          "A point cloud's up axis, as for extract: z (default), y or x");
+  app.add_flag("--steps", c->steps, "Draw every derivation step 0..n into one contact sheet");
+  app.add_flag("--same-scale", c->same_scale,
+               "With --steps: frame every panel like the last step, to show growth");
+  add_geometry(app, c->geometry);
+  return [c] { return run_render(*c); };
 }
+
+}  // namespace
 
 int run_render(const RenderCommand& c) {
   if (c.inputs.empty() || c.inputs.size() > 2)
@@ -171,9 +154,10 @@ int run_render(const RenderCommand& c) {
       if (c.inputs.size() != 1) throw UsageError("--steps draws one .lsys file");
       constexpr std::uint32_t kMaxPanels = 100;
       if (p.derivation_length >= kMaxPanels)
-        throw UsageError(fmt::format("--steps draws at most {} panels (steps 0 to {}); '{}' "
-                                     "derives {} steps: choose fewer with -n",
-                                     kMaxPanels, kMaxPanels - 1, in, p.derivation_length));
+        throw UsageError(
+            fmt::format("--steps draws at most {} panels (steps 0 to {}); '{}' "
+                        "derives {} steps: choose fewer with -n",
+                        kMaxPanels, kMaxPanels - 1, in, p.derivation_length));
       // Each panel is framed by itself, or, with --same-scale, like the last step.
       std::vector<mesh::Mesh> meshes;
       for (std::uint32_t n = 0; n <= p.derivation_length; ++n)
@@ -194,6 +178,13 @@ int run_render(const RenderCommand& c) {
   }
   save_png(images.size() == 1 ? images.front() : render::side_by_side(images, labels), c.output);
   return kOk;
+}
+
+Command make_render() {
+  return {"render",
+          "Render a .lsys file or a point cloud (.xyz .txt .csv .asc .pts .ptx .ply .las) to PNG; "
+          "two inputs side by side",
+          add_flags};
 }
 
 }  // namespace lsys::cli

@@ -1,0 +1,28 @@
+// lsys render: its options, declared here because the demo renders too.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+
+namespace lsys::cli {
+
+struct RenderCommand {
+  std::vector<std::string> inputs;  // one or two: .lsys files or point clouds
+  std::string output;
+  GeometryArgs geometry;
+  std::string size = "800x800";
+  std::string view = "front";
+  std::optional<double> azimuth, elevation;
+  bool perspective = false;
+  std::string background = "1,1,1";
+  int supersample = 2;
+  bool steps = false;               // a contact sheet of every derivation step
+  bool same_scale = false;          // its panels framed alike
+  extract::Up up = extract::Up::Z;  // of the point clouds drawn
+};
+int run_render(const RenderCommand& c);
+
+}  // namespace lsys::cli
