@@ -5,16 +5,16 @@ target_compile_definitions(derive_bench PRIVATE
   LSYS_PEER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/peer")
 
 add_executable(render_bench render_bench.cpp)
-target_link_libraries(render_bench PRIVATE lsys::render lsys::compiler lsys::turtle fmt::fmt lsys_warnings)
+target_link_libraries(render_bench PRIVATE lsys::render lsys::compiler lsys::grow fmt::fmt lsys_warnings)
 target_compile_definitions(render_bench PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 add_executable(mesh_bench mesh_bench.cpp)
-target_link_libraries(mesh_bench PRIVATE lsys::mesh lsys::compiler lsys::turtle fmt::fmt lsys_warnings)
+target_link_libraries(mesh_bench PRIVATE lsys::mesh lsys::compiler lsys::grow fmt::fmt lsys_warnings)
 target_compile_definitions(mesh_bench PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 add_executable(scan_bench scan_bench.cpp)
-target_link_libraries(scan_bench PRIVATE lsys::scan lsys::mesh lsys::compiler lsys::turtle fmt::fmt lsys_warnings)
+target_link_libraries(scan_bench PRIVATE lsys::scan lsys::mesh lsys::compiler lsys::grow fmt::fmt lsys_warnings)
 target_compile_definitions(scan_bench PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 add_executable(read_bench read_bench.cpp)
-target_link_libraries(read_bench PRIVATE lsys::extractor fmt::fmt lsys_warnings)
+target_link_libraries(read_bench PRIVATE lsys::core fmt::fmt lsys_warnings)

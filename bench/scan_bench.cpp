@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "lsys/compiler/compile.hpp"
+#include "lsys/grow/grow.hpp"
 #include "lsys/derive/derive.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/scan/scan.hpp"
@@ -26,12 +27,10 @@ int main(int argc, char** argv) {
   lsys::Compilation c =
       lsys::compile_file(std::string(LSYS_EXAMPLES_DIR) + "/fig2-08-ternary.lsys");
   if (!c.program) throw std::runtime_error("fig2-08-ternary.lsys does not compile");
-  lsys::derive::Options d;
-  d.steps = steps;
-  lsys::turtle::Options t;
-  t.width_scale = 2;
-  const lsys::geom::Geometry g =
-      lsys::turtle::interpret(*c.program, lsys::derive::derive(*c.program, d).string, t);
+  lsys::grow::Options d;
+  d.derive.steps = steps;
+  d.turtle.width_scale = 2;
+  const lsys::geom::Geometry g = lsys::grow::grow(*c.program, d).geometry;
   const lsys::mesh::Mesh m = lsys::mesh::build(g);
   fmt::print("mesh: n={} segments={} triangles={} vertices={}\n", steps, g.segments.size(),
              m.triangle_count(), m.vertex_count());

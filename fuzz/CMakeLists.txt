@@ -2,7 +2,7 @@
 # for the regression corpus in the test suite) and, with LSYS_FUZZ and clang, as a libFuzzer
 # program (scripts/fuzz.sh runs it).
 set(LSYS_FUZZ_TARGETS lsys cloud extract)
-set(lsys_fuzz_libs lsys::compiler lsys::derive lsys::turtle lsys::mesh)
+set(lsys_fuzz_libs lsys::compiler lsys::grow lsys::mesh)
 set(cloud_fuzz_libs lsys::extractor lsys::render)
 set(extract_fuzz_libs lsys::extractor lsys::compiler)
 

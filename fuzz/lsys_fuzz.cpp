@@ -11,6 +11,7 @@
 #include <string>
 
 #include "lsys/compiler/compile.hpp"
+#include "lsys/grow/grow.hpp"
 #include "lsys/compiler/printer.hpp"
 #include "lsys/derive/derive.hpp"
 #include "lsys/mesh/mesh.hpp"
@@ -25,21 +26,17 @@ namespace {
 }
 
 void run(const lsys::ir::Program& program) {
-  lsys::derive::Options o;
-  o.steps = std::min<std::uint32_t>(program.derivation_length, 6);
-  o.seed = program.seed;
-  o.threads = 1;
-  o.max_modules = 5000;
-  lsys::derive::Result r = lsys::derive::derive(program, o);
+  lsys::grow::Options o;
+  o.derive.steps = std::min<std::uint32_t>(program.derivation_length, 6);
+  o.derive.seed = program.seed;
+  o.derive.threads = 1;
+  o.derive.max_modules = 5000;
   std::ostringstream text;
-  lsys::derive::write_json(text, program, r.string);
-  lsys::derive::String interpreted = lsys::derive::interpret(program, r.string, o);
-  lsys::turtle::Options t;
-  t.max_elements = 5000;
-  lsys::geom::Geometry g = lsys::turtle::interpret(program, interpreted, t);
+  lsys::derive::write_json(text, program, lsys::derive::derive(program, o.derive).string);
+  o.turtle.max_elements = 5000;
   lsys::mesh::Options m;
   m.max_triangles = 100000;
-  lsys::mesh::build(g, m);
+  lsys::mesh::build(lsys::grow::grow(program, o).geometry, m);
 }
 
 void formats_to_itself(const std::string& text, const lsys::CompileOptions& options) {

@@ -1,5 +1,6 @@
 add_subdirectory(derive)
 add_subdirectory(turtle)
+add_subdirectory(grow)
 add_subdirectory(mesh)
 add_subdirectory(export)
 add_subdirectory(render)

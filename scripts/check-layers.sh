@@ -18,8 +18,8 @@ allowed() {
     core) echo 'core/' ;;
     grammar) echo 'core/ grammar/' ;;
     compiler) echo 'core/ grammar/ compiler/ ir/' ;;
-    runtime) echo 'core/ ir/ derive/ turtle/ mesh/ export/ render/ scan/ skeleton/ runtime/' ;;
-    extractor) echo 'core/ grammar/ compiler/ ir/ derive/ turtle/ mesh/ export/ scan/ skeleton/ runtime/ extractor/' ;;
+    runtime) echo 'core/ ir/ derive/ turtle/ grow/ mesh/ export/ render/ scan/ skeleton/ runtime/' ;;
+    extractor) echo 'core/ grammar/ compiler/ ir/ derive/ turtle/ grow/ mesh/ export/ scan/ skeleton/ runtime/ extractor/' ;;
   esac
 }
 

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "lsys/compiler/printer.hpp"
+#include "lsys/grow/grow.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/extractor/tree.hpp"
 #include "lsys/scan/scan.hpp"
@@ -118,11 +119,11 @@ ir::Program clean(const std::string& text) {
 }
 
 geom::Geometry regrow(const ir::Program& p, std::uint32_t steps) {
-  derive::Options o;
-  o.steps = steps;
-  o.seed = p.seed;
-  o.threads = 1;
-  return turtle::interpret(p, derive::derive(p, o).string);
+  grow::Options o;
+  o.derive.steps = steps;
+  o.derive.seed = p.seed;
+  o.derive.threads = 1;
+  return grow::grow(p, o).geometry;
 }
 
 skeleton::Skeleton as_skeleton(const std::vector<scan::TruthNode>& nodes) {

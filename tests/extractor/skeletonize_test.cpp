@@ -13,6 +13,7 @@
 #include "lsys/scan/scan.hpp"
 #include "lsys/skeleton/compare.hpp"
 #include "lsys/turtle/turtle.hpp"
+#include "lsys/grow/grow.hpp"
 #include "support.hpp"
 
 namespace {
@@ -78,9 +79,9 @@ struct Truth {
 // 24-sided tubes), and its true skeleton.
 std::pair<lsys::core::PointCloud, lsys::skeleton::Skeleton> scan_tree(const std::string& source) {
   const auto p = lsys::test::compile_ok(source);
-  lsys::derive::Options d;
-  d.steps = p.derivation_length;
-  const auto g = lsys::turtle::interpret(p, lsys::derive::derive(p, d).string);
+  lsys::grow::Options d;
+  d.derive.steps = p.derivation_length;
+  const auto g = lsys::grow::grow(p, d).geometry;
   lsys::mesh::Options mo;
   mo.tube_sides = 24;
   lsys::scan::ScanOptions so;

@@ -13,6 +13,7 @@
 #include <doctest/doctest.h>
 
 #include "lsys/turtle/turtle.hpp"
+#include "lsys/grow/grow.hpp"
 #include "support.hpp"
 
 namespace {
@@ -464,8 +465,7 @@ TEST_CASE("render: a known figure, the turtle's unit square, lands in the framed
   // F+F+F+F at 90 degrees with width 0.1 spans x in [-1.05, 0.05] and z in [-0.05, 1.05]:
   // a 1.1 x 1.1 square, framed to 90% of a 200 x 200 image, so its pixels fill [10, 190).
   lsys::ir::Program p = lsys::test::compile_ok("angle: 90\naxiom: !(0.1) F+F+F+F\n");
-  lsys::derive::Options d;
-  lsys::geom::Geometry g = lsys::turtle::interpret(p, lsys::derive::derive(p, d).string);
+  lsys::geom::Geometry g = lsys::grow::grow(p, {}).geometry;
   lsys::render::Options o;
   o.width = o.height = 200;
   lsys::render::Image image = lsys::render::render_mesh(lsys::mesh::build(g), o);
@@ -488,9 +488,7 @@ TEST_CASE("render: a known figure, the turtle's unit square, lands in the framed
 TEST_CASE("render: an explicit frame shares one camera between pictures") {
   // The unit square F+F+F+F framed by a box twice its size covers half as many pixels across.
   lsys::ir::Program p = lsys::test::compile_ok("angle: 90\naxiom: !(0.1) F+F+F+F\n");
-  lsys::derive::Options d;
-  lsys::mesh::Mesh m =
-      lsys::mesh::build(lsys::turtle::interpret(p, lsys::derive::derive(p, d).string));
+  lsys::mesh::Mesh m = lsys::mesh::build(lsys::grow::grow(p, {}).geometry);
   auto width_of = [&](const lsys::render::Options& o) {
     lsys::render::Image image = lsys::render::render_mesh(m, o);
     int x0 = o.width, x1 = -1;

@@ -9,6 +9,7 @@
 
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/turtle.hpp"
+#include "lsys/grow/grow.hpp"
 #include "support.hpp"
 
 namespace {
@@ -251,11 +252,7 @@ TEST_CASE("scan: bad options and limits are ScanErrors") {
 
 TEST_CASE("scan: the truth skeleton of F F [ + F ] F has one fork") {
   lsys::ir::Program p = lsys::test::compile_ok("axiom: F F [ + F ] F\n");
-  lsys::derive::Options o;
-  o.steps = 0;
-  lsys::derive::Result r = lsys::derive::derive(p, o);
-  const lsys::geom::Geometry g =
-      lsys::turtle::interpret(p, lsys::derive::interpret(p, r.string, o));
+  const lsys::geom::Geometry g = lsys::grow::grow(p, {}).geometry;
   REQUIRE(g.segments.size() == 4);
   const auto nodes = lsys::scan::truth_skeleton(g);
   // Four segments, one without a parent: a root plus one end node each. The branch and the

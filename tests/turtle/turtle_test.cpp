@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "lsys/turtle/turtle.hpp"
+#include "lsys/grow/grow.hpp"
 #include "support.hpp"
 
 namespace {
@@ -11,10 +12,9 @@ using lsys::geom::Vec3;
 
 lsys::geom::Geometry turtle(const std::string& source, int steps = -1) {
   lsys::ir::Program p = lsys::test::compile_ok(source);
-  lsys::derive::Options o;
-  o.steps = steps < 0 ? p.derivation_length : static_cast<std::uint32_t>(steps);
-  lsys::derive::Result r = lsys::derive::derive(p, o);
-  return lsys::turtle::interpret(p, lsys::derive::interpret(p, r.string, o));
+  lsys::grow::Options o;
+  o.derive.steps = steps < 0 ? p.derivation_length : static_cast<std::uint32_t>(steps);
+  return lsys::grow::grow(p, o).geometry;
 }
 
 bool near(const Vec3& a, const Vec3& b) {
