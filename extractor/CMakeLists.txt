@@ -6,6 +6,7 @@ add_library(lsys_extractor
   src/topology.cpp
   src/tables.cpp
   src/emit_exact.cpp
+  src/compact_fit.cpp
   src/emit_compact.cpp
   src/emit_text.cpp
   src/section.cpp
