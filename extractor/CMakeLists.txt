@@ -11,6 +11,7 @@ add_library(lsys_extractor
   src/emit_text.cpp
   src/section.cpp
   src/refine.cpp
+  src/stretches.cpp
   src/graph.cpp
   src/skeletonize.cpp)
 add_library(lsys::extractor ALIAS lsys_extractor)

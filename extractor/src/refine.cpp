@@ -5,20 +5,30 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <limits>
-#include <numeric>
-#include <string>
-#include <unordered_map>
 
 #include <Eigen/Dense>
 
-#include "grid.hpp"
+#include "chains.hpp"
 #include "section.hpp"
 
 namespace lsys::extract {
 namespace {
 
 using Vec = Eigen::Vector3d;
+
+// A line is fitted through two points or more.
+constexpr std::size_t kLinePoints = 2;
+// A fork's parent chain: the fork (left out of the line: it mixes the arms) and a line's
+// points.
+constexpr std::size_t kMinParentChain = kLinePoints + 1;
+// The fork's least-squares point is pulled toward where it was with this weight (against 1
+// a line), so that parallel lines leave it in place.
+constexpr double kForkAnchor = 1e-3;
+// A fork moves at most 2 of its radii beyond the shift allowed: the arms' lines meet inside
+// a thick fork.
+constexpr double kForkReachRadii = 2;
+// A tip's ring: the nodes within 2 radii of the tip (the branch's end cut by no layer).
+constexpr double kTipRingRadii = 2;
 
 // Keeps the nodes not removed, renumbered in order; a kept node's parent is its nearest kept
 // ancestor.
@@ -28,7 +38,8 @@ void compact(std::vector<SkeletonNode>& s, const std::vector<char>& removed) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (removed[i]) continue;
     std::ptrdiff_t p = s[i].parent;
-    while (p >= 0 && removed[static_cast<std::size_t>(p)]) p = s[static_cast<std::size_t>(p)].parent;
+    while (p >= 0 && removed[static_cast<std::size_t>(p)])
+      p = s[static_cast<std::size_t>(p)].parent;
     index[i] = static_cast<std::ptrdiff_t>(out.size());
     out.push_back(s[i]);
     out.back().parent = p < 0 ? -1 : index[static_cast<std::size_t>(p)];
@@ -36,12 +47,12 @@ void compact(std::vector<SkeletonNode>& s, const std::vector<char>& removed) {
   s = std::move(out);
 }
 
+}  // namespace
+
 std::size_t parent_of(const std::vector<SkeletonNode>& s, std::size_t i) {
   return static_cast<std::size_t>(s[i].parent);
 }
 
-// The unit direction of a line fitted (principal axis) through the points, oriented from
-// the first to the last.
 Vec line_direction(const std::vector<Vec>& pts, Vec& mean) {
   mean = Vec::Zero();
   for (const Vec& p : pts) mean += p;
@@ -54,9 +65,10 @@ Vec line_direction(const std::vector<Vec>& pts, Vec& mean) {
   return d;
 }
 
-// The median of each node's radius and its neighbours' along its chain, `kMedianReach` each
-// way, leaving out radii of 0 (sections too small to measure: a single point); 0 when all are.
+// The running medians' reach each way along a chain: over seven sections, a few fitted wide
+// or narrow by leaves or shade do not move them.
 constexpr int kMedianReach = 3;
+
 std::vector<double> chain_medians(const std::vector<SkeletonNode>& s,
                                   const std::vector<std::vector<std::size_t>>& children) {
   std::vector<double> radius(s.size());
@@ -83,21 +95,10 @@ std::vector<double> chain_medians(const std::vector<SkeletonNode>& s,
   return radius;
 }
 
-// The distance from p to the segment ab.
-double segment_distance(const Vec& p, const Vec& a, const Vec& b) {
-  const Vec ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (p - a - t * ab).norm();
-}
-
-// The ends of edge i: from node i's parent to i.
-std::pair<Vec, Vec> edge_ends(const std::vector<SkeletonNode>& s, std::size_t i) {
-  return {s[parent_of(s, i)].position, s[i].position};
-}
-
-// The largest radius of node i's ten nearest ancestors (0 for the root).
+// A radius cap from the ten nearest ancestors: a branch's base, past the fork's own
+// sections, which may be fitted small.
 constexpr std::size_t kCapReach = 10;
+
 double largest_ancestor(const std::vector<SkeletonNode>& s, std::size_t i) {
   double largest = 0;
   for (std::size_t a = i, k = 0; k < kCapReach && s[a].parent >= 0; ++k) {
@@ -106,67 +107,6 @@ double largest_ancestor(const std::vector<SkeletonNode>& s, std::size_t i) {
   }
   return largest;
 }
-
-constexpr std::uint32_t kNoEdge = std::numeric_limits<std::uint32_t>::max();
-
-// Skeleton edges (edge i: from node i's parent to i) in the cells of a uniform grid that
-// their boxes, grown by their reach, overlap; cells as large as the largest reach, so that a
-// point's own cell lists every edge that reaches it.
-class EdgeCells {
- public:
-  template <class Reach>
-  EdgeCells(const std::vector<SkeletonNode>& s, const std::vector<std::size_t>& edges,
-            Reach&& reach)
-      : s_(s), reach_(s.size(), 0) {
-    lo_ = Vec::Constant(std::numeric_limits<double>::infinity());
-    for (const std::size_t i : edges) {
-      reach_[i] = reach(i);
-      cell_ = std::max(cell_, reach_[i]);
-      const auto [a, b] = edge_ends(s, i);
-      lo_ = lo_.cwiseMin(a.cwiseMin(b) - Vec::Constant(reach_[i]));
-    }
-    for (const std::size_t i : edges) {
-      const auto [a, b] = edge_ends(s, i);
-      const Vec grow = Vec::Constant(reach_[i]);
-      const Eigen::Vector3i from = coords(a.cwiseMin(b) - grow), to = coords(a.cwiseMax(b) + grow);
-      if ((to.array() >= (1 << Grid::kBits)).any())
-        throw CloudError("the skeleton is too large for a grid of " + std::to_string(cell_));
-      for (int x = from.x(); x <= to.x(); ++x)
-        for (int y = from.y(); y <= to.y(); ++y)
-          for (int z = from.z(); z <= to.z(); ++z)
-            cells_[Grid::key({x, y, z})].push_back(static_cast<std::uint32_t>(i));
-    }
-  }
-
-  // The edge nearest p among those that reach it (kNoEdge when none), and its distance.
-  std::pair<std::uint32_t, double> nearest(const Vec& p) const {
-    std::pair<std::uint32_t, double> best{kNoEdge, std::numeric_limits<double>::infinity()};
-    if (cells_.empty()) return best;
-    const Eigen::Vector3i c = coords(p);
-    if ((c.array() < 0).any() || (c.array() >= (1 << Grid::kBits)).any()) return best;
-    const auto it = cells_.find(Grid::key(c));
-    if (it == cells_.end()) return best;
-    for (const std::uint32_t i : it->second) {
-      const auto [a, b] = edge_ends(s_, i);
-      const double d = segment_distance(p, a, b);
-      if (d < reach_[i] && d < best.second) best = {i, d};
-    }
-    return best;
-  }
-
- private:
-  Eigen::Vector3i coords(const Vec& p) const {
-    return ((p - lo_) / cell_).array().floor().cast<int>();
-  }
-
-  const std::vector<SkeletonNode>& s_;
-  std::vector<double> reach_;
-  double cell_ = 0;
-  Vec lo_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
-};
-
-}  // namespace
 
 std::vector<std::vector<std::size_t>> child_lists(const std::vector<SkeletonNode>& s) {
   std::vector<std::vector<std::size_t>> c(s.size());
@@ -230,9 +170,9 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
       up.push_back(i);
       if (children[i].size() != 1) break;
     }
-    if (up.size() < 3) continue;
-    Eigen::Matrix3d A = Eigen::Matrix3d::Identity() * 1e-3;
-    Eigen::Vector3d b = s[f].position * 1e-3;
+    if (up.size() < kMinParentChain) continue;
+    Eigen::Matrix3d A = Eigen::Matrix3d::Identity() * kForkAnchor;
+    Eigen::Vector3d b = s[f].position * kForkAnchor;
     auto add_line = [&](const std::vector<Vec>& pts) {
       Vec mean;
       const Vec d = line_direction(pts, mean);
@@ -244,7 +184,7 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
     std::vector<Vec> parent_pts;
     for (auto it = up.rbegin() + 0; it != up.rend(); ++it) parent_pts.push_back(s[*it].position);
     parent_pts.pop_back();  // the fork itself mixes the arms
-    if (parent_pts.size() < 2) continue;
+    if (parent_pts.size() < kLinePoints) continue;
     const Vec parent_dir = add_line(parent_pts);
     std::size_t lines = 0;
     for (std::size_t c : children[f]) {
@@ -253,14 +193,14 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
         pts.push_back(s[i].position);
         if (children[i].size() != 1) break;
       }
-      if (pts.size() < 2) continue;
+      if (pts.size() < kLinePoints) continue;
       add_line(pts);
       ++lines;
     }
     if (lines == 0) continue;
     Vec x = A.ldlt().solve(b);
     if (!x.allFinite()) continue;
-    const double reach = max_shift + 2 * s[f].radius;
+    const double reach = max_shift + kForkReachRadii * s[f].radius;
     if ((x - s[f].position).norm() > reach)
       x = s[f].position + (x - s[f].position).normalized() * reach;
     s[f].position = x;
@@ -282,9 +222,10 @@ void straighten_tips(std::vector<SkeletonNode>& s, std::size_t span) {
     }
     std::size_t end = 1;
     while (end < chain.size() &&
-           (s[chain[end]].position - s[tip].position).norm() < 2 * s[chain[end]].radius)
+           (s[chain[end]].position - s[tip].position).norm() < kTipRingRadii * s[chain[end]].radius)
       ++end;
-    if (end < 2 || end + 2 > chain.size()) continue;  // a thin branch's tip: one section
+    // A thin branch's tip: one section; or too few before it for a line.
+    if (end < kLinePoints || end + kLinePoints > chain.size()) continue;
     std::vector<Vec> before;
     for (std::size_t k = std::min(chain.size(), end + span); k-- > end;)
       before.push_back(s[chain[k]].position);
@@ -304,7 +245,8 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
     std::vector<Vec> next(s.size());
     for (std::size_t i = 0; i < s.size(); ++i)
       next[i] = interior(i) ? (s[parent_of(s, i)].position + 2 * s[i].position +
-                               s[children[i].front()].position) / 4
+                               s[children[i].front()].position) /
+                                  4
                             : s[i].position;
     for (std::size_t i = 0; i < s.size(); ++i) s[i].position = next[i];
   }
@@ -334,125 +276,6 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
                   : radius[i] > 0       ? std::min(radius[i], cap)
                                         : cap;
   }
-}
-
-void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
-                     const std::vector<std::uint32_t>& points, const StretchFit& o,
-                     unsigned threads) {
-  const std::size_t n = s.size();
-  if (n < 2) return;
-  const auto children = child_lists(s);
-  const auto thin = [&](std::size_t i) { return s[i].radius < o.measured; };
-
-  // Each point belongs to the nearest edge whose axis it lies near: within three radii of a
-  // thin one (at least 1.5 spacings), within 1.5 radii plus 2 spacings of a thick one. Thin
-  // and thick edges are kept in grids of their own: a thick stem grown by its reach would
-  // fill as many cells as its volume holds at the twig scale.
-  std::vector<std::size_t> thin_edges, thick_edges;
-  for (std::size_t i = 1; i < n; ++i)
-    if (s[i].radius > 0) (thin(i) ? thin_edges : thick_edges).push_back(i);
-  const EdgeCells thin_cells(
-      s, thin_edges, [&](std::size_t i) { return std::max(3 * s[i].radius, 1.5 * o.spacing); });
-  const EdgeCells thick_cells(s, thick_edges,
-                              [&](std::size_t i) { return 1.5 * s[i].radius + 2 * o.spacing; });
-  std::vector<std::uint32_t> owner(points.size(), kNoEdge);
-  parallel_chunks(points.size(), threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k) {
-      const Vec p = cloud[points[k]].cast<double>();
-      const auto a = thin_cells.nearest(p), b = thick_cells.nearest(p);
-      owner[k] = a.second <= b.second ? a.first : b.first;
-    }
-  });
-  std::vector<std::size_t> first(n + 1, 0);
-  for (const std::uint32_t i : owner)
-    if (i != kNoEdge) ++first[i + 1];
-  std::partial_sum(first.begin(), first.end(), first.begin());
-  std::vector<Vec> owned(first[n]);
-  std::vector<std::size_t> next(first.begin(), first.end() - 1);
-  for (std::size_t k = 0; k < points.size(); ++k)
-    if (owner[k] != kNoEdge) owned[next[owner[k]]++] = cloud[points[k]].cast<double>();
-
-  // Each node: one cylinder through the points of the straight stretch around it.
-  auto direction = [&](std::size_t i) -> Vec {
-    const auto [a, b] = edge_ends(s, i);
-    const Vec d = b - a;
-    return d.norm() > 0 ? Vec(d / d.norm()) : Vec::Zero();
-  };
-  const double straight = std::cos(o.turn);
-  std::vector<double> radius(n, 0);
-  std::vector<Vec> position(n, Vec::Constant(std::numeric_limits<double>::quiet_NaN()));
-  parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end) {
-    std::vector<std::size_t> stretch;
-    std::vector<Vec> pts, nodes;
-    std::vector<double> off;
-    for (std::size_t i = std::max<std::size_t>(begin, 1); i < end; ++i) {
-      if (!(s[i].radius > 0)) continue;
-      stretch.assign(1, i);
-      Vec d = direction(i);
-      double along = 0;
-      for (std::size_t a = i; s[a].parent > 0 && along < o.window / 2;) {
-        const std::size_t p = parent_of(s, a);
-        if (direction(p).dot(d) < straight) break;
-        along += (s[a].position - s[p].position).norm();
-        stretch.push_back(p), d = direction(p), a = p;
-      }
-      d = direction(i), along = 0;
-      for (std::size_t a = i; !children[a].empty() && along < o.window / 2;) {
-        const std::size_t c = *std::max_element(children[a].begin(), children[a].end(),
-                                                [&](std::size_t x, std::size_t y) {
-                                                  return direction(x).dot(d) < direction(y).dot(d);
-                                                });
-        if (direction(c).dot(d) < straight) break;
-        along += (s[c].position - s[a].position).norm();
-        stretch.push_back(c), d = direction(c), a = c;
-      }
-      pts.clear(), nodes.clear();
-      for (const std::size_t k : stretch) {
-        pts.insert(pts.end(), owned.begin() + static_cast<std::ptrdiff_t>(first[k]),
-                   owned.begin() + static_cast<std::ptrdiff_t>(first[k + 1]));
-        const auto [a, b] = edge_ends(s, k);
-        nodes.push_back(a), nodes.push_back(b);
-      }
-      if (pts.size() < (thin(i) ? o.min_points : 2 * o.min_points)) continue;
-      Vec mean;
-      const Vec axis = line_direction(nodes, mean);
-      if (!thin(i)) {
-        // A thick branch's sections sit off its axis where they hold part of its ring (one
-        // side shaded, or arms meeting at a fork): the node moves onto the cylinder's axis.
-        Cylinder c{mean, axis, s[i].radius};
-        if (!refine_cylinder(pts, c, o.spacing / 2, 12) || c.radius < s[i].radius / 2 ||
-            c.radius > 2 * s[i].radius)
-          continue;
-        const Vec onto = c.foot(s[i].position);
-        if ((onto - s[i].position).norm() <= s[i].radius) position[i] = onto;
-        continue;
-      }
-      Vec centroid = Vec::Zero();
-      for (const Vec& p : pts) centroid += p;
-      Cylinder c{centroid / static_cast<double>(pts.size()), axis, s[i].radius};
-      if (!refine_cylinder(pts, c, o.spacing / 2, 12)) continue;
-      // Range noise scatters the points about the surface, and their mean distance from the
-      // axis grows by about the scatter's square over the diameter: the radius is taken back
-      // by the points' robust scatter (1.4826 median absolute deviations).
-      off.clear();
-      for (const Vec& p : pts) off.push_back(c.distance(p) - c.radius);
-      const double mid = median(off);
-      for (double& f : off) f = std::abs(f - mid);
-      const double scatter = 1.4826 * median(off);
-      const double r =
-          std::sqrt(std::max(c.radius * c.radius - scatter * scatter, c.radius * c.radius / 4));
-      if (r > 0.4 * s[i].radius && r < 2.5 * s[i].radius) radius[i] = r;
-    }
-  });
-  for (std::size_t i = 1; i < n; ++i) {
-    if (radius[i] > 0) s[i].radius = radius[i];
-    if (position[i].allFinite()) s[i].position = position[i];
-  }
-  // Running medians along the chains, each node no thicker than the largest of its ten
-  // nearest ancestors (already capped).
-  const std::vector<double> medians = chain_medians(s, children);
-  s[0].radius = medians[0];
-  for (std::size_t i = 1; i < n; ++i) s[i].radius = std::min(medians[i], largest_ancestor(s, i));
 }
 
 }  // namespace lsys::extract

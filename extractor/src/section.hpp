@@ -25,6 +25,10 @@ Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vec
 // be empty.
 double median(std::vector<double>& v);
 
+// A median absolute deviation times this is the standard deviation, for normal noise: a
+// robust scatter.
+inline constexpr double kMadToDeviation = 1.4826;
+
 // A cylinder: its axis line (through `point`, along the unit `axis`) and radius.
 struct Cylinder {
   Eigen::Vector3d point, axis;
