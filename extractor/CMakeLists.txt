@@ -12,6 +12,7 @@ add_library(lsys_extractor
   src/section.cpp
   src/refine.cpp
   src/stretches.cpp
+  src/voxelize.cpp
   src/graph.cpp
   src/skeletonize.cpp)
 add_library(lsys::extractor ALIAS lsys_extractor)

@@ -1,4 +1,5 @@
-// The skeletonizer's graph (see graph.hpp).
+// The skeletonizer's graph (see graph.hpp): the neighbourhood graph over the voxels, its
+// edges reweighed along thick stems' axes, and shortest paths over it.
 #include "graph.hpp"
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 #include <span>
 #include <tuple>
 
-#include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 
 #include "grid.hpp"
@@ -17,70 +17,27 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-constexpr std::size_t kSparse = 4;  // see neighbourhood()
+// A voxel with fewer neighbours than this within the radius (a thin twig, far from the
+// scanner) is also joined to its 4 nearest within the reach: a line of points holds together.
+constexpr std::size_t kSparse = 4;
 
-constexpr double kAcross = 0.2;  // see follow_axes()
+// An edge along a stem's axis weighs its length as if the stem were shrunk across its axis
+// five times (see follow_axes).
+constexpr double kAcross = 0.2;
+// A surface patch: at least 4 neighbours, spread in two directions (the smallest eigenvalue
+// under a quarter of the middle one) and not along a line (the middle one over a quarter of
+// the largest).
+constexpr std::size_t kPatchNeighbours = 4;
+constexpr double kFlat = 0.25;
+constexpr double kNotLine = 0.25;
+// An axis from the normals of at least 8 surface voxels, which turn around it: the least
+// aligned direction clearly so (its eigenvalue under 0.3 of the next).
+constexpr int kAxisNormals = 8;
+constexpr double kAxisClear = 0.3;
+// Two voxels lie on the same stem when their axes agree within about 25 degrees.
+constexpr double kSameAxis = 0.9;
 
 }  // namespace
-
-Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
-  const std::size_t n = cloud.points.size();
-  Eigen::Vector3f min = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
-  for (const auto& p : cloud.points) min = min.cwiseMin(p);
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
-  bool too_large = false;
-  parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      const Eigen::Vector3d c = ((cloud.points[i] - min).cast<double>() / size).array().floor();
-      if ((c.array() >= (1 << Grid::kBits)).any()) too_large = true;
-      const Eigen::Vector3i k = c.cwiseMin((1 << Grid::kBits) - 1).cast<int>();
-      keyed[i] = {Grid::key(k), static_cast<std::uint32_t>(i)};
-    }
-  });
-  if (too_large)
-    throw CloudError(fmt::format("the cloud spans more than 2^21 voxels of {} across", size));
-  std::sort(keyed.begin(), keyed.end());
-  Voxels v;
-  v.order.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    v.order[i] = keyed[i].second;
-    if (i == 0 || keyed[i].first != keyed[i - 1].first) {
-      v.first.push_back(static_cast<std::uint32_t>(i));
-      v.centers.push_back(Vec::Zero());
-      v.cells.push_back(size * Grid::cell_of(keyed[i].first).cast<double>());
-    }
-    v.centers.back() += cloud.points[keyed[i].second].cast<double>();
-  }
-  v.first.push_back(static_cast<std::uint32_t>(n));
-  for (std::size_t i = 0; i < v.centers.size(); ++i)
-    v.centers[i] /= static_cast<double>(v.first[i + 1] - v.first[i]);
-  return v;
-}
-
-double point_spacing(const Cloud& cloud) {
-  const std::size_t n = cloud.points.size();
-  const std::size_t stride = std::max<std::size_t>(1, n / 100000);
-  std::vector<Vec> sample;
-  for (std::size_t i = 0; i < n; i += stride) sample.push_back(cloud.points[i].cast<double>());
-  Eigen::Vector3d lo = sample[0], hi = sample[0];
-  for (const auto& p : sample) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  double cell = std::max((hi - lo).norm() / 2000, 1e-6);
-  for (int attempt = 0; attempt < 20; ++attempt, cell *= 2) {
-    const Grid grid(sample, cell);
-    std::vector<double> nearest;
-    for (std::size_t i = 0; i < sample.size(); i += 7) {
-      double best = kInf;
-      grid.within(sample[i], cell, [&](std::uint32_t j, double d2) {
-        if (j != i && d2 > 0) best = std::min(best, d2);
-      });
-      if (best < kInf) nearest.push_back(std::sqrt(best));
-    }
-    if (nearest.size() * 4 < (sample.size() + 6) / 7 * 3) continue;
-    std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
-    return nearest[nearest.size() / 2] / std::sqrt(static_cast<double>(stride));
-  }
-  return cell;
-}
 
 Graph neighbourhood(const Voxels& v, double r, double reach, unsigned threads) {
   const std::vector<Vec>& pts = v.centers;
@@ -143,7 +100,7 @@ void follow_axes(Graph& g, const Voxels& v, unsigned threads) {
   std::vector<Vec> normal(n, Vec::Zero());
   parallel_chunks(n, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      if (g.degree(i) < 4) continue;
+      if (g.degree(i) < kPatchNeighbours) continue;
       Vec mean = v.centers[i];
       for (std::uint32_t j : neighbours(i)) mean += v.centers[j];
       mean /= static_cast<double>(g.degree(i) + 1);
@@ -153,7 +110,7 @@ void follow_axes(Graph& g, const Voxels& v, unsigned threads) {
       Eigen::SelfAdjointEigenSolver<Matrix3d> eig;
       eig.computeDirect(cov);
       const Vec& l = eig.eigenvalues();
-      if (l(0) < 0.25 * l(1) && l(1) > 0.25 * l(2)) normal[i] = eig.eigenvectors().col(0);
+      if (l(0) < kFlat * l(1) && l(1) > kNotLine * l(2)) normal[i] = eig.eigenvectors().col(0);
     }
   });
   // The axis: least aligned with the normals of the voxel and of its neighbours two edges
@@ -178,10 +135,11 @@ void follow_axes(Graph& g, const Voxels& v, unsigned threads) {
       int total = 1;
       for (std::uint32_t j : neighbours(i))
         if (count[j] > 0) m += near[j].cast<double>(), total += count[j];
-      if (total < 8) continue;
+      if (total < kAxisNormals) continue;
       Eigen::SelfAdjointEigenSolver<Matrix3d> eig;
       eig.computeDirect(m);
-      if (eig.eigenvalues()(0) < 0.3 * eig.eigenvalues()(1)) axis[i] = eig.eigenvectors().col(0);
+      if (eig.eigenvalues()(0) < kAxisClear * eig.eigenvalues()(1))
+        axis[i] = eig.eigenvectors().col(0);
     }
   });
   for (std::size_t i = 0; i < n; ++i) {
@@ -189,7 +147,7 @@ void follow_axes(Graph& g, const Voxels& v, unsigned threads) {
     for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
       const Vec& other = axis[g.to[k]];
       const double c = axis[i].dot(other);
-      if (other.isZero() || std::abs(c) < 0.9) continue;
+      if (other.isZero() || std::abs(c) < kSameAxis) continue;
       const Vec t = (c > 0 ? Vec(axis[i] + other) : Vec(axis[i] - other)).normalized();
       const Vec d = v.cells[g.to[k]] - v.cells[i];
       const double along = d.dot(t);

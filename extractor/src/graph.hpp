@@ -1,6 +1,6 @@
-// The skeletonizer's graph: the cloud downsampled to voxels, the point spacing, the
-// neighbourhood graph over the voxels (its edges weighed along thick stems' axes) and
-// shortest-path distances over it.
+// The skeletonizer's graph: the cloud downsampled to voxels and the point spacing
+// (voxelize.cpp), the neighbourhood graph over the voxels (its edges weighed along thick
+// stems' axes) and shortest-path distances over it (graph.cpp).
 #pragma once
 
 #include <cstddef>
