@@ -14,6 +14,12 @@ add_library(lsys_extractor
   src/stretches.cpp
   src/voxelize.cpp
   src/graph.cpp
+  src/denoise.cpp
+  src/ground.cpp
+  src/distances.cpp
+  src/layers.cpp
+  src/link.cpp
+  src/sections.cpp
   src/skeletonize.cpp)
 add_library(lsys::extractor ALIAS lsys_extractor)
 target_include_directories(lsys_extractor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

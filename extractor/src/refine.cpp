@@ -10,6 +10,7 @@
 
 #include "chains.hpp"
 #include "section.hpp"
+#include "stages.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -276,6 +277,44 @@ void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
                   : radius[i] > 0       ? std::min(radius[i], cap)
                                         : cap;
   }
+}
+
+// The root's axis rises at least this much (its z per unit length, about 17 degrees from the
+// horizontal) for the root to go down it: a flatter one would take the root far aside.
+constexpr double kMinRootRise = 0.3;
+// A twig shorter than 0.8 layers is a cross-section of noise beside its branch.
+constexpr double kMinTwigLayers = 0.8;
+// Forks: placed on the lines through 4 nodes of each chain (a straight stretch), at most 2
+// layers away (a fork's arms merged over a layer or two below it).
+constexpr std::size_t kForkSpan = 4;
+constexpr double kForkShiftLayers = 2;
+// Smoothing: three binomial passes, radii measured from 4 spacings (a section with points
+// enough that noise does not inflate it).
+constexpr int kSmoothIterations = 3;
+constexpr double kMeasuredSpacings = 4;
+// Tips straightened along the line through the 4 nodes before them.
+constexpr std::size_t kTipSpan = 4;
+// Stretches refitted over 2.5 layers (a few sections either side of a node).
+constexpr double kStretchLayers = 2.5;
+
+std::size_t refine_skeleton(std::vector<SkeletonNode>& s, const Plane& ground, double zmin,
+                            const Scales& scales, const Cloud& cloud,
+                            const std::vector<std::uint32_t>& kept, unsigned threads) {
+  // The root goes down its axis to the lowest point of the stem.
+  if (s.size() > 1) {
+    const auto kids = child_lists(s);
+    const Vec a = (s[kids[0].empty() ? 0 : kids[0].front()].position - s[0].position).normalized();
+    if (a.z() > kMinRootRise) s[0].position -= a * ((above(ground, s[0].position) - zmin) / a.z());
+  }
+  const std::size_t pruned = prune_twigs(s, kMinTwigLayers * scales.interval);
+  place_forks(s, kForkSpan, kForkShiftLayers * scales.interval);
+  smooth(s, kSmoothIterations, kMeasuredSpacings * scales.spacing);
+  straighten_tips(s, kTipSpan);
+  refit_stretches(
+      s, cloud.points, kept,
+      {kMeasuredSpacings * scales.spacing, scales.spacing, kStretchLayers * scales.interval},
+      threads);
+  return pruned;
 }
 
 }  // namespace lsys::extract

@@ -1,4 +1,4 @@
-// The skeletonizer's first stage: the point spacing, and the cloud downsampled to voxels.
+// The first stage: the scales the skeletonizer works at, and the cloud downsampled to voxels.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,11 +7,27 @@
 
 #include "graph.hpp"
 #include "grid.hpp"
+#include "stages.hpp"
 
 namespace lsys::extract {
 namespace {
 
 using Vec = Eigen::Vector3d;
+
+// The layer interval: at least 5 spacings, so that a layer's cross-section holds a ring of
+// points, and at most 300 layers over the tree's extent (its height, or half its diagonal for
+// a wide cloud), which is fine enough for any branch the scan resolves.
+constexpr double kMinLayerSpacings = 5;
+constexpr double kMaxLayers = 300;
+// The voxel: 4 a layer, so that a layer's clusters are connected over several voxels, and no
+// less than half a spacing, below which voxels hold single points.
+constexpr double kVoxelsPerLayer = 4;
+constexpr double kMinVoxelSpacings = 0.5;
+// The graph's radius: 2 voxels and 2.5 spacings, so that neighbouring voxels across a gap
+// between scan lines are joined, and no more than a layer (or 2 voxels), so that an edge
+// skips no layer.
+constexpr double kRadiusVoxels = 2;
+constexpr double kRadiusSpacings = 2.5;
 
 // Point sampling for the spacing estimate: at most 100 000 points, every 7th queried, on a
 // grid from a 2000th of the extent (at least a micrometre) doubled up to 20 times until
@@ -23,6 +39,24 @@ constexpr double kMinCell = 1e-6;
 constexpr int kCellDoublings = 20;
 
 }  // namespace
+
+Scales choose_scales(const Cloud& cloud, const Options& o) {
+  Eigen::Vector3f lo = cloud.points[0], hi = lo;
+  for (const auto& p : cloud.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double height = hi.z() - lo.z(), size = (hi - lo).cast<double>().norm();
+  if (!(size > 0)) throw CloudError("all points are at the same position");
+  Scales s;
+  s.spacing = point_spacing(cloud);
+  s.interval = o.interval > 0 ? o.interval
+                              : std::max(kMinLayerSpacings * s.spacing,
+                                         std::max(height, size / 2) / kMaxLayers);
+  s.voxel =
+      o.voxel > 0 ? o.voxel : std::max(s.interval / kVoxelsPerLayer, s.spacing * kMinVoxelSpacings);
+  s.radius = std::max(kRadiusVoxels * s.voxel, kRadiusSpacings * s.spacing);
+  s.radius = std::min(s.radius, std::max(s.interval, kRadiusVoxels * s.voxel));
+  s.thickness = o.thickness > 0 ? std::min(o.thickness, s.interval) : s.interval;
+  return s;
+}
 
 Voxels voxelize(const Cloud& cloud, double size, unsigned threads) {
   const std::size_t n = cloud.points.size();
