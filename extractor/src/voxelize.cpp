@@ -37,6 +37,7 @@ constexpr std::size_t kSpacingQueryStride = 7;
 constexpr double kFirstCellFraction = 2000;
 constexpr double kMinCell = 1e-6;
 constexpr int kCellDoublings = 20;
+constexpr std::size_t kFoundQuarters = 3;
 
 }  // namespace
 
@@ -110,7 +111,8 @@ double point_spacing(const Cloud& cloud) {
       });
       if (best < kInf) nearest.push_back(std::sqrt(best));
     }
-    if (nearest.size() * 4 < (sample.size() + kSpacingQueryStride - 1) / kSpacingQueryStride * 3)
+    if (nearest.size() * 4 <
+        (sample.size() + kSpacingQueryStride - 1) / kSpacingQueryStride * kFoundQuarters)
       continue;
     std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
     return nearest[nearest.size() / 2] / std::sqrt(static_cast<double>(stride));
