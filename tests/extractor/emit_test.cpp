@@ -301,6 +301,33 @@ TEST_CASE("emit: compact grammar grows a tree of the same architecture") {
   CHECK(forks_of_class(grown, 3) > 0);
 }
 
+TEST_CASE("emit: compact statistics fitted apart write the same grammar") {
+  const Tree t = generated_tree();
+  const CompactStatistics s = fit_compact(t);
+  // The header's figures are the measured tree's; 7 layers as the grammar above derives.
+  CHECK(s.branches == t.segments.size());
+  CHECK(s.nodes == t.nodes.size());
+  CHECK(s.skeleton_nodes == t.skeleton.size());
+  CHECK(s.layers == 7);
+  // The side nodes counted by layer are the side nodes counted; the tables by layer have an
+  // entry for every layer before the last.
+  std::size_t by_layer = 0, side = 0;
+  for (const CompactStatistics::Frequencies& layer : s.side_by_layer)
+    for (const auto& [k, n] : layer) by_layer += n;
+  for (const auto& [k, n] : s.side) side += n;
+  CHECK(by_layer == side);
+  CHECK(s.side_by_layer.size() == 6);
+  CHECK(s.length_side.size() == 6);
+  CHECK(s.att_main.size() == 6);
+  CHECK(lsys::extract::text(compact_grammar(s, kFrom)) ==
+        lsys::extract::text(compact_grammar(t, kFrom)));
+
+  Tree lone;
+  lone.skeleton.push_back(SkeletonNode{});
+  build_topology(lone);
+  CHECK_THROWS_AS(fit_compact(lone), InputError);
+}
+
 // A leader that zigzags, as on a real scan's crown: ten segments of 1 turning 40 degrees from
 // the vertical to alternate sides, each fork with a short side branch rolled 90 degrees on.
 Tree zigzag_tree() {

@@ -13,6 +13,7 @@
 #include "lsys/scan/scan.hpp"
 #include "lsys/skeleton/compare.hpp"
 #include "lsys/turtle/turtle.hpp"
+#include "stages.hpp"
 #include "support.hpp"
 
 namespace {
@@ -279,6 +280,54 @@ TEST_CASE("skeletonize: the ground around the tree's foot is removed") {
   const auto k = lsys::skeleton::compare(truth, as_skeleton(t), 0.03);
   CHECK(k.recall > 0.9);
   CHECK(k.precision > 0.9);
+}
+
+TEST_CASE("skeletonize: the stages, one by one, on a stem standing on sloping ground") {
+  namespace ex = lsys::extract;
+  // A stem 5 cm in radius and 1.5 m tall on a disc of ground 1 m around it, sloping 5 degrees
+  // up along x, sampled every 6 mm with 1 mm of noise.
+  std::mt19937 rng(5);
+  Cloud c;
+  add_cylinder(c, {0, 0, 0}, {0, 0, 1.5}, 0.05, 0.006, 0.001, rng);
+  std::normal_distribution<double> noise(0, 0.001);
+  const double slope = std::tan(5 * std::numbers::pi / 180);
+  for (double x = -1; x <= 1; x += 0.006)
+    for (double y = -1; y <= 1; y += 0.006) {
+      const double r = std::hypot(x, y);
+      if (r > 1 || r < 0.05) continue;
+      c.points.emplace_back(x, y, slope * x + noise(rng));
+    }
+  const ex::Scales scales = ex::choose_scales(c, Options{});
+  CHECK(scales.spacing == doctest::Approx(0.006).epsilon(0.3));
+  CHECK(scales.voxel <= scales.interval);
+  const ex::Voxels vox = ex::voxelize(c, scales.voxel, 1);
+  const ex::Graph graph = ex::neighbourhood(vox, scales.radius, scales.interval * 1.5, 1);
+  std::vector<char> removed = ex::isolated(graph);
+  // The ground plane z = a x + b y + c: the slope along x, level along y, through the foot.
+  const ex::Plane ground = ex::remove_ground(vox, scales.interval, scales.voxel, removed);
+  CHECK(ground.x() == doctest::Approx(slope).epsilon(0.05));
+  CHECK(std::abs(ground.y()) < 0.005);
+  CHECK(std::abs(ground.z()) < 0.01);
+  // The root's voxels are kept and lie in the lowest layer above the ground.
+  const ex::Reach r =
+      ex::distances(vox, graph, ground, scales.interval, Slicing::Geodesic, removed);
+  REQUIRE(!r.sources.empty());
+  for (const auto& [v, start] : r.sources) {
+    CHECK(removed[v] == ex::kKept);
+    CHECK(start < scales.interval);
+  }
+  // The layers' clusters link into a tree from the root's cluster, in the lowest layer, up
+  // the stem's 1.5 m less the ground's band: children a layer above their parents.
+  ex::Slices s =
+      ex::cluster_layers(vox, graph, r, ground, scales.interval, Slicing::Geodesic, removed);
+  ex::link_clusters(s);
+  REQUIRE(s.root != ex::kNone);
+  CHECK(s.clusters[s.root].layer == 0);
+  for (const ex::Cluster& k : s.clusters)
+    if (k.parent != ex::kNone) CHECK(k.layer == s.clusters[k.parent].layer + 1);
+  INFO("layers " << ex::layer_count(s) << " of " << scales.interval);
+  CHECK(static_cast<double>(ex::layer_count(s)) * scales.interval > 1.3);
+  CHECK(static_cast<double>(ex::layer_count(s)) * scales.interval < 1.6);
 }
 
 TEST_CASE("skeletonize: a trunk shaded by whorls of limbs keeps its axis between them") {
