@@ -13,12 +13,12 @@ struct CompareCommand {
   std::string truth, other;
   double tolerance = 0.02;
   double min_diameter = 0;
-  skeleton::Radii radii = skeleton::Radii::Segment;
+  core::Radii radii = core::Radii::Segment;
 };
 
 int run_compare(const CompareCommand& c) {
-  skeleton::Skeleton truth = skeleton::read_csv(c.truth);
-  skeleton::Skeleton other = skeleton::read_csv(c.other);
+  core::Skeleton truth = skeleton::read_csv(c.truth);
+  core::Skeleton other = skeleton::read_csv(c.other);
   std::cout << skeleton::to_json(
                    skeleton::compare(truth, other, c.tolerance, c.min_diameter, c.radii))
             << "\n";
@@ -35,9 +35,9 @@ std::function<int()> add_flags(CLI::App& app) {
                  "Also measure recall and fork recall over the truth's branches at least "
                  "this thick (\"thick\" in the JSON; default 0)")
       ->check(CLI::NonNegativeNumber);
-  add_choice<skeleton::Radii>(
+  add_choice<core::Radii>(
       app, "--radii", c->radii,
-      {{"segment", skeleton::Radii::Segment}, {"taper", skeleton::Radii::Taper}},
+      {{"segment", core::Radii::Segment}, {"taper", core::Radii::Taper}},
       "What a node's radius is: the edge's from its parent "
       "(segment, as 'lsys scan --truth' writes; default) or the "
       "branch's at the node, tapering along edges (taper, as "

@@ -16,17 +16,16 @@
 
 #include "commands.hpp"
 #include "lsys/derive/derive.hpp"
+#include "lsys/turtle/skeleton.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/core/files.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/skeleton/compare.hpp"
 #include "lsys/skeleton/skeleton.hpp"
-#include "lsys/turtle/turtle.hpp"
+#include "lsys/grow/grow.hpp"
 
 namespace lsys::cli {
 namespace {
-
-using Json = nlohmann::ordered_json;
 
 // A progress bar on stderr when it is a terminal; nothing otherwise.
 class Progress {
@@ -57,54 +56,6 @@ class Progress {
   bool on_;
   bool shown_ = false;
 };
-
-skeleton::Skeleton file_skeleton(const extract::Tree& tree, const core::PointCloud& cloud) {
-  skeleton::Skeleton s;
-  for (std::size_t i = 0; i < tree.skeleton.size(); ++i) {
-    const extract::SkeletonNode& n = tree.skeleton[i];
-    s.nodes.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(n.parent),
-                       core::to_file_frame(cloud, n.position), n.radius});
-  }
-  return s;
-}
-
-// Derives the exact grammar and compares the turtle's skeleton with the extracted one (moved
-// so that its root is at the origin, where the grammar grows from).
-Json regrowth(const std::string& text, const extract::Tree& tree, double tol) {
-  Compilation c = compile_source("regrown.lsys", text);
-  if (!c.program) throw std::logic_error("the exact grammar does not compile");
-  derive::Options o;
-  o.steps = c.program->derivation_length;
-  derive::Result r = derive::derive(*c.program, o);
-  std::vector<scan::TruthNode> truth = scan::truth_skeleton(
-      turtle::interpret(*c.program, derive::interpret(*c.program, r.string, o), {}));
-  skeleton::Skeleton grown, measured;
-  for (const auto& n : truth) grown.nodes.push_back({n.id, n.parent, n.position, n.radius});
-  const Eigen::Vector3d root = tree.skeleton.front().position;
-  for (std::size_t i = 0; i < tree.skeleton.size(); ++i)
-    measured.nodes.push_back({static_cast<std::int64_t>(i),
-                              static_cast<std::int64_t>(tree.skeleton[i].parent),
-                              tree.skeleton[i].position - root, tree.skeleton[i].radius});
-  skeleton::Comparison k = skeleton::compare(measured, grown, tol);
-  return {{"tolerance", tol},         {"modules", r.stats.modules}, {"recall", k.recall},
-          {"precision", k.precision}, {"hausdorff", k.hausdorff},   {"fork_recall", k.fork_recall}};
-}
-
-// The header's account of where the grammar came from and how.
-extract::Provenance from(const ExtractCommand& c, const core::PointCloud& cloud,
-                         const extract::Stats& stats) {
-  extract::Provenance p;
-  p.source = std::filesystem::path(c.cloud).filename().string();
-  p.points = cloud.points.size();
-  p.options = {fmt::format("mode {}", c.mode == extract::Mode::Exact ? "exact" : "compact"),
-               fmt::format("slicing {}",
-                           c.options.slicing == extract::Slicing::Height ? "height" : "geodesic"),
-               fmt::format("interval {:.4g}", stats.interval),
-               fmt::format("voxel {:.4g}", stats.voxel)};
-  if (c.read.up != core::Up::Z)
-    p.options.push_back(fmt::format("up {}", c.read.up == core::Up::Y ? "y" : "x"));
-  return p;
-}
 
 std::function<int()> add_flags(CLI::App& app) {
   auto c = std::make_shared<ExtractCommand>();
@@ -149,6 +100,54 @@ std::function<int()> add_flags(CLI::App& app) {
 
 }  // namespace
 
+core::PointCloud read_input_cloud(const std::string& path, const core::ReadOptions& read) {
+  core::PointCloud cloud;
+  try {
+    cloud = core::read_cloud(path, read);
+  } catch (const core::CloudUnreadable& e) {
+    throw IoError(e.what());
+  }
+  if (cloud.skipped > 0)
+    std::cerr << fmt::format(
+        "{}: skipped {} invalid points (a coordinate not finite or more than 1e7 away)\n", path,
+        cloud.skipped);
+  return cloud;
+}
+
+void write_reconstruction(const extract::Reconstruction& r, const core::PointCloud& cloud,
+                          const ExtractCommand& c) {
+  Outputs out;
+  out.write(c.output, [&] { core::write_file_atomically(c.output, r.text); });
+  if (!c.skeleton.empty()) {
+    try {
+      out.write(c.skeleton,
+                [&] { skeleton::write_csv(extract::file_skeleton(r.tree, cloud), c.skeleton); });
+    } catch (const skeleton::SkeletonError& e) {
+      throw IoError(e.what());
+    }
+  }
+  if (!c.tables.empty())
+    out.write(c.tables, [&] {
+      extract::write_tables(r.tree, c.tables, [&](const Eigen::Vector3d& p) {
+        return core::to_file_frame(cloud, p);
+      });
+    });
+  if (!c.report.empty())
+    out.write(c.report, [&] { core::write_file_atomically(c.report, r.report.dump(2) + "\n"); });
+  out.keep();
+}
+
+std::string summary(const std::string& output, const core::PointCloud& cloud,
+                    const extract::Reconstruction& r, double seconds) {
+  return fmt::format(
+      "{}: {} points{} → {} cross-sections, {} forks, {} layers; {} grammar of {} productions "
+      "and {} symbols in {:.2f} s\n",
+      output, cloud.points.size(),
+      r.stats.ground > 0 ? fmt::format(" ({} of them ground, removed)", r.stats.ground) : "",
+      r.tree.skeleton.size(), r.forks, r.layers, r.report["grammar"]["mode"].get<std::string>(),
+      r.grammar.productions, r.grammar.symbols, seconds);
+}
+
 int run_extract(const ExtractCommand& c) {
   if (lower_extension(c.output) != ".lsys")
     throw UsageError(fmt::format("-o {}: the grammar is a .lsys file", c.output));
@@ -161,104 +160,19 @@ int run_extract(const ExtractCommand& c) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress;
   progress("reading", 0);
-  core::PointCloud cloud;
-  try {
-    cloud = core::read_cloud(c.cloud, c.read);
-  } catch (const core::CloudUnreadable& e) {
-    throw IoError(e.what());
-  }
-  if (cloud.skipped > 0)
-    std::cerr << fmt::format(
-        "{}: skipped {} invalid points (a coordinate not finite or more than 1e7 away)\n", c.cloud,
-        cloud.skipped);
-  extract::Options o = c.options;
-  o.progress = [&](const std::string& stage, double f) { progress(stage, 0.05 + 0.8 * f); };
-  extract::Stats stats;
-  extract::Tree tree;
-  extract::Grammar g;
-  try {
-    tree = extract::skeletonize(cloud, o, &stats);
-    extract::build_topology(tree);
-    progress("writing the grammar", 0.9);
-    g = c.mode == extract::Mode::Exact ? extract::exact_grammar(tree, from(c, cloud, stats))
-                                       : extract::compact_grammar(tree, from(c, cloud, stats));
-  } catch (const core::InputError& e) {
-    throw core::InputError(fmt::format("{}: {}", c.cloud, e.what()));  // a cloud with no tree in it
-  }
-  const std::string text = extract::text(g);
-
-  Json report;
-  report["source"] = c.cloud;
-  report["points"] = {{"read", cloud.points.size()},
-                      {"skipped_invalid", cloud.skipped},
-                      {"kept", stats.kept},
-                      {"noise", stats.noise},
-                      {"ground", stats.ground}};
-  report["scales"] = {
-      {"spacing", stats.spacing}, {"interval", stats.interval}, {"voxel", stats.voxel}};
-  report["origin"] = {cloud.origin.x(), cloud.origin.y(), cloud.origin.z()};
-  const Eigen::Vector3d root = core::to_file_frame(cloud, tree.skeleton.front().position);
-  report["root"] = {root.x(), root.y(), root.z()};
-  report["layers"] = stats.layers;
-  report["sections"] = {{"fitted", stats.sections},
-                        {"closed_contours", stats.closed},
-                        {"pruned_twigs", stats.pruned}};
-  Json classes = Json::object();
-  int layers = 0;
-  for (const extract::TopoNode& n : tree.nodes) {
-    classes[extract::fork_class(n.children.size())] =
-        classes.value(extract::fork_class(n.children.size()), 0) + 1;
-    layers = std::max(layers, n.layer);
-  }
-  report["topology"] = {{"skeleton_nodes", tree.skeleton.size()},
-                        {"nodes", tree.nodes.size()},
-                        {"segments", tree.segments.size()},
-                        {"layers", layers},
-                        {"classes", classes}};
-  report["grammar"] = {
-      {"mode", c.mode == extract::Mode::Exact ? "exact" : "compact"},
-      {"productions", g.productions},
-      {"symbols", g.symbols},
-      {"derivation_length", g.layers},
-      {"compression", tree.skeleton.empty() ? 0.0
-                                            : static_cast<double>(g.symbols) /
-                                                  static_cast<double>(tree.skeleton.size())}};
-  if (c.mode == extract::Mode::Exact) {
-    progress("regrowing", 0.95);
-    report["regrowth"] = regrowth(text, tree, stats.interval / 10);
-  }
+  const core::PointCloud cloud = read_input_cloud(c.cloud, c.read);
+  extract::ReconstructOptions o;
+  o.mode = c.mode;
+  o.skeleton = c.options;
+  o.source = c.cloud;
+  o.progress = [&](const std::string& stage, double f) { progress(stage, f); };
+  extract::Reconstruction r = extract::reconstruct(cloud, o);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report["seconds"] = seconds;
-
-  Outputs out;
-  out.write(c.output, [&] { core::write_file_atomically(c.output, text); });
-  if (!c.skeleton.empty()) {
-    try {
-      out.write(c.skeleton, [&] { skeleton::write_csv(file_skeleton(tree, cloud), c.skeleton); });
-    } catch (const skeleton::SkeletonError& e) {
-      throw IoError(e.what());
-    }
-  }
-  if (!c.tables.empty())
-    out.write(c.tables, [&] {
-      extract::write_tables(tree, c.tables, [&](const Eigen::Vector3d& p) {
-        return core::to_file_frame(cloud, p);
-      });
-    });
-  if (!c.report.empty())
-    out.write(c.report, [&] { core::write_file_atomically(c.report, report.dump(2) + "\n"); });
-  out.keep();
+  r.report["seconds"] = seconds;
+  write_reconstruction(r, cloud, c);
   progress.clear();
-  std::size_t forks = 0;
-  for (const extract::TopoNode& n : tree.nodes) forks += n.children.size() >= 2;
-  std::cerr << fmt::format(
-      "{}: {} points{} → {} cross-sections, {} forks, {} layers; {} grammar of {} productions "
-      "and {} symbols in {:.2f} s\n",
-      c.output, cloud.points.size(),
-      stats.ground > 0 ? fmt::format(" ({} of them ground, removed)", stats.ground) : "",
-      tree.skeleton.size(), forks, layers, c.mode == extract::Mode::Exact ? "exact" : "compact",
-      g.productions, g.symbols, seconds);
+  std::cerr << summary(c.output, cloud, r, seconds);
   return kOk;
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "lsys/turtle/skeleton.hpp"
 
 namespace lsys::cli {
 namespace {
@@ -70,7 +71,7 @@ int run_scan(const ScanCommand& c) {
   try {
     Outputs out;
     out.write(c.output, [&] { scan::write_cloud(cloud, c.output); });
-    out.write(c.truth, [&] { scan::write_truth_csv(scan::truth_skeleton(g), c.truth); });
+    out.write(c.truth, [&] { scan::write_truth_csv(turtle::skeleton_of(g), c.truth); });
     out.keep();
   } catch (const std::runtime_error& e) {
     throw IoError(e.what());

@@ -1,4 +1,5 @@
 add_library(lsys_extractor
+  src/reconstruct.cpp
   src/topology.cpp
   src/tables.cpp
   src/emit_exact.cpp
@@ -19,5 +20,5 @@ add_library(lsys_extractor
   src/skeletonize.cpp)
 add_library(lsys::extractor ALIAS lsys_extractor)
 target_include_directories(lsys_extractor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(lsys_extractor PUBLIC lsys::compiler lsys::ir Eigen3::Eigen
-  PRIVATE fmt::fmt Threads::Threads lsys_warnings)
+target_link_libraries(lsys_extractor PUBLIC lsys::compiler lsys::ir lsys::core Eigen3::Eigen
+  nlohmann_json::nlohmann_json PRIVATE lsys::grow lsys::skeleton fmt::fmt lsys_warnings)

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "lsys/compiler/printer.hpp"
+#include "lsys/turtle/skeleton.hpp"
 #include "lsys/grow/grow.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/extractor/tree.hpp"
@@ -126,15 +127,9 @@ geom::Geometry regrow(const ir::Program& p, std::uint32_t steps) {
   return grow::grow(p, o).geometry;
 }
 
-skeleton::Skeleton as_skeleton(const std::vector<scan::TruthNode>& nodes) {
-  skeleton::Skeleton s;
-  for (const scan::TruthNode& n : nodes) s.nodes.push_back({n.id, n.parent, n.position, n.radius});
-  return s;
-}
-
 // The measured skeleton, moved so that its root is at the origin.
-skeleton::Skeleton as_skeleton(const Tree& t) {
-  skeleton::Skeleton s;
+lsys::core::Skeleton as_skeleton(const Tree& t) {
+  lsys::core::Skeleton s;
   for (std::size_t k = 0; k < t.skeleton.size(); ++k)
     s.nodes.push_back({static_cast<std::int64_t>(k), t.skeleton[k].parent,
                        t.skeleton[k].position - t.skeleton[0].position, t.skeleton[k].radius});
@@ -144,7 +139,7 @@ skeleton::Skeleton as_skeleton(const Tree& t) {
 // The topology of what the turtle drew.
 Tree topology_of(const geom::Geometry& g) {
   Tree t;
-  for (const scan::TruthNode& n : scan::truth_skeleton(g))
+  for (const lsys::core::SkeletonNode& n : turtle::skeleton_of(g).nodes)
     t.skeleton.push_back(SkeletonNode{n.position, n.radius, n.parent, 0, false});
   build_topology(t);
   return t;
@@ -224,7 +219,7 @@ TEST_CASE("emit: exact grammar regrows a curved, branching skeleton") {
   const geom::Geometry drawn = regrow(p, p.derivation_length);
   CHECK(drawn.segments.size() == t.skeleton.size() - 1);  // one F per skeleton edge
   const skeleton::Comparison c =
-      skeleton::compare(as_skeleton(t), as_skeleton(scan::truth_skeleton(drawn)), 0.005);
+      skeleton::compare(as_skeleton(t), turtle::skeleton_of(drawn), 0.005);
   CHECK(c.recall >= 0.99);
   CHECK(c.precision >= 0.99);
   CHECK(c.fork_recall == 1);
@@ -252,7 +247,7 @@ TEST_CASE("emit: exact grammar of a tree that forks at its root") {
   CHECK(has(text, "axiom: !(0.2) F(0) N(0)"));
   const ir::Program p = clean(text);
   const skeleton::Comparison c = skeleton::compare(
-      as_skeleton(t), as_skeleton(scan::truth_skeleton(regrow(p, p.derivation_length))), 0.005);
+      as_skeleton(t), turtle::skeleton_of(regrow(p, p.derivation_length)), 0.005);
   CHECK(c.recall >= 0.99);
   CHECK(c.precision >= 0.99);
   CHECK(c.truth_forks == 1);

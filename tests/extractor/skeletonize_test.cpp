@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "lsys/extractor/skeletonize.hpp"
+#include "lsys/turtle/skeleton.hpp"
 #include "lsys/grow/grow.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/skeleton/compare.hpp"
@@ -58,8 +59,8 @@ std::size_t forks_with(const Tree& t, std::size_t children) {
   return n;
 }
 
-lsys::skeleton::Skeleton as_skeleton(const Tree& t) {
-  lsys::skeleton::Skeleton s;
+lsys::core::Skeleton as_skeleton(const Tree& t) {
+  lsys::core::Skeleton s;
   for (std::size_t i = 0; i < t.skeleton.size(); ++i)
     s.nodes.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(t.skeleton[i].parent),
                        t.skeleton[i].position, t.skeleton[i].radius});
@@ -68,7 +69,7 @@ lsys::skeleton::Skeleton as_skeleton(const Tree& t) {
 
 // A polyline skeleton from a root, for comparisons: each arm a list of points after `from`.
 struct Truth {
-  lsys::skeleton::Skeleton s;
+  lsys::core::Skeleton s;
   std::int64_t add(std::int64_t parent, const Vector3d& p, double r) {
     const auto id = static_cast<std::int64_t>(s.nodes.size());
     s.nodes.push_back({id, parent, p, r});
@@ -78,7 +79,7 @@ struct Truth {
 
 // A virtual scan of the tree that `source` grows (3 stations, 2 mm noise, 0.05 degree steps,
 // 24-sided tubes), and its true skeleton.
-std::pair<lsys::core::PointCloud, lsys::skeleton::Skeleton> scan_tree(const std::string& source) {
+std::pair<lsys::core::PointCloud, lsys::core::Skeleton> scan_tree(const std::string& source) {
   const auto p = lsys::test::compile_ok(source);
   lsys::grow::Options d;
   d.derive.steps = p.derivation_length;
@@ -92,10 +93,7 @@ std::pair<lsys::core::PointCloud, lsys::skeleton::Skeleton> scan_tree(const std:
   lsys::core::PointCloud c;
   for (std::size_t i = 0; i + 2 < scanned.xyz.size(); i += 3)
     c.points.emplace_back(scanned.xyz[i], scanned.xyz[i + 1], scanned.xyz[i + 2]);
-  lsys::skeleton::Skeleton truth;
-  for (const auto& n : lsys::scan::truth_skeleton(g))
-    truth.nodes.push_back({n.id, n.parent, n.position, n.radius});
-  return {std::move(c), std::move(truth)};
+  return {std::move(c), lsys::turtle::skeleton_of(g)};
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "lsys/scan/scan.hpp"
+#include "lsys/turtle/skeleton.hpp"
 #include "lsys/turtle/turtle.hpp"
 #include "lsys/grow/grow.hpp"
 #include "support.hpp"
@@ -254,7 +255,8 @@ TEST_CASE("scan: the truth skeleton of F F [ + F ] F has one fork") {
   lsys::ir::Program p = lsys::test::compile_ok("axiom: F F [ + F ] F\n");
   const lsys::geom::Geometry g = lsys::grow::grow(p, {}).geometry;
   REQUIRE(g.segments.size() == 4);
-  const auto nodes = lsys::scan::truth_skeleton(g);
+  const lsys::core::Skeleton truth = lsys::turtle::skeleton_of(g);
+  const auto& nodes = truth.nodes;
   // Four segments, one without a parent: a root plus one end node each. The branch and the
   // third F both start at the end of the second F (node 2), the only node with two children.
   REQUIRE(nodes.size() == 5);
@@ -276,7 +278,7 @@ TEST_CASE("scan: the truth skeleton of F F [ + F ] F has one fork") {
 
   const auto dir = lsys::test::fresh_dir("scan-truth");
   const std::string path = (dir / "truth.csv").string();
-  lsys::scan::write_truth_csv(nodes, path);
+  lsys::scan::write_truth_csv(truth, path);
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);

@@ -1,4 +1,4 @@
-// Skeleton CSV reading/writing, structural helpers, and the comparison metrics. Expected
+// lsys::core::Skeleton CSV reading/writing, structural helpers, and the comparison metrics. Expected
 // values are derived in the comments beside them.
 #include <unistd.h>
 
@@ -49,21 +49,21 @@ std::string read_error(const fs::path& p, const std::string& text) {
   return "";
 }
 
-Node node(std::int64_t id, std::int64_t parent, double x, double y, double z, double r) {
-  return Node{id, parent, Eigen::Vector3d(x, y, z), r};
+lsys::core::SkeletonNode node(std::int64_t id, std::int64_t parent, double x, double y, double z, double r) {
+  return lsys::core::SkeletonNode{id, parent, Eigen::Vector3d(x, y, z), r};
 }
 
 // A straight 1 m stem along z, 10 edges of 0.1 m, offset `dx` in x, radius `r`.
-Skeleton stem(double dx, double r) {
-  Skeleton s;
+lsys::core::Skeleton stem(double dx, double r) {
+  lsys::core::Skeleton s;
   for (int i = 0; i <= 10; ++i) s.nodes.push_back(node(i, i - 1, dx, 0, 0.1 * i, r));
   return s;
 }
 
 // A 1 m stem along z ending in a fork with arms of 1 m along +x and -x (`both` false: only
 // +x), radius 0.05.
-Skeleton y_fork(bool both) {
-  Skeleton s;
+lsys::core::Skeleton y_fork(bool both) {
+  lsys::core::Skeleton s;
   s.nodes.push_back(node(0, -1, 0, 0, 0, 0.05));
   s.nodes.push_back(node(1, 0, 0, 0, 1, 0.05));
   s.nodes.push_back(node(2, 1, 1, 0, 1, 0.05));
@@ -87,7 +87,7 @@ void check_perfect(const Comparison& c) {
 
 TEST_CASE("skeleton: CSV round trip") {
   TempDir dir("roundtrip");
-  Skeleton s;
+  lsys::core::Skeleton s;
   // Awkward numbers: they must come back bit for bit. Two roots (0 and 10).
   s.nodes.push_back(node(0, -1, 0.1, 1.0 / 3, -2.5e-300, 0.07));
   s.nodes.push_back(node(5, 0, 1e20, -0.0, 123456.789, 1.0 / 7));
@@ -98,7 +98,7 @@ TEST_CASE("skeleton: CSV round trip") {
   write_csv(s, p.string());
   // No temporary is left beside the file.
   CHECK(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()) == 1);
-  Skeleton r = read_csv(p.string());
+  lsys::core::Skeleton r = read_csv(p.string());
   REQUIRE(r.nodes.size() == s.nodes.size());
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
     CHECK(r.nodes[i].id == s.nodes[i].id);
@@ -123,7 +123,7 @@ TEST_CASE("skeleton: CSV round trip") {
   CHECK(r.nodes[1].radius == 0.5);
 
   // A skeleton that could not be read back is not written.
-  Skeleton bad;
+  lsys::core::Skeleton bad;
   bad.nodes.push_back(node(1, 7, 0, 0, 0, 1));
   CHECK_THROWS_AS(write_csv(bad, (dir.path / "bad.csv").string()), SkeletonError);
   CHECK_FALSE(fs::exists(dir.path / "bad.csv"));
@@ -170,7 +170,7 @@ TEST_CASE("skeleton: malformed files name the file and line") {
 }
 
 TEST_CASE("skeleton: helpers") {
-  Skeleton y = y_fork(true);
+  lsys::core::Skeleton y = y_fork(true);
   auto c = children(y);
   CHECK(c[0] == std::vector<std::size_t>{1});
   CHECK(c[1] == std::vector<std::size_t>{2, 3});
@@ -192,7 +192,7 @@ TEST_CASE("skeleton: helpers") {
   CHECK(s[0].edge == 1);
   // An edge's samples carry its child node's radius (the segment ending there), not the
   // parent's: radius 1 at the root, 0.25 at the tip.
-  Skeleton t;
+  lsys::core::Skeleton t;
   t.nodes.push_back(node(0, -1, 0, 0, 0, 1));
   t.nodes.push_back(node(1, 0, 0, 0, 1, 0.25));
   s = resample(t, 0.5);
@@ -201,7 +201,7 @@ TEST_CASE("skeleton: helpers") {
   CHECK(s[1].radius == 0.25);
   CHECK(s[2].radius == 1);
   CHECK_THROWS_AS(resample(t, 0), SkeletonError);
-  Skeleton loop;
+  lsys::core::Skeleton loop;
   loop.nodes.push_back(node(0, 1, 0, 0, 0, 1));
   loop.nodes.push_back(node(1, 0, 0, 0, 1, 1));
   CHECK_THROWS_AS(children(loop), SkeletonError);
@@ -209,7 +209,7 @@ TEST_CASE("skeleton: helpers") {
 
 TEST_CASE("skeleton: compare with itself is perfect") {
   // A Y fork and a K fork (node 5 with children 6, 7, 8), two roots.
-  Skeleton s = y_fork(true);
+  lsys::core::Skeleton s = y_fork(true);
   s.nodes.push_back(node(4, -1, 5, 0, 0, 0.15));
   s.nodes.push_back(node(5, 4, 5, 0, 1, 0.01));
   s.nodes.push_back(node(6, 5, 6, 0, 2, 0.008));
@@ -229,7 +229,7 @@ TEST_CASE("skeleton: compare with itself is perfect") {
   CHECK(c.other_nodes == 9);
   // Tapering along edges, every diameter class is populated (0.016, 0.02-0.1, 0.1, 0.3,
   // 0.6 m diameters) and exact.
-  c = compare(s, s, 0.01, 0, Radii::Taper);
+  c = compare(s, s, 0.01, 0, lsys::core::Radii::Taper);
   check_perfect(c);
   for (const DiameterClass& d : c.by_diameter) {
     INFO(d.name);
@@ -242,10 +242,10 @@ TEST_CASE("skeleton: compare with itself is perfect") {
 TEST_CASE("skeleton: radii of segments step at forks; tapering radii do not") {
   // An arm of radius 0.05 from a fork on a trunk of radius 0.1, as `scan --truth` writes it
   // (the fork node has the trunk's radius); the other side has the arm's radius all along.
-  Skeleton truth;
+  lsys::core::Skeleton truth;
   truth.nodes.push_back(node(0, -1, 0, 0, 1, 0.1));
   truth.nodes.push_back(node(1, 0, 0, 0, 2, 0.05));
-  Skeleton other;
+  lsys::core::Skeleton other;
   other.nodes.push_back(node(0, -1, 0, 0, 1, 0.1));
   for (int k = 1; k <= 10; ++k) other.nodes.push_back(node(k, k - 1, 0, 0, 1 + 0.1 * k, 0.05));
   Comparison c = compare(truth, other, 0.01);
@@ -254,13 +254,13 @@ TEST_CASE("skeleton: radii of segments step at forks; tapering radii do not") {
   // Read as tapering, the truth narrows from 0.1 to 0.05 along the arm, r(t) = 0.1 - 0.05 t,
   // and the other side is 0.05 beyond its first edge: off by 0.05 (1 - t) / r(t), which is
   // 1/3 at the middle.
-  c = compare(truth, other, 0.01, 0, Radii::Taper);
+  c = compare(truth, other, 0.01, 0, lsys::core::Radii::Taper);
   REQUIRE(c.radius_median.has_value());
   CHECK(*c.radius_median == doctest::Approx(1.0 / 3).epsilon(0.03));
 }
 
 TEST_CASE("skeleton: compare a stem shifted 5 mm sideways") {
-  Skeleton truth = stem(0, 0.05), other = stem(0.005, 0.05);
+  lsys::core::Skeleton truth = stem(0, 0.05), other = stem(0.005, 0.05);
   // Every point of either stem is exactly 5 mm from the other's segment (the stems are
   // parallel, with ends at the same heights), so every distance is 0.005.
   Comparison c = compare(truth, other, 0.01);
@@ -298,7 +298,7 @@ TEST_CASE("skeleton: compare radii scaled by 1.2") {
 }
 
 TEST_CASE("skeleton: compare a Y fork with one arm removed") {
-  Skeleton truth = y_fork(true), other = y_fork(false);
+  lsys::core::Skeleton truth = y_fork(true), other = y_fork(false);
   double tol = 0.01;
   Comparison c = compare(truth, other, tol);
   // Truth: 3 m. The removed -x arm at distance s from the fork is s from the other skeleton
@@ -330,8 +330,8 @@ TEST_CASE("skeleton: compare a Y fork with one arm removed") {
 }
 
 TEST_CASE("skeleton: a K fork against a Y fork") {
-  Skeleton y = y_fork(true);
-  Skeleton k = y;
+  lsys::core::Skeleton y = y_fork(true);
+  lsys::core::Skeleton k = y;
   k.nodes.push_back(node(4, 1, 0, 1, 1, 0.05));  // a third arm along +y
   Comparison c = compare(k, y, 0.01);
   // The forks coincide: matched, truth type K, other type Y.
@@ -350,11 +350,11 @@ TEST_CASE("skeleton: a K fork against a Y fork") {
   CHECK(c.fork_confusion[2][0] == 1);
   // Forks match within the truth fork's radius (0.05) when it is larger than tol, and not
   // farther.
-  Skeleton moved = y;
-  for (Node& n : moved.nodes) n.position.x() += 0.04;
+  lsys::core::Skeleton moved = y;
+  for (lsys::core::SkeletonNode& n : moved.nodes) n.position.x() += 0.04;
   c = compare(y, moved, 0.01);
   CHECK(c.matched_forks == 1);
-  for (Node& n : moved.nodes) n.position.x() += 0.02;
+  for (lsys::core::SkeletonNode& n : moved.nodes) n.position.x() += 0.02;
   c = compare(y, moved, 0.01);
   CHECK(c.matched_forks == 0);
   CHECK(c.fork_recall == 0);
@@ -363,12 +363,12 @@ TEST_CASE("skeleton: a K fork against a Y fork") {
 TEST_CASE("skeleton: thick-branch recall and the thicker half's radius error") {
   // A trunk of radius 0.05 with a thick arm (0.05) and a thin one (0.005); the other side
   // finds the trunk and the thick arm, with radii 10% too large on the thick parts.
-  Skeleton truth;
+  lsys::core::Skeleton truth;
   truth.nodes.push_back(node(0, -1, 0, 0, 0, 0.05));
   truth.nodes.push_back(node(1, 0, 0, 0, 1, 0.05));
   truth.nodes.push_back(node(2, 1, 1, 0, 1, 0.05));
   truth.nodes.push_back(node(3, 1, 0, 0, 2, 0.005));
-  Skeleton other;
+  lsys::core::Skeleton other;
   other.nodes.push_back(node(0, -1, 0, 0, 0, 0.055));
   other.nodes.push_back(node(1, 0, 0, 0, 1, 0.055));
   other.nodes.push_back(node(2, 1, 1, 0, 1, 0.055));
@@ -420,7 +420,7 @@ TEST_CASE("skeleton: the PypeTree model compares perfectly with itself") {
     MESSAGE("skipped: ", p.string(), " is absent");
     return;
   }
-  Skeleton s = read_csv(p.string());
+  lsys::core::Skeleton s = read_csv(p.string());
   CHECK(s.nodes.size() == 256);
   Comparison c = compare(s, s, 0.01);
   check_perfect(c);

@@ -117,8 +117,8 @@ class KdTree {
 
 // One skeleton prepared as the target of distance queries.
 struct Target {
-  const Skeleton& skeleton;
-  Radii radii;
+  const core::Skeleton& skeleton;
+  core::Radii radii;
   std::vector<std::ptrdiff_t> parent;
   std::vector<Sample> samples;
   KdTree tree;
@@ -130,7 +130,7 @@ struct Target {
     return p;
   }
 
-  Target(const Skeleton& s, Radii r, double step)
+  Target(const core::Skeleton& s, core::Radii r, double step)
       : skeleton(s),
         radii(r),
         parent(parent_indices(s)),
@@ -142,14 +142,14 @@ struct Target {
   // Distance from q to the edge ending at node `edge` (a point for a root), and the radius
   // at the nearest point.
   std::pair<double, double> to_edge(const Eigen::Vector3d& q, std::size_t edge) const {
-    const Node& b = skeleton.nodes[edge];
+    const core::SkeletonNode& b = skeleton.nodes[edge];
     if (parent[edge] < 0) return {(q - b.position).norm(), b.radius};
-    const Node& a = skeleton.nodes[static_cast<std::size_t>(parent[edge])];
+    const core::SkeletonNode& a = skeleton.nodes[static_cast<std::size_t>(parent[edge])];
     Eigen::Vector3d ab = b.position - a.position;
     double len2 = ab.squaredNorm();
     double t = len2 > 0 ? std::clamp((q - a.position).dot(ab) / len2, 0.0, 1.0) : 0.0;
     return {(q - (a.position + t * ab)).norm(),
-            edge_radius(a, b, t, radii)};
+            core::edge_radius(a, b, t, radii)};
   }
 
   // Distance from q to the skeleton and the radius there (kInf, 0 when it has no nodes).
@@ -234,7 +234,7 @@ struct Fork {
   bool thick;  // at least two child edges of diameter >= the comparison's min_diameter
 };
 
-std::vector<Fork> fork_list(const Skeleton& s, double min_diameter) {
+std::vector<Fork> fork_list(const core::Skeleton& s, double min_diameter) {
   std::vector<std::vector<std::size_t>> c = children(s);
   std::vector<Fork> f;
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -268,8 +268,8 @@ ForkType fork_type(std::size_t children) {
   return ForkType::N;
 }
 
-Comparison compare(const Skeleton& truth, const Skeleton& other, double tol,
-                   double min_diameter, Radii radii) {
+Comparison compare(const core::Skeleton& truth, const core::Skeleton& other, double tol,
+                   double min_diameter, core::Radii radii) {
   if (!(tol > 0) || !std::isfinite(tol)) {
     throw SkeletonError(fmt::format("comparison tolerance {} is not a positive number", tol));
   }

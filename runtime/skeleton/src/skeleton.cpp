@@ -50,7 +50,7 @@ struct Origin {
   }
 };
 
-std::vector<std::ptrdiff_t> link(const Skeleton& s, const Origin& origin) {
+std::vector<std::ptrdiff_t> link(const core::Skeleton& s, const Origin& origin) {
   std::unordered_map<std::int64_t, std::size_t> index;
   index.reserve(s.nodes.size());
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
@@ -92,7 +92,7 @@ std::vector<std::ptrdiff_t> link(const Skeleton& s, const Origin& origin) {
 
 }  // namespace
 
-Skeleton read_csv(const std::string& path) {
+core::Skeleton read_csv(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SkeletonError(fmt::format("{}: cannot open", path));
   auto fail = [&](std::size_t line, const std::string& what) -> void {
@@ -101,7 +101,7 @@ Skeleton read_csv(const std::string& path) {
   std::string text;
   std::size_t line_no = 0;
   bool header = false;
-  Skeleton s;
+  core::Skeleton s;
   std::vector<std::size_t> lines;
   while (std::getline(in, text)) {
     ++line_no;
@@ -138,7 +138,7 @@ Skeleton read_csv(const std::string& path) {
       if (!std::isfinite(x)) fail(line_no, fmt::format("{} {} is not finite", name, core::quoted(v)));
       return x;
     };
-    Node n;
+    core::SkeletonNode n;
     n.id = integer(f[0], "node_id");
     if (n.id < 0) fail(line_no, fmt::format("node_id {} is negative", n.id));
     n.parent = f[1].empty() ? -1 : integer(f[1], "parent_id");
@@ -157,10 +157,10 @@ Skeleton read_csv(const std::string& path) {
   return s;
 }
 
-void write_csv(const Skeleton& s, const std::string& path) {
+void write_csv(const core::Skeleton& s, const std::string& path) {
   parent_indices(s);  // refuse to write what could not be read back
   std::string buffer = "node_id,parent_id,x,y,z,radius\n";
-  for (const Node& n : s.nodes) {
+  for (const core::SkeletonNode& n : s.nodes) {
     if (n.parent == -1) {
       fmt::format_to(std::back_inserter(buffer), "{},,{},{},{},{}\n", n.id, n.position.x(),
                      n.position.y(), n.position.z(), n.radius);
@@ -176,11 +176,11 @@ void write_csv(const Skeleton& s, const std::string& path) {
   }
 }
 
-std::vector<std::ptrdiff_t> parent_indices(const Skeleton& s) {
+std::vector<std::ptrdiff_t> parent_indices(const core::Skeleton& s) {
   return link(s, Origin{});
 }
 
-std::vector<std::vector<std::size_t>> children(const Skeleton& s) {
+std::vector<std::vector<std::size_t>> children(const core::Skeleton& s) {
   std::vector<std::ptrdiff_t> parent = parent_indices(s);
   std::vector<std::vector<std::size_t>> c(s.nodes.size());
   for (std::size_t i = 0; i < parent.size(); ++i) {
@@ -189,7 +189,7 @@ std::vector<std::vector<std::size_t>> children(const Skeleton& s) {
   return c;
 }
 
-std::vector<std::size_t> forks(const Skeleton& s) {
+std::vector<std::size_t> forks(const core::Skeleton& s) {
   std::vector<std::vector<std::size_t>> c = children(s);
   std::vector<std::size_t> f;
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -198,17 +198,17 @@ std::vector<std::size_t> forks(const Skeleton& s) {
   return f;
 }
 
-std::size_t fork_degree(const Skeleton& s, std::size_t index) {
+std::size_t fork_degree(const core::Skeleton& s, std::size_t index) {
   if (index >= s.nodes.size()) {
     throw SkeletonError(
         fmt::format("node index {} out of range ({} nodes)", index, s.nodes.size()));
   }
   std::int64_t id = s.nodes[index].id;
   return static_cast<std::size_t>(
-      std::count_if(s.nodes.begin(), s.nodes.end(), [&](const Node& n) { return n.parent == id; }));
+      std::count_if(s.nodes.begin(), s.nodes.end(), [&](const core::SkeletonNode& n) { return n.parent == id; }));
 }
 
-double total_length(const Skeleton& s) {
+double total_length(const core::Skeleton& s) {
   std::vector<std::ptrdiff_t> parent = parent_indices(s);
   double sum = 0;
   for (std::size_t i = 0; i < parent.size(); ++i) {
@@ -219,7 +219,7 @@ double total_length(const Skeleton& s) {
   return sum;
 }
 
-std::vector<Sample> resample(const Skeleton& s, double step, Radii radii) {
+std::vector<Sample> resample(const core::Skeleton& s, double step, core::Radii radii) {
   if (!(step > 0) || !std::isfinite(step)) {
     throw SkeletonError(fmt::format("resampling step {} is not a positive number", step));
   }
@@ -227,8 +227,8 @@ std::vector<Sample> resample(const Skeleton& s, double step, Radii radii) {
   std::vector<Sample> out;
   for (std::size_t i = 0; i < parent.size(); ++i) {
     if (parent[i] < 0) continue;
-    const Node& a = s.nodes[static_cast<std::size_t>(parent[i])];
-    const Node& b = s.nodes[i];
+    const core::SkeletonNode& a = s.nodes[static_cast<std::size_t>(parent[i])];
+    const core::SkeletonNode& b = s.nodes[i];
     double length = (b.position - a.position).norm();
     if (length == 0) continue;
     double pieces = std::max(1.0, std::ceil(length / step));
@@ -236,7 +236,7 @@ std::vector<Sample> resample(const Skeleton& s, double step, Radii radii) {
     for (std::size_t k = 0; k < n; ++k) {
       double t = (static_cast<double>(k) + 0.5) / pieces;
       out.push_back({a.position + t * (b.position - a.position),
-                     edge_radius(a, b, t, radii),
+                     core::edge_radius(a, b, t, radii),
                      length / pieces, i});
     }
   }

@@ -19,6 +19,7 @@
 #pragma once
 
 #include "lsys/core/error.hpp"
+#include "lsys/core/skeleton.hpp"
 
 #include <cstdint>
 #include <string>
@@ -95,21 +96,8 @@ geom::Geometry with_foliage(const geom::Geometry& g, const FoliageOptions& o);
 // lines for ".xyz"; through a temporary file and a rename.
 void write_cloud(const Cloud& c, const std::string& path);
 
-// The skeleton the turtle drew: one node per segment end, plus a root node at the start of
-// every segment without a parent. A node's parent is the node at its segment's start: the
-// parent segment's end node (for continuations and lateral branches alike, so forks appear
-// where branches meet) or the segment's root node. Ids are 0, 1, ... in segment order.
-struct TruthNode {
-  std::int64_t id = 0;
-  std::int64_t parent = -1;  // -1 for roots
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  double radius = 0;  // the segment's radius (half the '!' width)
-};
-
-std::vector<TruthNode> truth_skeleton(const geom::Geometry& g);
-
-// CSV "node_id,parent_id,x,y,z,radius" with a header, parent empty for roots; through a
+// The true skeleton (turtle::skeleton_of) as CSV "node_id,parent_id,x,y,z,radius" with a header, parent empty for roots; through a
 // temporary file and a rename.
-void write_truth_csv(const std::vector<TruthNode>& nodes, const std::string& path);
+void write_truth_csv(const core::Skeleton& truth, const std::string& path);
 
 }  // namespace lsys::scan

@@ -63,8 +63,8 @@ struct Comparison {
 
 // Throws SkeletonError when tol is not a positive number, or on an invalid skeleton. `radii`
 // reads both skeletons' radii.
-Comparison compare(const Skeleton& truth, const Skeleton& other, double tol,
-                   double min_diameter = 0, Radii radii = Radii::Segment);
+Comparison compare(const core::Skeleton& truth, const core::Skeleton& other, double tol,
+                   double min_diameter = 0, core::Radii radii = core::Radii::Segment);
 
 // {"tolerance", "recall", "precision", "chamfer", "hausdorff", "radius_error": {"median",
 // "thicker_half", "by_diameter": [{"class", "count", "median"}]}, "fork_recall",

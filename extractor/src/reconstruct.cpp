@@ -1,0 +1,147 @@
+// reconstruct(): skeleton, topology, grammar, regrowth check and report, in that order.
+#include "lsys/extractor/reconstruct.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "lsys/compiler/compile.hpp"
+#include "lsys/core/error.hpp"
+#include "lsys/grow/grow.hpp"
+#include "lsys/skeleton/compare.hpp"
+#include "lsys/turtle/skeleton.hpp"
+
+namespace lsys::extract {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Fractions of the whole extraction: reading the cloud, then the stages of the skeleton.
+constexpr double kRead = 0.05, kSkeleton = 0.8, kGrammar = 0.9, kRegrow = 0.95;
+// The regrowth check's tolerance, in layer intervals: finer than a layer, coarser than noise.
+constexpr double kRegrowthTolerance = 0.1;
+
+const char* mode_name(Mode m) { return m == Mode::Exact ? "exact" : "compact"; }
+
+// The header's account of where the grammar came from and how.
+Provenance provenance(const core::PointCloud& cloud, const ReconstructOptions& o,
+                      const Stats& stats) {
+  Provenance p;
+  p.source = std::filesystem::path(o.source).filename().string();
+  p.points = cloud.points.size();
+  p.options = {fmt::format("mode {}", mode_name(o.mode)),
+               fmt::format("slicing {}",
+                           o.skeleton.slicing == Slicing::Height ? "height" : "geodesic"),
+               fmt::format("interval {:.4g}", stats.interval),
+               fmt::format("voxel {:.4g}", stats.voxel)};
+  if (cloud.up != core::Up::Z)
+    p.options.push_back(fmt::format("up {}", cloud.up == core::Up::Y ? "y" : "x"));
+  return p;
+}
+
+// Grows the exact grammar and compares the turtle's skeleton with the extracted one (moved
+// so that its root is at the origin, where the grammar grows from).
+Json regrowth(const std::string& text, const Tree& tree, double tol) {
+  Compilation c = compile_source("regrown.lsys", text);
+  if (!c.program) throw core::InternalError("the exact grammar does not compile");
+  grow::Options o;
+  o.derive.steps = c.program->derivation_length;
+  const grow::Grown r = grow::grow(*c.program, o);
+  const core::Skeleton grown = turtle::skeleton_of(r.geometry);
+  core::Skeleton measured;
+  const Eigen::Vector3d root = tree.skeleton.front().position;
+  for (std::size_t i = 0; i < tree.skeleton.size(); ++i)
+    measured.nodes.push_back({static_cast<std::int64_t>(i),
+                              static_cast<std::int64_t>(tree.skeleton[i].parent),
+                              tree.skeleton[i].position - root, tree.skeleton[i].radius});
+  skeleton::Comparison k = skeleton::compare(measured, grown, tol);
+  return {{"tolerance", tol},         {"modules", r.stats.modules}, {"recall", k.recall},
+          {"precision", k.precision}, {"hausdorff", k.hausdorff},   {"fork_recall", k.fork_recall}};
+}
+
+Json topology(const Tree& tree, int& layers) {
+  Json classes = Json::object();
+  layers = 0;
+  for (const TopoNode& n : tree.nodes) {
+    classes[fork_class(n.children.size())] = classes.value(fork_class(n.children.size()), 0) + 1;
+    layers = std::max(layers, n.layer);
+  }
+  return {{"skeleton_nodes", tree.skeleton.size()},
+          {"nodes", tree.nodes.size()},
+          {"segments", tree.segments.size()},
+          {"layers", layers},
+          {"classes", classes}};
+}
+
+Json report(const core::PointCloud& cloud, const ReconstructOptions& o, Reconstruction& r) {
+  const Stats& stats = r.stats;
+  Json report;
+  report["source"] = o.source;
+  report["points"] = {{"read", cloud.points.size()},
+                      {"skipped_invalid", cloud.skipped},
+                      {"kept", stats.kept},
+                      {"noise", stats.noise},
+                      {"ground", stats.ground}};
+  report["scales"] = {
+      {"spacing", stats.spacing}, {"interval", stats.interval}, {"voxel", stats.voxel}};
+  report["origin"] = {cloud.origin.x(), cloud.origin.y(), cloud.origin.z()};
+  const Eigen::Vector3d root = core::to_file_frame(cloud, r.tree.skeleton.front().position);
+  report["root"] = {root.x(), root.y(), root.z()};
+  report["layers"] = stats.layers;
+  report["sections"] = {{"fitted", stats.sections},
+                        {"closed_contours", stats.closed},
+                        {"pruned_twigs", stats.pruned}};
+  report["topology"] = topology(r.tree, r.layers);
+  const std::size_t nodes = r.tree.skeleton.size();
+  report["grammar"] = {
+      {"mode", mode_name(o.mode)},
+      {"productions", r.grammar.productions},
+      {"symbols", r.grammar.symbols},
+      {"derivation_length", r.grammar.layers},
+      {"compression", nodes == 0 ? 0.0
+                                 : static_cast<double>(r.grammar.symbols) /
+                                       static_cast<double>(nodes)}};
+  return report;
+}
+
+}  // namespace
+
+Reconstruction reconstruct(const core::PointCloud& cloud, const ReconstructOptions& o) {
+  auto progress = [&](const std::string& stage, double f) {
+    if (o.progress) o.progress(stage, f);
+  };
+  Options so = o.skeleton;
+  so.progress = [&](const std::string& stage, double f) { progress(stage, kRead + kSkeleton * f); };
+  Reconstruction r;
+  try {
+    r.tree = skeletonize(cloud, so, &r.stats);
+    build_topology(r.tree);
+    progress("writing the grammar", kGrammar);
+    r.grammar = o.mode == Mode::Exact ? exact_grammar(r.tree, provenance(cloud, o, r.stats))
+                                      : compact_grammar(r.tree, provenance(cloud, o, r.stats));
+  } catch (const core::InputError& e) {
+    throw core::InputError(fmt::format("{}: {}", o.source, e.what()));  // a cloud with no tree
+  }
+  r.text = text(r.grammar);
+  r.report = report(cloud, o, r);
+  if (o.mode == Mode::Exact) {
+    progress("regrowing", kRegrow);
+    r.report["regrowth"] = regrowth(r.text, r.tree, r.stats.interval * kRegrowthTolerance);
+  }
+  for (const TopoNode& n : r.tree.nodes) r.forks += n.children.size() >= 2;
+  return r;
+}
+
+core::Skeleton file_skeleton(const Tree& tree, const core::PointCloud& cloud) {
+  core::Skeleton s;
+  for (std::size_t i = 0; i < tree.skeleton.size(); ++i) {
+    const SkeletonNode& n = tree.skeleton[i];
+    s.nodes.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(n.parent),
+                       core::to_file_frame(cloud, n.position), n.radius});
+  }
+  return s;
+}
+
+}  // namespace lsys::extract
