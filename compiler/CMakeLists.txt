@@ -6,7 +6,9 @@ add_library(lsys_compiler
   src/ast.cpp
   src/source.cpp
   src/diagnostics.cpp
+  src/statements.cpp
   src/parse.cpp
+  src/build.cpp
   src/load.cpp
   src/fold.cpp
   src/settings.cpp
