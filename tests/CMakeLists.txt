@@ -4,6 +4,7 @@ find_package(Python3 COMPONENTS Interpreter)
 add_executable(lsys_tests
   main.cpp
   grammar/grammar_test.cpp
+  grammar/tables_test.cpp
   compiler/diagnostics_test.cpp
   compiler/printer_test.cpp
   derive/derive_test.cpp

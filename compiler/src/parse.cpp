@@ -85,16 +85,55 @@ constexpr std::size_t kMaxRuleDepth = 2000;
 template <typename Rule>
 struct depth_limit : pegtl::limit_depth<kMaxRuleDepth> {};
 
+// The start of a `define` statement, up to its name: "define" and a space.
+struct define_start : pegtl::seq<pegtl::star<pegtl::blank>, g::kw_define, pegtl::one<' '>,
+                                 pegtl::star<pegtl::blank>> {};
+
 // The name a `define` statement defines, if the text starts like one.
 std::optional<std::string> defined_name(std::string_view text) {
-  std::size_t b = text.find_first_not_of(" \t");
-  if (b == std::string_view::npos || text.substr(b, 7) != "define ") return std::nullopt;
-  std::size_t n = text.find_first_not_of(" \t", b + 7);
-  if (n == std::string_view::npos || !std::isalpha(static_cast<unsigned char>(text[n])))
-    return std::nullopt;
-  std::size_t e = n;
-  while (e < text.size() && is_ident(text[e])) ++e;
-  return std::string(text.substr(n, e - n));
+  pegtl::memory_input in(text.data(), text.size(), "");
+  if (!pegtl::parse<define_start>(in)) return std::nullopt;
+  const char* begin = in.current();
+  if (!pegtl::parse<g::name>(in)) return std::nullopt;
+  return std::string(begin, in.current());
+}
+
+// The message of a rule's failure, told by the rule that failed: what was found instead, or
+// where the '(' opened that a missing ')' would close. `at` is the failing byte.
+std::string syntax_message(const g::syntax_error& e, const LogicalStatement& st, std::size_t at,
+                           const std::string& found) {
+  if (e.failed_at<g::end_of_statement>()) return fmt::format("unexpected '{}'", found);
+  std::string message(e.message());
+  if (e.failed_at<g::close_paren>() && found.empty())
+    if (auto open = unclosed_paren(st.text, at))
+      message += fmt::format(" to close '(' at line {}, column {}", st.first_line + open->first,
+                             open->second);
+  return message +
+         (found.empty() ? ", found the end of the statement" : fmt::format(", found '{}'", found));
+}
+
+// Parses one logical statement into its tree, or reports its syntax error.
+void parse_statement(LogicalStatement& st, ParsedFile& parsed, Diagnostics& diagnostics) {
+  pegtl::memory_input<pegtl::tracking_mode::eager, pegtl::eol::lf_crlf, std::string_view> in(
+      st.text.data(), st.text.data() + st.text.size(), parsed.source_name, 0, st.first_line, 1);
+  auto report = [&](const pegtl::position& pos, const std::string& message, std::size_t length) {
+    if (std::optional<std::string> name = defined_name(st.text))
+      parsed.failed_defines.insert(*name);
+    diagnostics.error(
+        Span{parsed.file, static_cast<std::uint32_t>(pos.line),
+             static_cast<std::uint32_t>(pos.column), static_cast<std::uint32_t>(length)},
+        message);
+  };
+  try {
+    st.tree = pt::parse<g::statement_line, selector, depth_limit, g::control>(in);
+  } catch (const g::syntax_error& e) {
+    const pegtl::position& pos = e.positions().front();
+    const std::string found = token_at(st.text, pos.byte);
+    report(pos, syntax_message(e, st, pos.byte, found), found.size());
+  } catch (const pegtl::parse_error& e) {
+    // The grammar's rules raise syntax_error: a plain parse_error is the depth limit's.
+    report(e.positions().front(), "nested too deeply", 0);
+  }
 }
 
 }  // namespace
@@ -121,37 +160,7 @@ std::size_t Parser::parse(std::uint32_t file) {
   }
   split_statements(source.text, *parsed);
 
-  for (LogicalStatement& st : parsed->statements) {
-    pegtl::memory_input<pegtl::tracking_mode::eager, pegtl::eol::lf_crlf, std::string_view> in(
-        st.text.data(), st.text.data() + st.text.size(), parsed->source_name, 0, st.first_line, 1);
-    try {
-      st.tree = pt::parse<g::statement_line, selector, depth_limit, g::control>(in);
-    } catch (const pegtl::parse_error& e) {
-      const auto& pos = e.positions().front();
-      std::string message(e.message());
-      std::string found = token_at(st.text, pos.byte);
-      bool too_deep = message.find("nesting depth exceeded") != std::string::npos;
-      if (too_deep) {
-        message = "nested too deeply";
-        found.clear();
-      }
-      if (message == "expected ')'" && found.empty())
-        if (auto open = unclosed_paren(st.text, pos.byte))
-          message += fmt::format(" to close '(' at line {}, column {}", st.first_line + open->first,
-                                 open->second);
-      if (std::optional<std::string> name = defined_name(st.text))
-        parsed->failed_defines.insert(*name);
-      if (message.rfind("unexpected text", 0) == 0)
-        message = fmt::format("unexpected '{}'", found);
-      else if (!too_deep)
-        message +=
-            found.empty() ? ", found the end of the statement" : fmt::format(", found '{}'", found);
-      diagnostics_.error(
-          Span{file, static_cast<std::uint32_t>(pos.line), static_cast<std::uint32_t>(pos.column),
-               static_cast<std::uint32_t>(found.size())},
-          message);
-    }
-  }
+  for (LogicalStatement& st : parsed->statements) parse_statement(st, *parsed, diagnostics_);
   files_.push_back(std::move(parsed));
   return files_.size() - 1;
 }

@@ -1,23 +1,15 @@
 // The lexical layer of the front end: a file's lines → logical statements, comments kept
 // beside the statement they belong to and blanked out of its text.
-#include <cctype>
 #include <string_view>
 
+#include <tao/pegtl.hpp>
+
 #include "front.hpp"
+#include "lsys/grammar/grammar.hpp"
 
 namespace lsys {
 
 namespace {
-
-constexpr std::string_view kKeywords[] = {
-    "lsystem",       "Lsystem", "define",      "derivation",     "axiom",
-    "Axiom",         "seed",    "angle",       "ignore",         "consider",
-    "module",        "include", "productions", "interpretation", "homomorphism",
-    "decomposition", "maximum", "endlsystem",  "tropism"};
-
-bool is_ident(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
-}
 
 // Blanks the comment of a line (outside string literals) and returns it.
 std::string take_comment(std::string& line) {
@@ -60,10 +52,8 @@ bool starts_statement(std::string_view s) {
     return true;
   std::size_t b = s.find_first_not_of(" \t");
   if (b == std::string_view::npos) return false;
-  s.remove_prefix(b);
-  for (std::string_view k : kKeywords)
-    if (s.substr(0, k.size()) == k && (s.size() == k.size() || !is_ident(s[k.size()]))) return true;
-  return false;
+  tao::pegtl::memory_input in(s.data() + b, s.size() - b, "");
+  return tao::pegtl::parse<grammar::statement_keyword>(in);
 }
 
 std::vector<std::string> split_lines(const std::string& text) {

@@ -1,7 +1,9 @@
 // The error-message table: every rule of grammar.hpp whose failure is a user error, with the
-// message reported at the failing position. A rule listed here raises a parse error whenever
-// it fails (PEGTL's must_if), so only rules at points of no return are listed.
+// message reported at the failing position. A rule listed here raises a syntax_error whenever
+// it fails (the control below), so only rules at points of no return are listed.
 #pragma once
+
+#include <typeinfo>
 
 #include "lsys/grammar/grammar.hpp"
 
@@ -41,12 +43,39 @@ template <> inline constexpr auto error_message<statement> = "expected a stateme
 template <> inline constexpr auto error_message<end_of_statement> = "unexpected text after the statement";
 // clang-format on
 
-struct errors {
+// The failure of a rule of the table: its message, at the failing position, and which rule it
+// was, so that the compiler adds to a message by rule (never by its text).
+struct syntax_error : pegtl::parse_error {
+  template <typename ParseInput>
+  syntax_error(const char* message, const ParseInput& in, const std::type_info& rule)
+      : pegtl::parse_error(message, in), rule_(&rule) {}
+
   template <typename Rule>
-  static constexpr const char* message = error_message<Rule>;
+  bool failed_at() const {
+    return *rule_ == typeid(Rule);
+  }
+
+ private:
+  const std::type_info* rule_;
 };
 
+// PEGTL's control for the grammar: a rule with a message raises a syntax_error where it
+// fails (as pegtl::must_if does with its parse_error); every other rule fails quietly.
 template <typename Rule>
-using control = pegtl::must_if<errors>::control<Rule>;
+struct control : pegtl::normal<Rule> {
+  template <typename ParseInput, typename... States>
+  static void failure(const ParseInput& in, States&&... st) {
+    if constexpr (error_message<Rule> != nullptr)
+      raise(in, st...);
+    else
+      pegtl::normal<Rule>::failure(in, st...);
+  }
+
+  template <typename ParseInput, typename... States>
+  [[noreturn]] static void raise(const ParseInput& in, States&&...) {
+    static_assert(error_message<Rule> != nullptr, "a rule that raises needs a message");
+    throw syntax_error(error_message<Rule>, in, typeid(Rule));
+  }
+};
 
 }  // namespace lsys::grammar

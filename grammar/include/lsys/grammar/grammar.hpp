@@ -109,72 +109,86 @@ struct production : seq<pattern, opt<lhs_left>, opt<lhs_right>, opt<condition>, 
                         successor, opt<probability>> {};
 
 // ---------------------------------------------------------------------------------------
-// Statements.
+// Statements. Their keywords, once: the statements below are spelled with them, and the
+// compiler's lexical layer asks statement_keyword whether a line starts a statement of its own
+// (then it never continues the statement above).
 template <typename Key>
 struct keyword : seq<Key, not_at<identifier_other>> {};
+struct kw_lsystem : sor<TAO_PEGTL_STRING("lsystem"), TAO_PEGTL_STRING("Lsystem")> {};
+struct kw_define : TAO_PEGTL_STRING("define") {};
+struct kw_derivation : TAO_PEGTL_STRING("derivation") {};
+struct kw_axiom : sor<TAO_PEGTL_STRING("axiom"), TAO_PEGTL_STRING("Axiom")> {};
+struct kw_seed : TAO_PEGTL_STRING("seed") {};
+struct kw_angle : TAO_PEGTL_STRING("angle") {};
+struct kw_ignore : TAO_PEGTL_STRING("ignore") {};
+struct kw_consider : TAO_PEGTL_STRING("consider") {};
+struct kw_module : TAO_PEGTL_STRING("module") {};
+struct kw_include : TAO_PEGTL_STRING("include") {};
+// "homomorphism" is cpfg's word for interpretation.
+struct section_name : sor<TAO_PEGTL_STRING("productions"), TAO_PEGTL_STRING("interpretation"),
+                          TAO_PEGTL_STRING("homomorphism"), TAO_PEGTL_STRING("decomposition")> {};
+struct kw_maximum : TAO_PEGTL_STRING("maximum") {};
+struct kw_endlsystem : TAO_PEGTL_STRING("endlsystem") {};
+struct kw_tropism : TAO_PEGTL_STRING("tropism") {};
+template <typename... Keys>
+struct any_keyword : sor<keyword<Keys>...> {};
+struct statement_keyword : any_keyword<kw_lsystem, kw_define, kw_derivation, kw_axiom, kw_seed,
+                                       kw_angle, kw_ignore, kw_consider, kw_module, kw_include,
+                                       section_name, kw_maximum, kw_endlsystem, kw_tropism> {};
+
 struct colon : one<':'> {};
 struct statement_colon : seq<ws, colon, ws> {};
 
 struct name_required : seq<name> {};
 // cpfg numbers its L-systems ("Lsystem: 1"), so a name may also be a number.
 struct lsystem_name : plus<identifier_other> {};
-struct lsystem_statement
-    : seq<keyword<sor<TAO_PEGTL_STRING("lsystem"), TAO_PEGTL_STRING("Lsystem")>>, statement_colon,
-          lsystem_name> {};
+struct lsystem_statement : seq<keyword<kw_lsystem>, statement_colon, lsystem_name> {};
 
 struct equals : one<'='> {};
 struct table_close : one<']'> {};
 struct table : seq<one<'['>, ws, list<expr_required, comma>, ws, table_close> {};
 struct define_value : sor<table, expr> {};
 struct define_value_required : seq<define_value> {};
-struct define_statement : seq<keyword<TAO_PEGTL_STRING("define")>, ws, name_required, ws, equals,
-                              ws, define_value_required> {};
+struct define_statement
+    : seq<keyword<kw_define>, ws, name_required, ws, equals, ws, define_value_required> {};
 
 struct derivation_length_statement
-    : seq<keyword<TAO_PEGTL_STRING("derivation")>, plus<blank>, keyword<TAO_PEGTL_STRING("length")>,
-          statement_colon, expr_required> {};
-struct axiom_statement : seq<keyword<sor<TAO_PEGTL_STRING("axiom"), TAO_PEGTL_STRING("Axiom")>>,
-                             statement_colon, module_sequence> {};
-struct seed_statement : seq<keyword<TAO_PEGTL_STRING("seed")>, statement_colon, expr_required> {};
-struct angle_statement : seq<keyword<TAO_PEGTL_STRING("angle")>, statement_colon, expr_required> {};
+    : seq<keyword<kw_derivation>, plus<blank>, keyword<TAO_PEGTL_STRING("length")>, statement_colon,
+          expr_required> {};
+struct axiom_statement : seq<keyword<kw_axiom>, statement_colon, module_sequence> {};
+struct seed_statement : seq<keyword<kw_seed>, statement_colon, expr_required> {};
+struct angle_statement : seq<keyword<kw_angle>, statement_colon, expr_required> {};
 
 struct symbol_list : plus<ws, symbol> {};
 struct symbol_list_required : seq<symbol_list> {};
-struct ignore_statement
-    : seq<keyword<TAO_PEGTL_STRING("ignore")>, statement_colon, symbol_list_required> {};
-struct consider_statement
-    : seq<keyword<TAO_PEGTL_STRING("consider")>, statement_colon, symbol_list_required> {};
+struct ignore_statement : seq<keyword<kw_ignore>, statement_colon, symbol_list_required> {};
+struct consider_statement : seq<keyword<kw_consider>, statement_colon, symbol_list_required> {};
 
 struct declared_module : seq<module_name, opt<formals>> {};
 struct declared_module_required : seq<declared_module> {};
 struct module_statement
-    : seq<keyword<TAO_PEGTL_STRING("module")>, plus<blank>, list<declared_module_required, comma>> {
-};
+    : seq<keyword<kw_module>, plus<blank>, list<declared_module_required, comma>> {};
 
 struct string_close : one<'"'> {};
 struct string_body : star<not_one<'"', '\n'>> {};
 struct string_literal : seq<one<'"'>, string_body, string_close> {};
 struct string_required : seq<string_literal> {};
-struct include_statement : seq<keyword<TAO_PEGTL_STRING("include")>, ws, string_required> {};
+struct include_statement : seq<keyword<kw_include>, ws, string_required> {};
 
-// "homomorphism" is cpfg's word for interpretation.
-struct section_name : sor<TAO_PEGTL_STRING("productions"), TAO_PEGTL_STRING("interpretation"),
-                          TAO_PEGTL_STRING("homomorphism"), TAO_PEGTL_STRING("decomposition")> {};
 struct section_statement : seq<keyword<section_name>, ws, colon> {};
 struct maximum_depth_statement
-    : seq<keyword<TAO_PEGTL_STRING("maximum")>, plus<blank>, keyword<TAO_PEGTL_STRING("depth")>,
-          statement_colon, expr_required> {};
-struct end_statement : keyword<TAO_PEGTL_STRING("endlsystem")> {};
+    : seq<keyword<kw_maximum>, plus<blank>, keyword<TAO_PEGTL_STRING("depth")>, statement_colon,
+          expr_required> {};
+struct end_statement : keyword<kw_endlsystem> {};
 
 // tropism: X Y Z, E      (commas between X, Y and Z are optional)
 struct tropism_value : seq<opt<one<'-'>, ws>, sor<number, name>> {};
 struct tropism_value_required : seq<tropism_value> {};
 struct tropism_separator : sor<comma, plus<space>> {};
 struct tropism_comma : seq<ws, one<','>, ws> {};
-struct tropism_statement
-    : seq<keyword<TAO_PEGTL_STRING("tropism")>, statement_colon, tropism_value_required,
-          tropism_separator, tropism_value_required, tropism_separator, tropism_value_required,
-          tropism_comma, tropism_value_required> {};
+struct tropism_statement : seq<keyword<kw_tropism>, statement_colon, tropism_value_required,
+                               tropism_separator, tropism_value_required, tropism_separator,
+                               tropism_value_required, tropism_comma, tropism_value_required> {};
 
 struct statement : sor<lsystem_statement, define_statement, derivation_length_statement,
                        axiom_statement, seed_statement, angle_statement, ignore_statement,
