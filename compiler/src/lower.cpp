@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "lsys/ir/turtle_alphabet.hpp"
 #include "passes.hpp"
 
 namespace lsys::passes {
@@ -23,6 +24,11 @@ class Lowering {
     auto [it, inserted] = ids_.try_emplace(key, static_cast<ir::SymbolId>(p_.symbols.size()));
     if (inserted) p_.symbols.push_back(ir::Symbol{name, key.second});
     return it->second;
+  }
+
+  // The symbol of a structural turtle module ('[', ']', '%'), which takes no parameters.
+  ir::SymbolId structural(ir::TurtleAction action) {
+    return symbol(std::string(ir::turtle_name(action)), 0);
   }
 
   bool constant(const ast::Expr& e, const Slots& slots) const {
@@ -72,9 +78,9 @@ class Lowering {
     }
     p_.decomposition.maximum_depth = ctx_.depth_decomposition;
     p_.interpretation.maximum_depth = ctx_.depth_interpretation;
-    p_.left_bracket = symbol("[", 0);
-    p_.right_bracket = symbol("]", 0);
-    p_.cut = symbol("%", 0);
+    p_.left_bracket = structural(ir::TurtleAction::Push);
+    p_.right_bracket = structural(ir::TurtleAction::Pop);
+    p_.cut = structural(ir::TurtleAction::Cut);
     for (ir::RuleSet* set : {&p_.productions, &p_.decomposition, &p_.interpretation}) {
       set->by_symbol.assign(p_.symbols.size(), {});
       for (std::uint32_t i = 0; i < set->rules.size(); ++i)
@@ -86,7 +92,7 @@ class Lowering {
       for (const ast::Pattern& s : list->symbols) named.insert(s.name);
       for (ir::SymbolId s = 0; s < p_.symbols.size(); ++s) {
         const std::string& n = p_.symbols[s].name;
-        if (n == "[" || n == "]") continue;
+        if (s == p_.left_bracket || s == p_.right_bracket) continue;
         p_.skipped_in_context[s] = (named.count(n) != 0) != list->consider;
       }
     }

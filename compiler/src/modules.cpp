@@ -1,20 +1,21 @@
 // Pass "modules": one arity per module name, balanced brackets, valid predecessors.
 #include <fmt/format.h>
 
+#include "lsys/ir/turtle_alphabet.hpp"
 #include "passes.hpp"
 
 namespace lsys::passes {
 
-bool is_turtle_symbol(std::string_view name) {
-  static constexpr std::string_view kSymbols = "+-&^\\/|$!;'~{.}FfGg";
-  if (name.size() == 1) return kSymbols.find(name[0]) != std::string_view::npos;
-  return !name.empty() && name[0] == '@';
-}
-
 namespace {
 
-bool is_structural(std::string_view name) {
-  return name == "[" || name == "]" || name == "%";
+// Whether a module is the turtle symbol of `action`.
+bool is(std::string_view name, ir::TurtleAction action) {
+  const ir::TurtleSymbol* t = ir::find_turtle_symbol(name);
+  return t != nullptr && t->action == action;
+}
+
+bool is_bracket(std::string_view name) {
+  return is(name, ir::TurtleAction::Push) || is(name, ir::TurtleAction::Pop);
 }
 
 class ModuleCheck {
@@ -23,7 +24,7 @@ class ModuleCheck {
 
   void declare(const ast::Pattern& p) {
     auto arity = static_cast<std::uint32_t>(p.formals.size());
-    if (is_structural(p.name) || is_turtle_symbol(p.name)) {
+    if (ir::is_turtle_name(p.name)) {
       ctx_.diagnostics.error(p.span,
                              fmt::format("'{}' is a turtle module and cannot be declared", p.name));
       return;
@@ -36,13 +37,14 @@ class ModuleCheck {
 
   void use(const std::string& name, std::size_t count, Span span) {
     auto arity = static_cast<std::uint32_t>(count);
-    if (is_structural(name)) {
+    // The turtle's modules take any parameters, but the structural ones none.
+    if (const ir::TurtleSymbol* t = ir::find_turtle_symbol(name); t && t->structural) {
       if (arity != 0)
         ctx_.diagnostics.error(span,
                                fmt::format("'{}' takes no parameters, found {}", name, arity));
       return;
     }
-    if (is_turtle_symbol(name)) return;
+    if (ir::is_turtle_name(name)) return;
     auto [it, inserted] = ctx_.arities.emplace(name, Context::Arity{arity, span, false});
     if (inserted || it->second.arity == arity) return;
     ctx_.diagnostics.error(
@@ -56,8 +58,8 @@ class ModuleCheck {
     std::vector<Span> open;
     for (const ast::Module& m : modules) {
       use(m.name, m.args.size(), m.span);
-      if (m.name == "[") open.push_back(m.span);
-      if (m.name == "]") {
+      if (is(m.name, ir::TurtleAction::Push)) open.push_back(m.span);
+      if (is(m.name, ir::TurtleAction::Pop)) {
         if (open.empty())
           ctx_.diagnostics.error(m.span, "']' without a matching '['");
         else
@@ -79,10 +81,10 @@ class ModuleCheck {
 
   void production(const ast::Production& p) {
     for (const ast::Pattern& l : p.left)
-      if (l.name == "[" || l.name == "]")
+      if (is_bracket(l.name))
         ctx_.diagnostics.error(l.span, fmt::format("a left context cannot contain '{}'", l.name));
     patterns(p.left);
-    if (p.predecessor.name == "[" || p.predecessor.name == "]")
+    if (is_bracket(p.predecessor.name))
       ctx_.diagnostics.error(p.predecessor.span,
                              fmt::format("'{}' cannot be rewritten", p.predecessor.name));
     else

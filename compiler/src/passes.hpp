@@ -90,6 +90,4 @@ void probabilities(Context& ctx);
 // lower: needs every check above to have passed; produces the Program.
 ir::Program lower(const Context& ctx);
 
-bool is_turtle_symbol(std::string_view name);
-
 }  // namespace lsys::passes

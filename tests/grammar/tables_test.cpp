@@ -1,6 +1,7 @@
 // The grammar's single lists against what reads them: the statement keywords (the lexical
 // layer's "does this line start a statement"), the rule-keyed syntax errors, and the turtle
 // alphabet of lsys/ir/turtle_alphabet.hpp that the grammar's turtle_symbol spells out.
+#include <cctype>
 #include <string>
 
 #include <doctest/doctest.h>
@@ -8,6 +9,7 @@
 
 #include "lsys/grammar/errors.hpp"
 #include "lsys/grammar/grammar.hpp"
+#include "lsys/ir/turtle_alphabet.hpp"
 
 namespace {
 
@@ -56,4 +58,24 @@ TEST_CASE("grammar: a syntax error names the rule that failed") {
   CHECK(fails_at<g::close_paren>("axiom: F(1"));
   CHECK(fails_at<g::arrow_required>("F G"));
   CHECK_FALSE(fails_at<g::close_paren>("axiom: F )"));
+}
+
+TEST_CASE("grammar: turtle_symbol spells exactly the non-letter symbols of the turtle alphabet") {
+  // Every character: the grammar's one-character turtle symbols are the table's.
+  for (int c = 1; c < 256; ++c) {
+    const std::string one(1, static_cast<char>(c));
+    const lsys::ir::TurtleSymbol* t = lsys::ir::find_turtle_symbol(one);
+    INFO(c);
+    CHECK(starts_with<pegtl::seq<g::turtle_symbol, pegtl::eof>>(one) ==
+          (t != nullptr && std::isalpha(c) == 0));
+  }
+  // And every symbol of the table, letters and '@' names too, is one module of the grammar.
+  for (const lsys::ir::TurtleSymbol& t : lsys::ir::kTurtleAlphabet) {
+    const std::string name(t.name);
+    INFO(name);
+    CHECK(starts_with<pegtl::seq<g::symbol, pegtl::eof>>(name));
+    CHECK(lsys::ir::is_turtle_name(name));
+  }
+  CHECK(starts_with<pegtl::seq<g::at_name, pegtl::eof>>(std::string(1, lsys::ir::kTurtlePrefix) +
+                                                        "Ab"));
 }

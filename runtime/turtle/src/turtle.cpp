@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "lsys/ir/memory.hpp"
+#include "lsys/ir/turtle_alphabet.hpp"
 
 namespace lsys::turtle {
 
@@ -15,53 +16,7 @@ namespace {
 
 using geom::Vec3;
 
-enum class Op : std::uint8_t {
-  None,
-  Draw,
-  Move,
-  TurnLeft,
-  TurnRight,
-  PitchDown,
-  PitchUp,
-  RollLeft,
-  RollRight,
-  TurnAround,
-  RollHorizontal,
-  Push,
-  Pop,
-  Width,
-  Colour,
-  NextColour,
-  PolygonStart,
-  PolygonVertex,
-  PolygonEnd,
-  Leaf,
-  Sphere
-};
-
-Op op_of(const std::string& name) {
-  if (name == "F" || name == "G") return Op::Draw;
-  if (name == "f" || name == "g") return Op::Move;
-  if (name == "+") return Op::TurnLeft;
-  if (name == "-") return Op::TurnRight;
-  if (name == "&") return Op::PitchDown;
-  if (name == "^") return Op::PitchUp;
-  if (name == "\\") return Op::RollLeft;
-  if (name == "/") return Op::RollRight;
-  if (name == "|") return Op::TurnAround;
-  if (name == "$") return Op::RollHorizontal;
-  if (name == "[") return Op::Push;
-  if (name == "]") return Op::Pop;
-  if (name == "!") return Op::Width;
-  if (name == ";") return Op::Colour;
-  if (name == "'") return Op::NextColour;
-  if (name == "{") return Op::PolygonStart;
-  if (name == ".") return Op::PolygonVertex;
-  if (name == "}") return Op::PolygonEnd;
-  if (name == "~") return Op::Leaf;
-  if (name == "@O") return Op::Sphere;
-  return Op::None;
-}
+using A = ir::TurtleAction;
 
 struct State {
   Vec3 position{0, 0, 0};
@@ -97,16 +52,17 @@ class Turtle {
         o_(o),
         angle_(o.angle.value_or(p.angle)),
         max_elements_(o.max_elements ? o.max_elements : default_max_elements()) {
-    ops_.reserve(p.symbols.size());
-    for (const ir::Symbol& s : p.symbols) ops_.push_back(op_of(s.name));
+    alphabet_.reserve(p.symbols.size());
+    for (const ir::Symbol& s : p.symbols) alphabet_.push_back(ir::find_turtle_symbol(s.name));
     state_.width = o.width * o.width_scale;
     state_.colour = palette(0);
     if (p.has_tropism) tropism_ = Vec3(p.tropism[0], p.tropism[1], p.tropism[2]);
   }
 
   void module(ir::SymbolId sym, const double* args, std::size_t position) {
-    const Op op = ops_[sym];
-    if (op == Op::None) return;
+    const ir::TurtleSymbol* symbol = alphabet_[sym];
+    // Not a turtle module, or '%', which the rewriter acts on and the turtle passes over.
+    if (symbol == nullptr || symbol->action == A::Cut) return;
     const std::uint32_t n = p_.symbols[sym].arity;
     for (std::uint32_t k = 0; k < n; ++k)
       if (!std::isfinite(args[k]))
@@ -116,43 +72,43 @@ class Turtle {
             p_.symbols[sym].name, position, o_.derivation_step, args[k]));
     auto arg = [&](double fallback) { return n > 0 ? args[0] : fallback; };
     geom::Frame& f = state_.frame;
-    switch (op) {
-      case Op::Draw: draw(arg(o_.step)); break;
-      case Op::Move: move(arg(o_.step)); break;
-      case Op::TurnLeft: rotate(f.heading, f.left, arg(angle_)); break;
-      case Op::TurnRight: rotate(f.heading, f.left, -arg(angle_)); break;
-      case Op::PitchDown: rotate(f.heading, f.up, -arg(angle_)); break;
-      case Op::PitchUp: rotate(f.heading, f.up, arg(angle_)); break;
-      case Op::RollLeft: rotate(f.left, f.up, arg(angle_)); break;
-      case Op::RollRight: rotate(f.left, f.up, -arg(angle_)); break;
-      case Op::TurnAround: rotate(f.heading, f.left, 180); break;
-      case Op::RollHorizontal: roll_horizontal(); break;
-      case Op::Push:
+    switch (symbol->action) {
+      case A::Draw: draw(arg(o_.step)); break;
+      case A::Move: move(arg(o_.step)); break;
+      case A::TurnLeft: rotate(f.heading, f.left, arg(angle_)); break;
+      case A::TurnRight: rotate(f.heading, f.left, -arg(angle_)); break;
+      case A::PitchDown: rotate(f.heading, f.up, -arg(angle_)); break;
+      case A::PitchUp: rotate(f.heading, f.up, arg(angle_)); break;
+      case A::RollLeft: rotate(f.left, f.up, arg(angle_)); break;
+      case A::RollRight: rotate(f.left, f.up, -arg(angle_)); break;
+      case A::TurnAround: rotate(f.heading, f.left, 180); break;
+      case A::RollHorizontal: roll_horizontal(); break;
+      case A::Push:
         stack_.push_back(state_);
         state_.in_new_branch = true;
         break;
-      case Op::Pop:
+      case A::Pop:
         if (stack_.empty())
           throw TurtleError(fmt::format("']' at position {} closes no '['", position));
         state_ = stack_.back();
         stack_.pop_back();
         break;
-      case Op::Width: state_.width = n > 0 ? args[0] * o_.width_scale : state_.width * 0.7; break;
-      case Op::Colour: colour(args, n); break;
-      case Op::NextColour: state_.colour = palette(++state_.colour_index); break;
-      case Op::PolygonStart: polygons_.push_back({{state_.position}, state_.colour}); break;
-      case Op::PolygonVertex: vertex(); break;
-      case Op::PolygonEnd:
+      case A::Width: state_.width = n > 0 ? args[0] * o_.width_scale : state_.width * 0.7; break;
+      case A::Colour: colour(args, n); break;
+      case A::NextColour: state_.colour = palette(++state_.colour_index); break;
+      case A::PolygonStart: polygons_.push_back({{state_.position}, state_.colour}); break;
+      case A::PolygonVertex: vertex(); break;
+      case A::PolygonEnd:
         if (polygons_.empty())
           throw TurtleError(fmt::format("'}}' at position {} closes no '{{'", position));
         if (polygons_.back().vertices.size() >= 3) add(geometry_.polygons, polygons_.back());
         polygons_.pop_back();
         break;
-      case Op::Leaf: leaf(arg(1)); break;
-      case Op::Sphere:
+      case A::Leaf: leaf(arg(1)); break;
+      case A::Sphere:
         add(geometry_.spheres, geom::Sphere{state_.position, arg(state_.width) / 2, state_.colour});
         break;
-      case Op::None: break;
+      case A::Cut: break;
     }
     if (!state_.position.allFinite() || !std::isfinite(state_.width))
       throw TurtleError(fmt::format(
@@ -169,8 +125,8 @@ class Turtle {
   template <typename T>
   void add(std::vector<T>& v, T x) {
     if (++elements_ > max_elements_)
-      throw TurtleError(fmt::format("the geometry would have more than {} elements, the limit",
-                                    max_elements_));
+      throw TurtleError(
+          fmt::format("the geometry would have more than {} elements, the limit", max_elements_));
     v.push_back(std::move(x));
   }
 
@@ -262,7 +218,7 @@ class Turtle {
   const ir::Program& p_;
   const Options& o_;
   double angle_;
-  std::vector<Op> ops_;
+  std::vector<const ir::TurtleSymbol*> alphabet_;  // per symbol; null: not the turtle's
   std::optional<Vec3> tropism_;
   State state_;
   std::vector<State> stack_;
