@@ -15,4 +15,4 @@ add_library(lsys_extractor
 add_library(lsys::extractor ALIAS lsys_extractor)
 target_include_directories(lsys_extractor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lsys_extractor PUBLIC lsys::compiler lsys::ir Eigen3::Eigen
-  PRIVATE fmt::fmt Threads::Threads lsys_warnings)
+  PRIVATE lsys::turtle fmt::fmt Threads::Threads lsys_warnings)

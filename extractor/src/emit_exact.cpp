@@ -13,8 +13,8 @@
 //
 // so derivation step i draws the segments that start in layer i, and the derivation length
 // is the number of layers (the last step retires the tips). The turn and pitch of a piece are
-// relative to the turtle's frame, which the emitter follows with the turtle's own rotation
-// math (runtime/turtle/src/turtle.cpp), module by module in the order the turtle reads them.
+// relative to the turtle's frame, which the emitter follows with the turtle's own frame code
+// (lsys/turtle/frame.hpp), module by module in the order the turtle reads them.
 // Values are rounded to 1e-6 (degrees, the cloud's units); each piece is aimed at its
 // measured end from where the rounded turtle stands, so rounding does not add up. A width is
 // the diameter at the piece's end node, which is where lsys::scan::truth_skeleton puts it.
@@ -25,6 +25,8 @@
 #include "emit_support.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/ir/error.hpp"
+#include "lsys/ir/turtle_alphabet.hpp"
+#include "lsys/turtle/frame.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -37,34 +39,23 @@ using emit::var;
 
 constexpr int kDecimals = 6;
 
-// The turtle's position and frame, moved exactly as lsys::turtle moves them.
+// The turtle's position and frame, moved by lsys::turtle's own frame code.
 struct Turtle {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  Eigen::Vector3d heading{0, 0, 1}, left{-1, 0, 0}, up{0, -1, 0};
+  geom::Frame frame;
 
-  static void rotate(Eigen::Vector3d& a, Eigen::Vector3d& b, double degrees) {
-    double r = degrees * M_PI / 180.0, c = std::cos(r), s = std::sin(r);
-    Eigen::Vector3d na = a * c + b * s;
-    Eigen::Vector3d nb = b * c - a * s;
-    a = na;
-    b = nb;
-  }
   // What the turtle does after every turtle module.
-  void orthonormalize() {
-    heading.normalize();
-    up = heading.cross(left).normalized();
-    left = up.cross(heading).normalized();
-  }
+  void orthonormalize() { turtle::orthonormalize(frame); }
   void turn(double degrees) {  // +(a)
-    rotate(heading, left, degrees);
+    turtle::turn(frame, ir::TurtleAction::TurnLeft, degrees);
     orthonormalize();
   }
   void pitch_down(double degrees) {  // &(a)
-    rotate(heading, up, -degrees);
+    turtle::turn(frame, ir::TurtleAction::PitchDown, degrees);
     orthonormalize();
   }
   void forward(double length) {  // F(l)
-    position += heading * length;
+    position += frame.heading * length;
     orthonormalize();
   }
 };
@@ -114,7 +105,7 @@ class Regrowth {
       const std::size_t i = first_[c] + m - 1;
       const SkeletonNode& end = tree_.skeleton[path[m]];
       const Eigen::Vector3d d = end.position - root_ - t.position;
-      const double x = d.dot(t.heading), y = d.dot(t.left), z = d.dot(t.up);
+      const double x = d.dot(t.frame.heading), y = d.dot(t.frame.left), z = d.dot(t.frame.up);
       if (d.norm() > 1e-12) {
         pieces_.turn[i] = emit::fixed(std::atan2(y, x) * 180 / M_PI, kDecimals);
         pieces_.pitch[i] = emit::fixed(std::atan2(-z, std::hypot(x, y)) * 180 / M_PI, kDecimals);

@@ -2,6 +2,7 @@
 // segments, tropism, bounding boxes, and which way the ABOP plants lean.
 #include <cmath>
 
+#include "lsys/turtle/frame.hpp"
 #include "lsys/turtle/turtle.hpp"
 #include "support.hpp"
 
@@ -52,6 +53,23 @@ TEST_CASE("turtle: each rotation on hand-computed cases") {
   CHECK(near(end_of("+(30) F"), Vec3(-0.5, 0, std::sqrt(3) / 2)));
   // The default angle comes from 'angle:'.
   CHECK(near(turtle("angle: 90\naxiom: +F\n").segments[0].end, Vec3(-1, 0, 0)));
+}
+
+TEST_CASE("turtle: its frame code (frame.hpp) is exactly what interpret does") {
+  // The exact emitter follows the turtle with these functions, so they must agree to the bit.
+  using A = lsys::ir::TurtleAction;
+  lsys::geom::Geometry g = turtle("axiom: +(30) &(20) \\(10) -(5) ^(7) /(3) | $ F\n");
+  lsys::geom::Frame f;
+  const std::pair<A, double> moves[] = {
+      {A::TurnLeft, 30}, {A::PitchDown, 20}, {A::RollLeft, 10},  {A::TurnRight, 5},
+      {A::PitchUp, 7},   {A::RollRight, 3},  {A::TurnAround, 0}, {A::RollHorizontal, 0}};
+  for (const auto& [action, degrees] : moves) {
+    lsys::turtle::turn(f, action, degrees);
+    lsys::turtle::orthonormalize(f);
+  }
+  CHECK(g.segments.at(0).frame_start.heading == f.heading);
+  CHECK(g.segments.at(0).frame_start.left == f.left);
+  CHECK(g.segments.at(0).frame_start.up == f.up);
 }
 
 TEST_CASE("turtle: $ rolls so that L is horizontal") {

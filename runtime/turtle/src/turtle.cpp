@@ -9,6 +9,7 @@
 
 #include "lsys/ir/memory.hpp"
 #include "lsys/ir/turtle_alphabet.hpp"
+#include "lsys/turtle/frame.hpp"
 
 namespace lsys::turtle {
 
@@ -27,23 +28,6 @@ struct State {
   std::int32_t last = geom::kNone;  // the segment that ends where the turtle stands
   bool in_new_branch = false;       // a '[' since `last`
 };
-
-// Rotates a and b (both perpendicular to the axis) by `degrees` in their plane: a turns
-// toward b.
-void rotate(Vec3& a, Vec3& b, double degrees) {
-  double r = degrees * M_PI / 180.0, c = std::cos(r), s = std::sin(r);
-  Vec3 na = a * c + b * s;
-  Vec3 nb = b * c - a * s;
-  a = na;
-  b = nb;
-}
-
-// Keeps the frame orthonormal after many rotations.
-void orthonormalize(geom::Frame& f) {
-  f.heading.normalize();
-  f.up = f.heading.cross(f.left).normalized();
-  f.left = f.up.cross(f.heading).normalized();
-}
 
 class Turtle {
  public:
@@ -75,14 +59,14 @@ class Turtle {
     switch (symbol->action) {
       case A::Draw: draw(arg(o_.step)); break;
       case A::Move: move(arg(o_.step)); break;
-      case A::TurnLeft: rotate(f.heading, f.left, arg(angle_)); break;
-      case A::TurnRight: rotate(f.heading, f.left, -arg(angle_)); break;
-      case A::PitchDown: rotate(f.heading, f.up, -arg(angle_)); break;
-      case A::PitchUp: rotate(f.heading, f.up, arg(angle_)); break;
-      case A::RollLeft: rotate(f.left, f.up, arg(angle_)); break;
-      case A::RollRight: rotate(f.left, f.up, -arg(angle_)); break;
-      case A::TurnAround: rotate(f.heading, f.left, 180); break;
-      case A::RollHorizontal: roll_horizontal(); break;
+      case A::TurnLeft:
+      case A::TurnRight:
+      case A::PitchDown:
+      case A::PitchUp:
+      case A::RollLeft:
+      case A::RollRight:
+      case A::TurnAround:
+      case A::RollHorizontal: turn(f, symbol->action, arg(angle_)); break;
       case A::Push:
         stack_.push_back(state_);
         state_.in_new_branch = true;
@@ -173,15 +157,6 @@ class Turtle {
     state_.frame.heading = r * state_.frame.heading;
     state_.frame.left = r * state_.frame.left;
     state_.frame.up = r * state_.frame.up;
-  }
-
-  // '$': L becomes horizontal, L = (V x H) / |V x H| with V = +Z.
-  void roll_horizontal() {
-    geom::Frame& f = state_.frame;
-    Vec3 l = Vec3(0, 0, 1).cross(f.heading);
-    if (l.norm() < 1e-9) return;
-    f.left = l.normalized();
-    f.up = f.heading.cross(f.left);
   }
 
   void colour(const double* args, std::uint32_t n) {
