@@ -252,32 +252,35 @@ class Builder {
     }
     if (n.is_type<g::maximum_depth_statement>()) return ast::MaximumDepth{expr(child(0))};
     if (n.is_type<g::end_statement>()) return ast::EndLsystem{};
-    if (n.is_type<g::tropism_statement>()) {
-      ast::Tropism t;
-      ast::Expr* slots[] = {&t.x, &t.y, &t.z, &t.e};
-      for (std::size_t i = 0; i < 4; ++i) {
-        const pt::node& v = child(i);
-        std::string text = v.string();
-        bool negative = text[0] == '-';
-        std::size_t b = negative ? text.find_first_not_of(" \t\n", 1) : 0;
-        std::string value = text.substr(b);
-        ast::Expr e = std::isalpha(static_cast<unsigned char>(value[0]))
-                          ? ast::Expr::make_variable(value, span(v))
-                          : ast::Expr::make_number(std::strtod(value.c_str(), nullptr), span(v));
-        if (std::isdigit(static_cast<unsigned char>(value[0])) || value[0] == '.') e.text = value;
-        if (negative) {
-          ast::Expr u;
-          u.kind = ast::Expr::Kind::Unary;
-          u.text = "-";
-          u.span = span(v);
-          u.args.push_back(std::move(e));
-          e = std::move(u);
-        }
-        *slots[i] = std::move(e);
-      }
-      return t;
-    }
+    if (n.is_type<g::tropism_statement>()) return tropism(n);
     return production(n);
+  }
+
+  // tropism: X Y Z, E      (each value a number or a name, with an optional '-')
+  ast::Tropism tropism(const pt::node& n) const {
+    ast::Tropism t;
+    ast::Expr* slots[] = {&t.x, &t.y, &t.z, &t.e};
+    for (std::size_t i = 0; i < 4; ++i) {
+      const pt::node& v = *n.children.at(i);
+      std::string text = v.string();
+      bool negative = text[0] == '-';
+      std::size_t b = negative ? text.find_first_not_of(" \t\n", 1) : 0;
+      std::string value = text.substr(b);
+      ast::Expr e = std::isalpha(static_cast<unsigned char>(value[0]))
+                        ? ast::Expr::make_variable(value, span(v))
+                        : ast::Expr::make_number(std::strtod(value.c_str(), nullptr), span(v));
+      if (std::isdigit(static_cast<unsigned char>(value[0])) || value[0] == '.') e.text = value;
+      if (negative) {
+        ast::Expr u;
+        u.kind = ast::Expr::Kind::Unary;
+        u.text = "-";
+        u.span = span(v);
+        u.args.push_back(std::move(e));
+        e = std::move(u);
+      }
+      *slots[i] = std::move(e);
+    }
+    return t;
   }
 
  private:
