@@ -75,6 +75,9 @@ struct expr : conditional {};
 // Modules. A name run ("FF", "Apex") is split into modules by the compiler, which knows the
 // declared multi-letter names; '@' followed by letters is one module.
 struct arrow : sor<string<'-', '-', '>'>, string<'-', '>'>, utf8::one<U'\u2192'>> {};
+// The one-character turtle symbols that are not letters: those of the turtle alphabet
+// (lsys/ir/turtle_alphabet.hpp), spelled here because grammar/ includes nothing of ours;
+// tests/grammar/tables_test.cpp fails if the two differ.
 struct turtle_symbol : one<'+', '-', '&', '^', '\\', '/', '|', '$', '[', ']', '!', ';', '\'', '{',
                            '}', '.', '~', '%'> {};
 struct at_name : seq<one<'@'>, plus<alpha>> {};
