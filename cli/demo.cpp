@@ -1,6 +1,7 @@
 // lsys demo, the main job: grow a tree of the benchmark set, scan it with the virtual laser
-// scanner, extract its skeleton and grammars from the cloud, measure the extraction against
-// the true skeleton, and render "cloud | reconstruction" side by side.
+// scanner, extract its skeleton and grammars from the cloud (reconstruct), measure the
+// extraction against the true skeleton, and render "cloud | reconstruction" side by side.
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -20,6 +21,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Reconstructs `cloud` as `c` says and writes what it names, as `lsys extract` does.
+extract::Reconstruction extract_to(const core::PointCloud& cloud, const ExtractCommand& c) {
+  const auto start = std::chrono::steady_clock::now();
+  extract::ReconstructOptions o;
+  o.mode = c.mode;
+  o.skeleton = c.options;
+  o.source = c.cloud;
+  extract::Reconstruction r = extract::reconstruct(cloud, o);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.report["seconds"] = seconds;
+  write_reconstruction(r, cloud, c);
+  std::cerr << summary(c.output, cloud, r, seconds);
+  return r;
+}
+
 int run_demo(const std::string& dir) {
   const fs::path tree = fs::path(trees_dir()) / "honda.lsys";
   const fs::path out(dir);
@@ -33,23 +50,29 @@ int run_demo(const std::string& dir) {
   scan.truth = at("truth.csv");
   scan.geometry.tube_sides = 24;
   scan.options.noise_sigma = 0.002;
-  if (int status = run_scan(scan)) return status;
+  Compilation program;
+  if (auto status = compile(scan.file, {}, program)) return *status;
+  const Scanned scanned = scan_tree(*program.program, scan);
+  write_scan(scanned, scan);
 
+  // The cloud as `extract` reads it: the file just written, so that the demo measures what a
+  // user of `lsys scan` and `lsys extract` gets.
+  const core::PointCloud cloud = read_input_cloud(scan.output, {});
   ExtractCommand extract;
   extract.cloud = scan.output;
   extract.output = at("tree-exact.lsys");
   extract.mode = extract::Mode::Exact;
   extract.skeleton = at("skeleton.csv");
   extract.report = at("report-exact.json");
-  if (int status = run_extract(extract)) return status;
+  const extract::Reconstruction exact = extract_to(cloud, extract);
   extract.output = at("tree.lsys");
   extract.mode = extract::Mode::Compact;
   extract.tables = at("tables");
   extract.report = at("report.json");
-  if (int status = run_extract(extract)) return status;
+  extract_to(cloud, extract);
 
   const skeleton::Comparison k =
-      skeleton::compare(skeleton::read_csv(scan.truth), skeleton::read_csv(extract.skeleton), 0.02);
+      skeleton::compare(scanned.truth, extract::file_skeleton(exact.tree, cloud), 0.02);
   std::cout << fmt::format(
       "  against the true skeleton (tol 2 cm): length recall {:.3f}, precision {:.3f}, fork "
       "recall {:.3f}, median radius error {:.3f}\n",

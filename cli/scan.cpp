@@ -60,18 +60,25 @@ int run_scan(const ScanCommand& c) {
   check_output("--truth", c.truth, {c.file});
   Compilation comp;
   if (auto status = compile(c.file, c.geometry.derive.compile_options(), comp)) return *status;
-  const ir::Program& p = *comp.program;
+  write_scan(scan_tree(*comp.program, c), c);
+  return kOk;
+}
+
+Scanned scan_tree(const ir::Program& p, const ScanCommand& c) {
   geom::Geometry g = geometry_of(p, c.geometry, p.derivation_length);
   scan::FoliageOptions f = c.foliage;
   f.seed = p.seed;
   mesh::Mesh m = mesh::build(scan::with_foliage(g, f), mesh_options(c.geometry));
   scan::ScanOptions o = c.options;
   o.seed = p.seed;  // --seed drives the derivation and the scanner's noise alike
-  scan::Cloud cloud = scan::scan(m, o);
+  return {scan::scan(m, o), turtle::skeleton_of(g)};
+}
+
+void write_scan(const Scanned& s, const ScanCommand& c) {
   try {
     Outputs out;
-    out.write(c.output, [&] { scan::write_cloud(cloud, c.output); });
-    out.write(c.truth, [&] { scan::write_truth_csv(turtle::skeleton_of(g), c.truth); });
+    out.write(c.output, [&] { scan::write_cloud(s.cloud, c.output); });
+    out.write(c.truth, [&] { scan::write_truth_csv(s.truth, c.truth); });
     out.keep();
   } catch (const std::runtime_error& e) {
     throw IoError(e.what());
@@ -79,9 +86,8 @@ int run_scan(const ScanCommand& c) {
   std::cerr << fmt::format(
       "{}: {} points from {} stations ({} rays in {:.2f} s); {}: the true "
       "skeleton\n",
-      c.output, cloud.xyz.size() / 3, c.options.stations, cloud.stats.rays, cloud.stats.seconds,
-      c.truth);
-  return kOk;
+      c.output, s.cloud.xyz.size() / 3, c.options.stations, s.cloud.stats.rays,
+      s.cloud.stats.seconds, c.truth);
 }
 
 Command make_scan() {

@@ -16,4 +16,13 @@ struct ScanCommand {
 };
 int run_scan(const ScanCommand& c);
 
+// What run_scan does after compiling, for the demo too: the tree grown, meshed and scanned
+// (the cloud and its true skeleton), and those written with the one-line summary.
+struct Scanned {
+  scan::Cloud cloud;
+  core::Skeleton truth;
+};
+Scanned scan_tree(const ir::Program& p, const ScanCommand& c);
+void write_scan(const Scanned& s, const ScanCommand& c);
+
 }  // namespace lsys::cli

@@ -1,7 +1,8 @@
-// Fuzz target: the extractor on tiny clouds. The first byte picks the slicing and whether the
-// layer interval is left to the extractor; the rest are points, three signed 16-bit
-// coordinates of a millimetre each. A cloud with no tree may be refused (lsys::core::InputError); a
-// grammar that is written must compile with no diagnostic at all and be formatted.
+// Fuzz target: the extractor's one call, reconstruct (both modes, the exact grammar grown
+// again), on tiny clouds. The first byte picks the slicing and whether the layer interval is
+// left to the extractor; the rest are points, three signed 16-bit coordinates of a millimetre
+// each. A cloud with no tree may be refused (lsys::core::InputError); a grammar that is
+// written must compile with no diagnostic at all and be formatted.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -11,8 +12,7 @@
 
 #include "lsys/compiler/compile.hpp"
 #include "lsys/compiler/printer.hpp"
-#include "lsys/extractor/emit.hpp"
-#include "lsys/extractor/skeletonize.hpp"
+#include "lsys/extractor/reconstruct.hpp"
 
 namespace {
 
@@ -40,17 +40,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::memcpy(c, data + i, sizeof c);
     cloud.points.emplace_back(c[0] * 0.001f, c[1] * 0.001f, c[2] * 0.001f);
   }
-  lsys::extract::Options o;
-  o.slicing = selector % 2 == 0 ? lsys::extract::Slicing::Geodesic : lsys::extract::Slicing::Height;
-  if ((selector / 2) % 4 != 0) o.interval = 0.01 * ((selector / 2) % 4);
-  o.threads = 1;
-  try {
-    lsys::extract::Tree tree = lsys::extract::skeletonize(cloud, o);
-    lsys::extract::build_topology(tree);
-    const lsys::extract::Provenance from{"fuzz.xyz", cloud.points.size(), {}};
-    check_clean(lsys::extract::text(lsys::extract::exact_grammar(tree, from)));
-    check_clean(lsys::extract::text(lsys::extract::compact_grammar(tree, from)));
-  } catch (const lsys::core::InputError&) {
+  lsys::extract::ReconstructOptions o;
+  o.skeleton.slicing =
+      selector % 2 == 0 ? lsys::extract::Slicing::Geodesic : lsys::extract::Slicing::Height;
+  if ((selector / 2) % 4 != 0) o.skeleton.interval = 0.01 * ((selector / 2) % 4);
+  o.skeleton.threads = 1;
+  o.source = "fuzz.xyz";
+  for (lsys::extract::Mode mode : {lsys::extract::Mode::Exact, lsys::extract::Mode::Compact}) {
+    o.mode = mode;
+    try {
+      check_clean(lsys::extract::reconstruct(cloud, o).text);
+    } catch (const lsys::core::InputError&) {
+    }
   }
   return 0;
 }
