@@ -103,7 +103,7 @@ class Regrowth {
     const std::vector<std::size_t>& path = tree_.segments[c - 1].path;
     for (std::size_t m = 1; m < path.size(); ++m) {
       const std::size_t i = first_[c] + m - 1;
-      const SkeletonNode& end = tree_.skeleton[path[m]];
+      const core::SkeletonNode& end = tree_.skeleton[path[m]];
       const Eigen::Vector3d d = end.position - root_ - t.position;
       const double x = d.dot(t.frame.heading), y = d.dot(t.frame.left), z = d.dot(t.frame.up);
       if (d.norm() > 1e-12) {

@@ -50,12 +50,9 @@ Json regrowth(const std::string& text, const Tree& tree, double tol) {
   o.derive.steps = c.program->derivation_length;
   const grow::Grown r = grow::grow(*c.program, o);
   const core::Skeleton grown = turtle::skeleton_of(r.geometry);
-  core::Skeleton measured;
+  core::Skeleton measured{tree.skeleton};
   const Eigen::Vector3d root = tree.skeleton.front().position;
-  for (std::size_t i = 0; i < tree.skeleton.size(); ++i)
-    measured.nodes.push_back({static_cast<std::int64_t>(i),
-                              static_cast<std::int64_t>(tree.skeleton[i].parent),
-                              tree.skeleton[i].position - root, tree.skeleton[i].radius});
+  for (core::SkeletonNode& n : measured.nodes) n.position -= root;
   skeleton::Comparison k = skeleton::compare(measured, grown, tol);
   return {{"tolerance", tol},         {"modules", r.stats.modules}, {"recall", k.recall},
           {"precision", k.precision}, {"hausdorff", k.hausdorff},   {"fork_recall", k.fork_recall}};
@@ -135,12 +132,8 @@ Reconstruction reconstruct(const core::PointCloud& cloud, const ReconstructOptio
 }
 
 core::Skeleton file_skeleton(const Tree& tree, const core::PointCloud& cloud) {
-  core::Skeleton s;
-  for (std::size_t i = 0; i < tree.skeleton.size(); ++i) {
-    const SkeletonNode& n = tree.skeleton[i];
-    s.nodes.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(n.parent),
-                       core::to_file_frame(cloud, n.position), n.radius});
-  }
+  core::Skeleton s{tree.skeleton};
+  for (core::SkeletonNode& n : s.nodes) n.position = core::to_file_frame(cloud, n.position);
   return s;
 }
 

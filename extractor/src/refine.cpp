@@ -33,9 +33,9 @@ constexpr double kTipRingRadii = 2;
 
 // Keeps the nodes not removed, renumbered in order; a kept node's parent is its nearest kept
 // ancestor.
-void compact(std::vector<SkeletonNode>& s, const std::vector<char>& removed) {
+void compact(std::vector<core::SkeletonNode>& s, const std::vector<char>& removed) {
   std::vector<std::ptrdiff_t> index(s.size(), -1);
-  std::vector<SkeletonNode> out;
+  std::vector<core::SkeletonNode> out;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (removed[i]) continue;
     std::ptrdiff_t p = s[i].parent;
@@ -43,6 +43,7 @@ void compact(std::vector<SkeletonNode>& s, const std::vector<char>& removed) {
       p = s[static_cast<std::size_t>(p)].parent;
     index[i] = static_cast<std::ptrdiff_t>(out.size());
     out.push_back(s[i]);
+    out.back().id = index[i];
     out.back().parent = p < 0 ? -1 : index[static_cast<std::size_t>(p)];
   }
   s = std::move(out);
@@ -50,7 +51,7 @@ void compact(std::vector<SkeletonNode>& s, const std::vector<char>& removed) {
 
 }  // namespace
 
-std::size_t parent_of(const std::vector<SkeletonNode>& s, std::size_t i) {
+std::size_t parent_of(const std::vector<core::SkeletonNode>& s, std::size_t i) {
   return static_cast<std::size_t>(s[i].parent);
 }
 
@@ -70,7 +71,7 @@ Vec line_direction(const std::vector<Vec>& pts, Vec& mean) {
 // or narrow by leaves or shade do not move them.
 constexpr int kMedianReach = 3;
 
-std::vector<double> chain_medians(const std::vector<SkeletonNode>& s,
+std::vector<double> chain_medians(const std::vector<core::SkeletonNode>& s,
                                   const std::vector<std::vector<std::size_t>>& children) {
   std::vector<double> radius(s.size());
   std::vector<double> window;
@@ -100,7 +101,7 @@ std::vector<double> chain_medians(const std::vector<SkeletonNode>& s,
 // sections, which may be fitted small.
 constexpr std::size_t kCapReach = 10;
 
-double largest_ancestor(const std::vector<SkeletonNode>& s, std::size_t i) {
+double largest_ancestor(const std::vector<core::SkeletonNode>& s, std::size_t i) {
   double largest = 0;
   for (std::size_t a = i, k = 0; k < kCapReach && s[a].parent >= 0; ++k) {
     a = parent_of(s, a);
@@ -109,14 +110,14 @@ double largest_ancestor(const std::vector<SkeletonNode>& s, std::size_t i) {
   return largest;
 }
 
-std::vector<std::vector<std::size_t>> child_lists(const std::vector<SkeletonNode>& s) {
+std::vector<std::vector<std::size_t>> child_lists(const std::vector<core::SkeletonNode>& s) {
   std::vector<std::vector<std::size_t>> c(s.size());
   for (std::size_t i = 1; i < s.size(); ++i)
     if (s[i].parent >= 0) c[parent_of(s, i)].push_back(i);
   return c;
 }
 
-std::size_t prune_twigs(std::vector<SkeletonNode>& s, double min_length) {
+std::size_t prune_twigs(std::vector<core::SkeletonNode>& s, double min_length) {
   std::size_t pruned = 0;
   for (bool again = true; again;) {
     again = false;
@@ -159,7 +160,7 @@ std::size_t prune_twigs(std::vector<SkeletonNode>& s, double min_length) {
   return pruned;
 }
 
-void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shift) {
+void place_forks(std::vector<core::SkeletonNode>& s, std::size_t span, double max_shift) {
   const auto children = child_lists(s);
   std::vector<char> removed(s.size(), 0);
   for (std::size_t f = 1; f < s.size(); ++f) {
@@ -211,7 +212,7 @@ void place_forks(std::vector<SkeletonNode>& s, std::size_t span, double max_shif
   compact(s, removed);
 }
 
-void straighten_tips(std::vector<SkeletonNode>& s, std::size_t span) {
+void straighten_tips(std::vector<core::SkeletonNode>& s, std::size_t span) {
   const auto children = child_lists(s);
   std::vector<std::size_t> chain;
   for (std::size_t tip = 1; tip < s.size(); ++tip) {
@@ -239,7 +240,7 @@ void straighten_tips(std::vector<SkeletonNode>& s, std::size_t span) {
   }
 }
 
-void smooth(std::vector<SkeletonNode>& s, int iterations, double measured) {
+void smooth(std::vector<core::SkeletonNode>& s, int iterations, double measured) {
   const auto children = child_lists(s);
   auto interior = [&](std::size_t i) { return i > 0 && children[i].size() == 1; };
   for (int it = 0; it < iterations; ++it) {
@@ -297,7 +298,7 @@ constexpr std::size_t kTipSpan = 4;
 // Stretches refitted over 2.5 layers (a few sections either side of a node).
 constexpr double kStretchLayers = 2.5;
 
-std::size_t refine_skeleton(std::vector<SkeletonNode>& s, const Plane& ground, double zmin,
+std::size_t refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground, double zmin,
                             const Scales& scales, const core::PointCloud& cloud,
                             const std::vector<std::uint32_t>& kept, unsigned threads) {
   // The root goes down its axis to the lowest point of the stem.

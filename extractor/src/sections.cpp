@@ -302,11 +302,11 @@ FineSkeleton fit_sections(Slices& slices, const PointSource& from, const Graph& 
   out.tree.skeleton.resize(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) {
     const Cluster& c = slices.clusters[order[k]];
-    SkeletonNode& node = out.tree.skeleton[k];
+    core::SkeletonNode& node = out.tree.skeleton[k];
     node.position = sections[k].center;
     node.radius = sections[k].radius;
-    node.parent = c.parent == kNone ? -1 : static_cast<std::ptrdiff_t>(index[c.parent]);
-    node.slice = c.layer;
+    node.id = static_cast<std::int64_t>(k);
+    node.parent = c.parent == kNone ? -1 : static_cast<std::int64_t>(index[c.parent]);
     out.closed += sections[k].closed;
   }
   out.sections = sections.size();

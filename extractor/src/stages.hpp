@@ -196,7 +196,7 @@ std::vector<std::uint32_t> kept_points(const Voxels& vox, const std::vector<char
 // The fine skeleton refined: the root taken down its axis to the stem's lowest point
 // (`zmin` above `ground`), spurious twigs pruned, forks placed, smoothed, tips straightened
 // and stretches refitted to the `kept` points of `cloud`. Returns the twigs pruned.
-std::size_t refine_skeleton(std::vector<SkeletonNode>& s, const Plane& ground, double zmin,
+std::size_t refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground, double zmin,
                             const Scales& scales, const core::PointCloud& cloud,
                             const std::vector<std::uint32_t>& kept, unsigned threads);
 

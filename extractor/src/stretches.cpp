@@ -52,7 +52,7 @@ double segment_distance(const Vec& p, const Vec& a, const Vec& b) {
 }
 
 // The ends of edge i: from node i's parent to i.
-std::pair<Vec, Vec> edge_ends(const std::vector<SkeletonNode>& s, std::size_t i) {
+std::pair<Vec, Vec> edge_ends(const std::vector<core::SkeletonNode>& s, std::size_t i) {
   return {s[parent_of(s, i)].position, s[i].position};
 }
 
@@ -64,7 +64,7 @@ constexpr std::uint32_t kNoEdge = std::numeric_limits<std::uint32_t>::max();
 class EdgeCells {
  public:
   template <class Reach>
-  EdgeCells(const std::vector<SkeletonNode>& s, const std::vector<std::size_t>& edges,
+  EdgeCells(const std::vector<core::SkeletonNode>& s, const std::vector<std::size_t>& edges,
             Reach&& reach)
       : s_(s), reach_(s.size(), 0) {
     lo_ = Vec::Constant(std::numeric_limits<double>::infinity());
@@ -108,7 +108,7 @@ class EdgeCells {
     return ((p - lo_) / cell_).array().floor().cast<int>();
   }
 
-  const std::vector<SkeletonNode>& s_;
+  const std::vector<core::SkeletonNode>& s_;
   std::vector<double> reach_;
   double cell_ = 0;
   Vec lo_;
@@ -116,7 +116,7 @@ class EdgeCells {
 };
 
 // The unit direction of edge i (zero when its ends coincide).
-Vec edge_direction(const std::vector<SkeletonNode>& s, std::size_t i) {
+Vec edge_direction(const std::vector<core::SkeletonNode>& s, std::size_t i) {
   const auto [a, b] = edge_ends(s, i);
   const Vec d = b - a;
   return d.norm() > 0 ? Vec(d / d.norm()) : Vec::Zero();
@@ -131,7 +131,7 @@ struct EdgePoints {
   std::vector<Vec> owned;
 };
 
-EdgePoints edge_points(const std::vector<SkeletonNode>& s,
+EdgePoints edge_points(const std::vector<core::SkeletonNode>& s,
                        const std::vector<Eigen::Vector3f>& cloud,
                        const std::vector<std::uint32_t>& points, const StretchFit& o,
                        unsigned threads) {
@@ -168,7 +168,7 @@ EdgePoints edge_points(const std::vector<SkeletonNode>& s,
 // The straight stretch around node i into `stretch`: i, then its ancestors up to half
 // `window` while the chain turns less than `straight` (a cosine), then its children the same
 // way, each time the one that turns least.
-void stretch_around(const std::vector<SkeletonNode>& s,
+void stretch_around(const std::vector<core::SkeletonNode>& s,
                     const std::vector<std::vector<std::size_t>>& children, std::size_t i,
                     double window, double straight, std::vector<std::size_t>& stretch) {
   stretch.assign(1, i);
@@ -195,7 +195,7 @@ void stretch_around(const std::vector<SkeletonNode>& s,
 // A thick branch's sections sit off its axis where they hold part of its ring (one side
 // shaded, or arms meeting at a fork): node `at` moves onto the cylinder's axis. NaN when it
 // stays.
-Vec onto_axis(const std::vector<Vec>& pts, const Vec& mean, const Vec& axis, const SkeletonNode& at,
+Vec onto_axis(const std::vector<Vec>& pts, const Vec& mean, const Vec& axis, const core::SkeletonNode& at,
               double spacing) {
   const Vec stay = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
   Cylinder c{mean, axis, at.radius};
@@ -210,7 +210,7 @@ Vec onto_axis(const std::vector<Vec>& pts, const Vec& mean, const Vec& axis, con
 // own. Range noise scatters the points about the surface, and their mean distance from the
 // axis grows by about the scatter's square over the diameter: the radius is taken back by
 // the points' robust scatter (1.4826 median absolute deviations).
-double thin_radius(const std::vector<Vec>& pts, const Vec& axis, const SkeletonNode& at,
+double thin_radius(const std::vector<Vec>& pts, const Vec& axis, const core::SkeletonNode& at,
                    double spacing, std::vector<double>& off) {
   Vec centroid = Vec::Zero();
   for (const Vec& p : pts) centroid += p;
@@ -228,7 +228,7 @@ double thin_radius(const std::vector<Vec>& pts, const Vec& axis, const SkeletonN
 
 }  // namespace
 
-void refit_stretches(std::vector<SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
+void refit_stretches(std::vector<core::SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
                      const std::vector<std::uint32_t>& points, const StretchFit& o,
                      unsigned threads) {
   const std::size_t n = s.size();

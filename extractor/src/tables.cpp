@@ -37,7 +37,7 @@ std::string node_table(const Tree& tree, const ToFile& to_file) {
   std::string out = "node,parent,children,x,y,z,radius,layer\n";
   auto name = [&](std::size_t i) { return node_name(tree.nodes[i]); };
   for (const TopoNode& n : tree.nodes) {
-    const SkeletonNode& s = tree.skeleton[n.skeleton];
+    const core::SkeletonNode& s = tree.skeleton[n.skeleton];
     const Eigen::Vector3d p = to_file(s.position);
     fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{}\n", node_name(n),
                    n.parent < 0 ? "" : name(static_cast<std::size_t>(n.parent)),

@@ -2,13 +2,14 @@
 // with their parameters F_ij(d, l, r, a), from the fine skeleton.
 //
 // The topological nodes are the root, the forks (2 or more children), the tips and the
-// joints (SkeletonNode::joint); a skeleton node with one child is otherwise a point of a
+// joints (Tree::joints); a skeleton node with one child is otherwise a point of a
 // segment's path. Nodes are numbered breadth first: layer by layer and, within a layer, by
 // their parent's serial, then by the skeleton index of the first node of their path. That is
 // the order of the paper's Tables 1-3: N3.1, N3.2 and N3.3 are the children of N2.1 in turn.
 // Every node but the root ends exactly one segment, so segment k ends at node k + 1 and the
 // segments come in the same order; a segment's layer is its start node's, and its serial
 // counts the segments that start in that layer.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -24,7 +25,7 @@ using Children = std::vector<std::vector<std::size_t>>;
 
 // The children of every skeleton node, in index order. Throws std::invalid_argument when
 // node 0 is not the root or a parent index is out of range.
-Children skeleton_children(const std::vector<SkeletonNode>& skeleton) {
+Children skeleton_children(const std::vector<core::SkeletonNode>& skeleton) {
   Children children(skeleton.size());
   for (std::size_t k = 0; k < skeleton.size(); ++k) {
     const std::ptrdiff_t p = skeleton[k].parent;
@@ -38,7 +39,8 @@ Children skeleton_children(const std::vector<SkeletonNode>& skeleton) {
 }
 
 bool topological(const Tree& tree, const Children& children, std::size_t k) {
-  return k == 0 || children[k].size() != 1 || tree.skeleton[k].joint;
+  return k == 0 || children[k].size() != 1 ||
+         std::binary_search(tree.joints.begin(), tree.joints.end(), k);
 }
 
 // The skeleton path from `from` through its child `first` to the next topological node.

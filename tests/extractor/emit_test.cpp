@@ -21,15 +21,17 @@
 
 using namespace lsys;
 using namespace lsys::extract;
+using lsys::core::SkeletonNode;
 using Eigen::Vector3d;
 
 namespace {
 
 std::size_t add(Tree& t, std::size_t parent, const Vector3d& p, double r) {
   SkeletonNode n;
+  n.id = static_cast<std::int64_t>(t.skeleton.size());
   n.position = p;
   n.radius = r;
-  n.parent = static_cast<std::ptrdiff_t>(parent);
+  n.parent = static_cast<std::int64_t>(parent);
   t.skeleton.push_back(n);
   return t.skeleton.size() - 1;
 }
@@ -53,7 +55,7 @@ std::size_t arm(Tree& t, std::size_t from, Vector3d dir, const Vector3d& axis, d
 // arm and a leader, which ends in a K fork: a drooping arm, and two arms ending in Y forks.
 Tree curved_tree() {
   Tree t;
-  t.skeleton.push_back(SkeletonNode{{1.5, -2, 0.3}, 0.1, -1, 0, false});
+  t.skeleton.push_back(SkeletonNode{0, -1, {1.5, -2, 0.3}, 0.1});
   const std::size_t a = arm(t, 0, {0, 0, 1}, {1, 0, 0}, 1, 10, 0.1, 0.1, 0.08);
   arm(t, a, {1, 0, 0}, {0, 0, 1}, 2, 8, 0.1, 0.03, 0.02);  // horizontal, curving sideways
   const std::size_t b = arm(t, a, {0.2, 0.1, 1}, {0, 1, 0}, 1.5, 8, 0.1, 0.07, 0.06);
@@ -99,7 +101,7 @@ struct Generator {
 
 Tree generated_tree() {
   Generator g;
-  g.tree.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.2, -1, 0, false});
+  g.tree.skeleton.push_back(SkeletonNode{0, -1, {0, 0, 0}, 0.2});
   g.grow(0, {0, 0, 1}, 2, 0.2, 2, true);
   build_topology(g.tree);
   return g.tree;
@@ -129,18 +131,15 @@ geom::Geometry regrow(const ir::Program& p, std::uint32_t steps) {
 
 // The measured skeleton, moved so that its root is at the origin.
 lsys::core::Skeleton as_skeleton(const Tree& t) {
-  lsys::core::Skeleton s;
-  for (std::size_t k = 0; k < t.skeleton.size(); ++k)
-    s.nodes.push_back({static_cast<std::int64_t>(k), t.skeleton[k].parent,
-                       t.skeleton[k].position - t.skeleton[0].position, t.skeleton[k].radius});
+  lsys::core::Skeleton s{t.skeleton};
+  for (SkeletonNode& n : s.nodes) n.position -= t.skeleton[0].position;
   return s;
 }
 
 // The topology of what the turtle drew.
 Tree topology_of(const geom::Geometry& g) {
   Tree t;
-  for (const lsys::core::SkeletonNode& n : turtle::skeleton_of(g).nodes)
-    t.skeleton.push_back(SkeletonNode{n.position, n.radius, n.parent, 0, false});
+  t.skeleton = turtle::skeleton_of(g).nodes;
   build_topology(t);
   return t;
 }
@@ -168,7 +167,7 @@ TEST_CASE("emit: exact grammar of a chain, literally") {
   // lsys::core::Up 1, then 1 along +Y. The first piece needs no rotation; the second, seen from the
   // frame H = Z, L = -X, U = -Y, lies along -U: a pitch down of 90 degrees.
   Tree t;
-  t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.1, -1, 0, false});
+  t.skeleton.push_back(SkeletonNode{0, -1, {0, 0, 0}, 0.1});
   add(t, add(t, 0, {0, 0, 1}, 0.1), {0, 1, 1}, 0.05);
   build_topology(t);
   const std::string text = lsys::extract::text(exact_grammar(t, kFrom));
@@ -239,7 +238,7 @@ TEST_CASE("emit: exact grammar regrows a curved, branching skeleton") {
 
 TEST_CASE("emit: exact grammar of a tree that forks at its root") {
   Tree t;
-  t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.1, -1, 0, false});
+  t.skeleton.push_back(SkeletonNode{0, -1, {0, 0, 0}, 0.1});
   arm(t, 0, {1, 0, 1}, {0, 1, 0}, 5, 6, 0.1, 0.05, 0.04);
   arm(t, 0, {-1, 0.5, 1}, {0, 1, 0}, -5, 6, 0.1, 0.05, 0.04);
   build_topology(t);
@@ -328,7 +327,7 @@ TEST_CASE("emit: compact statistics fitted apart write the same grammar") {
 // the vertical to alternate sides, each fork with a short side branch rolled 90 degrees on.
 Tree zigzag_tree() {
   Tree t;
-  t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.2, -1, 0, false});
+  t.skeleton.push_back(SkeletonNode{0, -1, {0, 0, 0}, 0.2});
   std::size_t k = add(t, 0, {0, 0, 1}, 0.2);
   const double s = std::sin(40 * M_PI / 180), c = std::cos(40 * M_PI / 180);
   for (int i = 0; i < 10; ++i) {
@@ -361,16 +360,16 @@ TEST_CASE("emit: compact grammar grows a wandering leader straight, to its measu
 
 TEST_CASE("emit: both grammars of the paper's tree") {
   Tree t;
-  t.skeleton.push_back(SkeletonNode{{0, 0, 0}, 0.5, -1, 0, false});
+  t.skeleton.push_back(SkeletonNode{0, -1, {0, 0, 0}, 0.5});
   const std::size_t n21 = add(t, add(t, 0, {0, 0, 2}, 0.45), {0, 0, 4}, 0.4);
   const std::size_t n31 = add(t, n21, {-3, 0, 8}, 0.3);
-  t.skeleton[n31].joint = true;
+  t.joints.push_back(n31);
   add(t, n21, {0, 0, 6}, 0.2);
   const std::size_t n33 = add(t, n21, {3, 0, 8}, 0.25);
   const std::size_t n41 = add(t, n31, {-3, 0, 10}, 0.2);
   add(t, n33, {7, 0, 8}, 0.1);
   const std::size_t n43 = add(t, n33, {3, 0, 11}, 0.2);
-  t.skeleton[n43].joint = true;
+  t.joints.push_back(n43);
   for (const Vector3d& p : {Vector3d(-6, 0, 14), Vector3d(-3, 0, 12), Vector3d(0, 0, 14)})
     add(t, n41, p, 0.1);
   add(t, n43, {3, 0, 12}, 0.1);

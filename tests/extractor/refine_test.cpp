@@ -12,7 +12,7 @@
 
 namespace {
 
-using lsys::extract::SkeletonNode;
+using lsys::core::SkeletonNode;
 
 std::vector<SkeletonNode> chain(const std::vector<double>& radii) {
   std::vector<SkeletonNode> s;
@@ -128,7 +128,7 @@ TEST_CASE("refine: a refitted twig is no thicker than what carries it") {
   for (std::size_t i = 0; i < s.size(); ++i) s[i].position.z() = 0.02 * static_cast<double>(i);
   const Eigen::Vector3d top = s.back().position, d(std::sin(1.05), 0, std::cos(1.05));
   for (int k = 1; k <= 10; ++k) {
-    lsys::extract::SkeletonNode n;
+    SkeletonNode n;
     n.position = top + 0.02 * k * d;
     n.radius = 0.002;
     n.parent = static_cast<std::ptrdiff_t>(s.size()) - 1;

@@ -59,13 +59,7 @@ std::size_t forks_with(const Tree& t, std::size_t children) {
   return n;
 }
 
-lsys::core::Skeleton as_skeleton(const Tree& t) {
-  lsys::core::Skeleton s;
-  for (std::size_t i = 0; i < t.skeleton.size(); ++i)
-    s.nodes.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(t.skeleton[i].parent),
-                       t.skeleton[i].position, t.skeleton[i].radius});
-  return s;
-}
+lsys::core::Skeleton as_skeleton(const Tree& t) { return {t.skeleton}; }
 
 // A polyline skeleton from a root, for comparisons: each arm a list of points after `from`.
 struct Truth {

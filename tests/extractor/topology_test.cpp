@@ -1,6 +1,7 @@
 // The topology of a skeleton (topological nodes, segments, layers, serials, parameters) and
 // the paper's Tables 1-3 as written by write_tables. Expected values are derived by hand in
 // the comments beside them.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 
 namespace fs = std::filesystem;
 using namespace lsys::extract;
+using lsys::core::SkeletonNode;
 using Eigen::Vector3d;
 
 namespace {
@@ -28,7 +30,8 @@ std::size_t add(Tree& t, std::ptrdiff_t parent, const Vector3d& p, double r, boo
   n.position = p;
   n.radius = r;
   n.parent = parent;
-  n.joint = joint;
+  n.id = static_cast<std::int64_t>(t.skeleton.size());
+  if (joint) t.joints.push_back(t.skeleton.size());
   t.skeleton.push_back(n);
   return t.skeleton.size() - 1;
 }
@@ -249,7 +252,8 @@ TEST_CASE("topology: the paper's tree gives its Tables 1-3") {
 
 TEST_CASE("topology: a path node is not a topological node unless it is a joint") {
   Tree t = paper_tree();
-  t.skeleton[3].joint = false;  // N3.1: now a path node of a segment from N2.1 to N4.1
+  t.joints.erase(std::find(t.joints.begin(), t.joints.end(), 3));  // N3.1: now a path node
+  // of a segment from N2.1 to N4.1
   build_topology(t);
   CHECK(t.nodes.size() == 11);
   CHECK(t.segments[0].children.size() == 3);

@@ -12,15 +12,9 @@
 
 #include <Eigen/Core>
 
-namespace lsys::extract {
+#include "lsys/core/skeleton.hpp"
 
-struct SkeletonNode {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  double radius = 0;
-  std::ptrdiff_t parent = -1;  // index in Tree::skeleton; -1 for the root
-  int slice = 0;               // geodesic or height layer the cross-section came from
-  bool joint = false;          // a topological node even with one child (e.g. a lost twig)
-};
+namespace lsys::extract {
 
 // A node of Table 1: the root, a fork (2 or more children), a tip or a joint.
 struct TopoNode {
@@ -48,7 +42,12 @@ struct Segment {
 };
 
 struct Tree {
-  std::vector<SkeletonNode> skeleton;
+  // The fine skeleton: one node per cross-section, its id its index and its parent its
+  // parent's index; node 0 is the root.
+  std::vector<core::SkeletonNode> skeleton;
+  // Skeleton nodes that are topological nodes even with one child (e.g. where a twig was
+  // lost), in increasing order.
+  std::vector<std::size_t> joints;
   std::vector<TopoNode> nodes;
   std::vector<Segment> segments;
 };
