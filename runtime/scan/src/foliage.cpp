@@ -4,7 +4,7 @@
 
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/turtle.hpp"
-#include "stream.hpp"
+#include "lsys/core/random.hpp"
 
 namespace lsys::scan {
 
@@ -17,7 +17,7 @@ geom::Geometry with_foliage(const geom::Geometry& g, const FoliageOptions& o) {
     const geom::Segment& s = g.segments[i];
     if (s.radius > o.twig_radius) continue;
     // The draws of segment i: a stream of its own, keyed by the seed and its index.
-    detail::RayStream r(o.seed, 0xf0, i);
+    core::CounterStream r(o.seed, 0xf0, i);
     std::uint64_t k = 0;
     for (int leaf = 0; leaf < o.leaves_per_twig; ++leaf) {
       const double t = r.uniform(k++);

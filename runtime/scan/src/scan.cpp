@@ -3,7 +3,7 @@
 // in (station, row) order, so the cloud does not depend on the thread count.
 #include "lsys/scan/scan.hpp"
 
-#include "stream.hpp"
+#include "lsys/core/random.hpp"
 
 #include <embree3/rtcore.h>
 
@@ -24,8 +24,7 @@
 
 namespace lsys::scan {
 
-using detail::RayStream;
-using core::splitmix64;
+using core::CounterStream;
 
 namespace {
 
@@ -255,7 +254,7 @@ struct Worker {
           if (hit == kMiss) continue;
           const std::uint64_t ray =
               static_cast<std::uint64_t>(r) * cols + static_cast<std::uint64_t>(c);
-          const RayStream random(o.seed, static_cast<std::uint64_t>(it.station), ray);
+          const CounterStream random(o.seed, static_cast<std::uint64_t>(it.station), ray);
           if (o.dropout > 0 && random.uniform(kDropout) < o.dropout) continue;
           double range = hit;
           if (o.mixed_pixels) {

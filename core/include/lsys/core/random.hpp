@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 namespace lsys::core {
 
@@ -40,6 +41,24 @@ class Random {
 
  private:
   std::uint64_t state_;
+};
+
+// The counter stream keyed by (seed, a, b): draw k is splitmix64(key + k), so any draw can be
+// taken without the ones before it. The scanner's draws for ray b of station a, and for
+// synthetic leaf b.
+struct CounterStream {
+  std::uint64_t key;
+  CounterStream(std::uint64_t seed, std::uint64_t a, std::uint64_t b)
+      : key(splitmix64(splitmix64(splitmix64(seed) ^ a) ^ b)) {}
+  // Uniform in [0, 1).
+  double uniform(std::uint64_t k) const {
+    return static_cast<double>(splitmix64(key + k) >> 11) * 0x1.0p-53;
+  }
+  // Standard normal, from draws k and k + 1 (Box-Muller).
+  double gaussian(std::uint64_t k) const {
+    const double u1 = uniform(k), u2 = uniform(k + 1);
+    return std::sqrt(-2 * std::log1p(-u1)) * std::cos(2 * std::numbers::pi * u2);
+  }
 };
 
 }  // namespace lsys::core
