@@ -1,6 +1,6 @@
 // The point cloud readers: every format on files written here (text, PTS, PTX, PLY in three
 // encodings, LAS 1.2 to 1.4), the malformed ones with the line or point their message must
-// name, the refused formats, and the up-axis turns.
+// name, the refused formats, the up-axis turns, and the colours.
 #include <unistd.h>
 
 #include <algorithm>
@@ -89,6 +89,8 @@ struct Las {
   std::vector<std::array<std::int32_t, 3>> points;
   std::optional<std::uint32_t> legacy;  // the 32-bit count; points.size() when unset
   std::optional<std::uint64_t> count;   // the 64-bit count (1.4); points.size() when unset
+  std::size_t colour_at = 0;            // where rgb[i], when given, goes in record i
+  std::vector<std::array<std::uint16_t, 3>> rgb;
 
   std::string bytes() const {
     const std::uint16_t header = minor >= 4 ? 375 : minor == 3 ? 235 : 227;
@@ -111,10 +113,16 @@ struct Las {
       set(155 + 8 * i, offset[i]);
     }
     if (minor >= 4) set(247, count.value_or(points.size()));
-    for (const auto& p : points) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto& p = points[i];
       std::string r;
       for (std::int32_t v : p) put(r, v);
       r.resize(record, '\x7f');
+      if (!rgb.empty()) {
+        std::string c;
+        for (std::uint16_t v : rgb[i]) put(c, v);
+        r.replace(colour_at, c.size(), c);
+      }
       h += r;
     }
     return h;
@@ -505,4 +513,87 @@ TEST_CASE("read_cloud: up Y and up X turn the file's up axis to +Z, properly and
   c = read_cloud(path, x);
   CHECK(c.points[2] == Eigen::Vector3f(0, 1, 0));   // y stays
   CHECK(c.points[3] == Eigen::Vector3f(-1, 0, 0));  // z turns to -x
+}
+
+using Colours = std::vector<std::array<float, 3>>;
+
+TEST_CASE("read_cloud: colours of text, the first point deciding, 0..1 or 0..255") {
+  TempDir dir("colours-text");
+  PointCloud c =
+      read_cloud(dir.file("a.xyz", "# a cloud\nX Y Z R G B\n1,2,3,255,0,0\n\n4 5 6 0 255 51\n"));
+  check_points(c, {{1, 2, 3}, {4, 5, 6}}, 0);
+  CHECK(c.rgb == Colours{{1, 0, 0}, {0, 1, 51 / 255.0f}});
+  // Values up to 1 are taken as they are; beyond 0..1 they are clamped.
+  c = read_cloud(dir.file("b.asc", "0 0 0 0.5 0.25 1\n1 1 1 -0.5 0 1 7\n"));
+  CHECK(c.rgb == Colours{{0.5f, 0.25f, 1}, {0, 0, 1}});
+  // One value above 1 anywhere makes the whole file 0..255.
+  c = read_cloud(dir.file("c.txt", "0 0 0 1 1 1\n1 1 1 2 0 0\n"));
+  CHECK(c.rgb == Colours{{1 / 255.0f, 1 / 255.0f, 1 / 255.0f}, {2 / 255.0f, 0, 0}});
+  // No colours: three columns, or a first point without them, or a later point without them,
+  // or a colour that is not finite.
+  CHECK(read_cloud(dir.file("d.txt", "0 0 0\n1 1 1\r\n")).rgb.empty());
+  CHECK(read_cloud(dir.file("e.xyz", "0 0 0 9\n1 1 1 1 1 1\n")).rgb.empty());
+  c = read_cloud(dir.file("f.xyz", "0 0 0 1 1 1\n1 1 1\n2 2 2 1 1 1\n"));
+  CHECK(c.points.size() == 3);
+  CHECK(c.rgb.empty());
+  CHECK(read_cloud(dir.file("g.xyz", "0 0 0 1 nan 1\n")).rgb.empty());
+  // A point dropped as invalid takes its colour with it.
+  ReadOptions skip;
+  skip.skip_invalid = true;
+  c = read_cloud(dir.file("h.xyz", "0 0 0 255 0 0\n0 nan 0 0 255 0\n1 1 1 0 0 255\n"), skip);
+  CHECK(c.rgb == Colours{{1, 0, 0}, {0, 0, 1}});
+}
+
+TEST_CASE("read_cloud: colours of ply, integers scaled by their type's maximum, floats 0..1") {
+  TempDir dir("colours-ply");
+  PointCloud c = read_cloud(
+      dir.file("f.ply",
+               "ply\nformat ascii 1.0\ncomment test\nelement vertex 2\nproperty float x\n"
+               "property float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+               "property uchar blue\nelement face 1\nproperty list uchar int vertex_indices\n"
+               "end_header\n1 2 3 255 0 0\n-1 -2 -3.5 0 0 255\n3 0 1 1\n"));
+  check_points(c, {{1, 2, 3}, {-1, -2, -3.5}}, 0);
+  CHECK(c.rgb == Colours{{1, 0, 0}, {0, 0, 1}});
+  c = read_cloud(dir.file("s.ply",
+                          "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                          "property float y\nproperty float z\nproperty ushort r\n"
+                          "property float g\nproperty char diffuse_blue\nend_header\n"
+                          "0 0 0 65535 2 -1\n"));
+  CHECK(c.rgb == Colours{{1, 1, 0}});
+  CHECK(read_cloud(dir.file("n.ply",
+                            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                            "property float y\nproperty float z\nproperty uchar red\n"
+                            "property uchar green\nend_header\n0 0 0 1 2\n"))
+            .rgb.empty());
+
+  std::string data =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\n"
+      "property double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
+      "property uchar blue\nend_header\n";
+  for (const auto& [p, rgb] :
+       {std::pair{Vector3d(0.5, 1.5, 2.5), std::array<std::uint8_t, 3>{0, 255, 0}},
+        std::pair{Vector3d(-1, 0, 1), std::array<std::uint8_t, 3>{255, 255, 255}}}) {
+    for (int k = 0; k < 3; ++k) put(data, p[k]);
+    for (std::uint8_t v : rgb) put(data, v);
+  }
+  c = read_cloud(dir.file("g.ply", data));
+  check_points(c, {{0.5, 1.5, 2.5}, {-1, 0, 1}}, 0);
+  CHECK(c.rgb == Colours{{0, 1, 0}, {1, 1, 1}});
+}
+
+TEST_CASE("read_cloud: colours of las, 16-bit or 8-bit") {
+  TempDir dir("colours-las");
+  Las las;
+  las.format = 2;
+  las.record = 26;
+  las.colour_at = 20;
+  las.points = {{0, 0, 0}, {1000, 0, 0}};
+  las.rgb = {{65535, 0, 0}, {0, 0, 13107}};
+  CHECK(read_cloud(dir.file("a.las", las.bytes())).rgb == Colours{{1, 0, 0}, {0, 0, 0.2f}});
+  las.rgb = {{255, 0, 0}, {0, 0, 51}};
+  CHECK(read_cloud(dir.file("b.las", las.bytes())).rgb == Colours{{1, 0, 0}, {0, 0, 0.2f}});
+  las.format = 0;
+  las.record = 20;
+  las.rgb.clear();
+  CHECK(read_cloud(dir.file("c.las", las.bytes())).rgb.empty());
 }

@@ -1,9 +1,16 @@
 // The PLY reader: ascii, binary_little_endian and binary_big_endian, properties of any type.
-// x, y and z are taken by name from the first 'vertex' element; the elements before it are
-// skipped row by row and those after it are not read. Messages read `path: header: what` and
+// x, y and z (and red, green and blue, see PointCloud::rgb) are taken by name from the first
+// 'vertex' element; the elements before it are skipped row by row and those after it are not
+// read. Messages read `path: header: what` and
 // `path: point N: what`.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -89,13 +96,13 @@ class Body {
         binary_(file, h.body, h.encoding),
         text_(file, h.body) {}
 
-  // Reads row `r` of `e`, storing property i into xyz[slot[i]] when slot[i] is 0-2.
-  void row(const Element& e, const std::vector<int>& slot, std::uint64_t r, double* xyz,
+  // Reads row `r` of `e`, storing property i into values[slot[i]] when slot[i] is not -1.
+  void row(const Element& e, const std::vector<int>& slot, std::uint64_t r, double* values,
            const std::string& what) {
     for (std::size_t i = 0; i < e.properties.size(); ++i) {
       const Property& p = e.properties[i];
       if (slot[i] >= 0) {  // never a list
-        xyz[slot[i]] = value(p.type, r, e, what);
+        values[slot[i]] = value(p.type, r, e, what);
         continue;
       }
       std::uint64_t items = 1;
@@ -156,6 +163,69 @@ class Body {
   Ascii text_;
 };
 
+// Where a vertex row's values go: property i into slot[i], 0-2 for x y z, 3-5 for red green
+// blue (which are left out unless all three are there); -1 for the others.
+struct Slots {
+  static constexpr int kValues = 6;
+  std::vector<int> slot;
+  std::array<Type, 3> colour_type{};
+  bool coloured = false;
+};
+
+// The first property of `v` that is no list and has one of `names`, or none.
+std::optional<std::size_t> find(const Element& v, std::initializer_list<std::string_view> names) {
+  for (std::size_t i = 0; i < v.properties.size(); ++i) {
+    const Property& p = v.properties[i];
+    if (!p.list && std::find(names.begin(), names.end(), p.name) != names.end()) return i;
+  }
+  return std::nullopt;
+}
+
+Slots slots_of(const Element& v, const std::string& path) {
+  Slots s;
+  s.slot.assign(v.properties.size(), -1);
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::string_view name = axis == 0 ? "x" : axis == 1 ? "y" : "z";
+    const std::optional<std::size_t> i = find(v, {name});
+    if (!i) fail(fmt::format("{}: header: the vertex element has no '{}' property", path, name));
+    s.slot[*i] = axis;
+  }
+  const std::optional<std::size_t> colour[3] = {find(v, {"red", "r", "diffuse_red"}),
+                                                find(v, {"green", "g", "diffuse_green"}),
+                                                find(v, {"blue", "b", "diffuse_blue"})};
+  s.coloured = colour[0] && colour[1] && colour[2];
+  for (int c = 0; c < 3 && s.coloured; ++c) {
+    s.slot[*colour[c]] = 3 + c;
+    s.colour_type[c] = v.properties[*colour[c]].type;
+  }
+  return s;
+}
+
+// The full scale of a colour of type t: the largest value of an integer type, 1 for floats.
+double full_scale(Type t) {
+  switch (t) {
+    case Type::I8: return std::numeric_limits<std::int8_t>::max();
+    case Type::U8: return std::numeric_limits<std::uint8_t>::max();
+    case Type::I16: return std::numeric_limits<std::int16_t>::max();
+    case Type::U16: return std::numeric_limits<std::uint16_t>::max();
+    case Type::I32: return std::numeric_limits<std::int32_t>::max();
+    case Type::U32: return std::numeric_limits<std::uint32_t>::max();
+    case Type::F32:
+    case Type::F64: break;
+  }
+  return 1;
+}
+
+// The colour of a vertex row's values, false when one of them is not finite.
+bool colour_of(const Slots& s, const double* values, Sink::Rgb& rgb) {
+  for (int c = 0; c < 3; ++c) {
+    const double v = values[3 + c] / full_scale(s.colour_type[c]);
+    if (!std::isfinite(v)) return false;
+    rgb[c] = static_cast<float>(std::clamp(v, 0.0, 1.0));
+  }
+  return true;
+}
+
 }  // namespace
 
 void read_ply(MappedFile& file, Sink& sink) {
@@ -167,21 +237,12 @@ void read_ply(MappedFile& file, Sink& sink) {
   }
   if (vertex == h.elements.size()) fail(fmt::format("{}: header: no vertex element", path));
   const Element& v = h.elements[vertex];
-  std::vector<int> slot(v.properties.size(), -1);
+  const Slots slots = slots_of(v, path);
   std::size_t row_size = 0;  // bytes of a binary row without its lists' items
-  for (int axis = 0; axis < 3; ++axis) {
-    const char* name = axis == 0 ? "x" : axis == 1 ? "y" : "z";
-    std::size_t i = 0;
-    while (i < v.properties.size() && (v.properties[i].list || v.properties[i].name != name)) ++i;
-    if (i == v.properties.size()) {
-      fail(fmt::format("{}: header: the vertex element has no '{}' property", path, name));
-    }
-    slot[i] = axis;
-  }
   for (const Property& p : v.properties) row_size += size_of(p.list ? p.count_type : p.type);
 
   Body body(file, h);
-  double ignored[3];
+  double ignored[Slots::kValues];
   for (std::size_t e = 0; e < vertex; ++e) {
     if (h.elements[e].properties.empty()) continue;  // rows of nothing
     const std::vector<int> none(h.elements[e].properties.size(), -1);
@@ -195,9 +256,11 @@ void read_ply(MappedFile& file, Sink& sink) {
   sink.reserve(static_cast<std::size_t>(std::min(v.count, fit)));
   const std::string point = "point";
   for (std::uint64_t r = 0; r < v.count; ++r) {
-    double xyz[3];
-    body.row(v, slot, r, xyz, point);
-    if (const char* why = sink.add({xyz[0], xyz[1], xyz[2]}))
+    double values[Slots::kValues];
+    body.row(v, slots.slot, r, values, point);
+    Sink::Rgb rgb;
+    const bool has_rgb = slots.coloured && colour_of(slots, values, rgb);
+    if (const char* why = sink.add({values[0], values[1], values[2]}, has_rgb ? &rgb : nullptr))
       fail(fmt::format("{}: point {}: {}", path, r + 1, why));
   }
   if (vertex + 1 == h.elements.size() && body.more(row_size)) {

@@ -84,7 +84,7 @@ void Sink::set_origin(const Eigen::Vector3d& origin) {
   has_origin_ = true;
 }
 
-const char* Sink::add(const Eigen::Vector3d& p) {
+const char* Sink::add(const Eigen::Vector3d& p, const Rgb* rgb) {
   const char* why = nullptr;
   if (!p.allFinite()) {
     why = "coordinate is not finite";
@@ -97,11 +97,35 @@ const char* Sink::add(const Eigen::Vector3d& p) {
   if (why == nullptr) {
     if (cloud_.points.size() >= max_points_) return too_many_.c_str();
     cloud_.points.push_back(from_file_frame(cloud_, p).cast<float>());
+    keep_colour(rgb);
   } else if (skip_invalid_) {
     ++cloud_.skipped;
     why = nullptr;
   }
   return why;
+}
+
+void Sink::keep_colour(const Rgb* rgb) {
+  if (!colours_) return;
+  if (rgb == nullptr) {
+    colours_ = false;
+    std::vector<Rgb>().swap(cloud_.rgb);
+    return;
+  }
+  if (cloud_.rgb.empty()) cloud_.rgb.reserve(cloud_.points.capacity());
+  cloud_.rgb.push_back(*rgb);
+}
+
+float Sink::top_colour() const {
+  float top = 0;
+  for (const Rgb& c : cloud_.rgb) top = std::max({top, c[0], c[1], c[2]});
+  return top;
+}
+
+void Sink::scale_colours(float full_scale) {
+  for (Rgb& c : cloud_.rgb) {
+    for (float& v : c) v = std::clamp(v / full_scale, 0.0f, 1.0f);
+  }
 }
 
 }  // namespace io
@@ -157,6 +181,7 @@ PointCloud read_cloud(const std::string& path, const ReadOptions& options) {
   PointCloud cloud = sink.take();
   if (cloud.points.capacity() - cloud.points.size() > cloud.points.size() / 4) {
     cloud.points.shrink_to_fit();
+    cloud.rgb.shrink_to_fit();
   }
   return cloud;
 }

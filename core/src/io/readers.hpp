@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cstddef>
 #include <string>
@@ -48,9 +49,11 @@ class MappedFile {
 Eigen::Vector3d nearest_metre(const Eigen::Vector3d& p);
 
 // Collects the points: fixes the origin (the first point rounded to a metre unless given one),
-// subtracts it and turns the result so that the file's up axis is +Z.
+// subtracts it and turns the result so that the file's up axis is +Z; and their colours.
 class Sink {
  public:
+  using Rgb = std::array<float, 3>;
+
   explicit Sink(const ReadOptions& options);
 
   void set_origin(const Eigen::Vector3d& origin);
@@ -61,16 +64,26 @@ class Sink {
   // lies more than kMaxReach from the origin (where a float keeps no precision), is invalid:
   // then, unless invalid points are skipped, it returns what is wrong and the caller reports
   // where. Past ReadOptions::max_points every valid point is refused. Otherwise nullptr.
-  const char* add(const Eigen::Vector3d& p);
+  const char* add(const Eigen::Vector3d& p) { return add(p, nullptr); }
+  // The same with the point's colour, or nullptr when it has none. The cloud keeps colours
+  // while every point added has one: a point without drops them all.
+  const char* add(const Eigen::Vector3d& p, const Rgb* rgb);
   static constexpr double kMaxReach = 1e7;
+  // The largest colour value added (0 when there are none).
+  float top_colour() const;
+  // Divides every colour by `full_scale`, then clamps it to 0..1.
+  void scale_colours(float full_scale);
   PointCloud take() { return std::move(cloud_); }
 
  private:
+  void keep_colour(const Rgb* rgb);
+
   PointCloud cloud_;
   bool skip_invalid_;
   std::uint64_t max_points_;
   std::string too_many_;
   bool has_origin_ = false;
+  bool colours_ = true;  // until a point comes without one
 };
 
 // The number at the start of [first, last) (a leading '+' allowed; out-of-range values become

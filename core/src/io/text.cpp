@@ -1,7 +1,8 @@
 // The text readers: XYZ-like tables (.xyz .txt .csv .asc), Leica PTS (point counts, then
 // points) and Leica PTX (scans, each a header with its registration matrix, then a grid of
 // points with zeros for the missing returns). Fields are separated by blanks, commas or
-// semicolons; blank lines and '#' or '//' comments are skipped. Messages read `path:line: what`.
+// semicolons; blank lines and '#' or '//' comments are skipped. An XYZ table's colours are its
+// fourth to sixth columns (see PointCloud::rgb). Messages read `path:line: what`.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -110,6 +111,11 @@ void reserve_for(Sink& sink, std::uint64_t count, const Lines& lines, std::size_
   sink.reserve(already + static_cast<std::size_t>(fit));
 }
 
+// x y z r g b: the columns of a point with its colour.
+constexpr int kColourColumns = 6;
+// The full scale of colours written as bytes, 0..255.
+constexpr float kByteColour = 255;
+
 }  // namespace
 
 void read_xyz(MappedFile& file, Sink& sink) {
@@ -124,9 +130,10 @@ void read_xyz(MappedFile& file, Sink& sink) {
   std::string_view line;
   std::string first_header;
   bool data = false;
-  double v[3];
+  bool coloured = false;  // the first point decides
+  double v[kColourColumns] = {};
   while (lines.next_content(line)) {
-    Numbers n = leading_numbers(line, v, 3);
+    Numbers n = leading_numbers(line, v, coloured || !data ? kColourColumns : 3);
     if (n.count < 3) {
       if (n.text && !data) {  // a header line
         if (std::any_of(line.begin(), line.end(),
@@ -139,9 +146,16 @@ void read_xyz(MappedFile& file, Sink& sink) {
       lines.fail_here(
           fmt::format("expected x y z, found {} number{}", n.count, n.count == 1 ? "" : "s"));
     }
+    if (!data) coloured = n.count == kColourColumns;
     data = true;
-    if (const char* why = sink.add({v[0], v[1], v[2]})) lines.fail_here(why);
+    const Sink::Rgb rgb = {static_cast<float>(v[3]), static_cast<float>(v[4]),
+                           static_cast<float>(v[5])};
+    const bool has_rgb = n.count == kColourColumns && std::isfinite(v[3]) && std::isfinite(v[4]) &&
+                         std::isfinite(v[5]);
+    if (const char* why = sink.add({v[0], v[1], v[2]}, has_rgb ? &rgb : nullptr))
+      lines.fail_here(why);
   }
+  sink.scale_colours(sink.top_colour() > 1 ? kByteColour : 1);
   if (!data && !first_header.empty())
     fail(fmt::format("{}: no line of x y z numbers in {} lines of text (the first: {})",
                      lines.path(), lines.number(), first_header));

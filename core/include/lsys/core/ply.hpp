@@ -1,6 +1,6 @@
 // The PLY header (ascii, binary_little_endian and binary_big_endian 1.0) and binary values,
-// shared by every PLY reader: meshes (runtime/export), pictures of clouds (runtime/render) and
-// the extractor's clouds. Each reader reads its own elements from Header::body on.
+// shared by the two PLY readers: meshes (runtime/export) and clouds (core's read_cloud). Each
+// reader reads its own elements from Header::body on.
 #pragma once
 
 #include <bit>

@@ -1,8 +1,10 @@
-// Point clouds as every command reads them (one reader per format): XYZ/TXT/CSV/ASC, PTS, PTX, PLY and LAS. The
-// coordinates are kept as floats relative to a double-precision origin, so that UTM-sized
-// offsets lose nothing (12 bytes a point), and are turned so that Z is up.
+// Point clouds as every command reads them (one reader per format): XYZ/TXT/CSV/ASC, PTS, PTX,
+// PLY and LAS. The coordinates are kept as floats relative to a double-precision origin, so
+// that UTM-sized offsets lose nothing (12 bytes a point), and are turned so that Z is up.
+// Colours, where the file has them, take 12 bytes a point more; none where it has not.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -39,7 +41,14 @@ struct PointCloud {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   Up up = Up::Z;
   std::vector<Eigen::Vector3f> points;  // Z up, relative to origin
-  std::size_t skipped = 0;              // invalid points dropped by skip_invalid
+  // One colour a point (red, green, blue in 0..1), or none: empty unless every point read has
+  // one. Text (.xyz .txt .csv .asc): the columns after x y z when the first point has six
+  // numbers or more; values above 1 anywhere mean the file uses 0..255. PLY: the vertex
+  // properties red green blue (or r g b, diffuse_red ...), integers scaled by their type's
+  // maximum, floats taken as 0..1. LAS: the RGB of point formats 2 3 5 7 8 10, 16-bit, or 8-bit
+  // when none is above 255. Every value is clamped to 0..1.
+  std::vector<std::array<float, 3>> rgb;
+  std::size_t skipped = 0;  // invalid points dropped by skip_invalid
 };
 
 struct ReadOptions {
