@@ -26,31 +26,24 @@ bool is_cloud(const std::string& path) {
   return false;
 }
 
-// A cloud's points to draw: .xyz .txt .asc and .ply with their colours (the renderer's
-// reader), the other formats through the extractor's readers; turned so that `up` is Z.
+// A cloud's points to draw, relative to its origin and turned so that `up` is Z (as `extract
+// --up` turns it, so that it stands beside the grammar extracted from it), with its colours.
 void cloud_points(const std::string& path, core::Up up, std::vector<float>& xyz,
                   std::vector<float>& rgb) {
-  const std::string e = lower_extension(path);
-  if (e == ".xyz" || e == ".txt" || e == ".asc" || e == ".ply") {
-    render::read_points(path, xyz, rgb);
-  } else {
-    core::PointCloud cloud;
-    try {
-      cloud = core::read_cloud(path);
-    } catch (const core::CloudUnreadable& error) {
-      throw IoError(error.what());
-    }
-    for (const Eigen::Vector3f& p : cloud.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  core::ReadOptions options;
+  options.up = up;
+  core::PointCloud cloud;
+  try {
+    cloud = core::read_cloud(path, options);
+  } catch (const core::CloudUnreadable& error) {
+    throw IoError(error.what());
   }
-  if (xyz.empty()) throw render::RenderError(fmt::format("{}: the cloud has no points", path));
-  // Turned as `extract --up` turns it, so that it stands beside the grammar extracted from it.
-  core::PointCloud frame;
-  frame.up = up;
-  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) {
-    const Eigen::Vector3d p = core::from_file_frame(frame, {xyz[i], xyz[i + 1], xyz[i + 2]});
-    xyz[i] = static_cast<float>(p.x()), xyz[i + 1] = static_cast<float>(p.y());
-    xyz[i + 2] = static_cast<float>(p.z());
-  }
+  if (cloud.points.empty())
+    throw render::RenderError(fmt::format("{}: the cloud has no points", path));
+  xyz.reserve(3 * cloud.points.size());
+  for (const Eigen::Vector3f& p : cloud.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  rgb.reserve(3 * cloud.rgb.size());
+  for (const std::array<float, 3>& c : cloud.rgb) rgb.insert(rgb.end(), c.begin(), c.end());
 }
 
 std::array<float, 3> parse_colour(const std::string& s) {

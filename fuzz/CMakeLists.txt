@@ -3,7 +3,7 @@
 # program (scripts/fuzz.sh runs it).
 set(LSYS_FUZZ_TARGETS lsys cloud extract)
 set(lsys_fuzz_libs lsys::compiler lsys::grow lsys::mesh)
-set(cloud_fuzz_libs lsys::extractor lsys::render)
+set(cloud_fuzz_libs lsys::core)
 set(extract_fuzz_libs lsys::extractor lsys::compiler)
 
 foreach(t IN LISTS LSYS_FUZZ_TARGETS)

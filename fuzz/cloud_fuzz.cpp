@@ -1,10 +1,11 @@
-// Fuzz target: every point-cloud reader, the extractor's and the one `lsys render` draws clouds
-// (with their colours) from. The first byte picks the format (and the up axis and
-// --skip-invalid); the rest is written to a file of that extension and read back by both. A
-// CloudError or RenderError is a correct outcome; a point that is not finite, or anything else
-// escaping, is a finding.
+// Fuzz target: the point-cloud reader every command reads clouds with. The first byte picks
+// the format (and the up axis and --skip-invalid); the rest is written to a file of that
+// extension and read back. A CloudError is a correct outcome; a point that is not finite, a
+// colour outside 0..1 or colours that do not match the points, or anything else escaping, is
+// a finding.
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,7 +14,25 @@
 #include <string>
 
 #include "lsys/core/point_cloud.hpp"
-#include "lsys/render/render.hpp"
+
+namespace {
+
+[[noreturn]] void finding(const char* what) {
+  std::fprintf(stderr, "cloud_fuzz: %s\n", what);
+  std::abort();
+}
+
+void check(const lsys::core::PointCloud& cloud) {
+  for (const Eigen::Vector3f& p : cloud.points)
+    if (!p.allFinite()) finding("a point that is not finite was read");
+  if (!cloud.rgb.empty() && cloud.rgb.size() != cloud.points.size())
+    finding("the colours do not match the points");
+  for (const std::array<float, 3>& c : cloud.rgb)
+    for (float v : c)
+      if (!(v >= 0 && v <= 1)) finding("a colour outside 0..1 was read");
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
@@ -29,18 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.up = static_cast<lsys::core::Up>((selector / 6) % 3);
   options.skip_invalid = (selector / 18) % 2 != 0;
   try {
-    lsys::core::PointCloud cloud = lsys::core::read_cloud(path, options);
-    for (const Eigen::Vector3f& p : cloud.points)
-      if (!p.allFinite()) {
-        std::fprintf(stderr, "cloud_fuzz: a point that is not finite was read\n");
-        std::abort();
-      }
+    check(lsys::core::read_cloud(path, options));
   } catch (const lsys::core::CloudError&) {
-  }
-  try {
-    std::vector<float> xyz, rgb;
-    lsys::render::read_points(path, xyz, rgb);
-  } catch (const lsys::render::RenderError&) {
   }
   std::remove(path.c_str());
   return 0;

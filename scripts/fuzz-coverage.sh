@@ -11,7 +11,7 @@ cmake --preset fuzz-coverage >/dev/null
 cmake --build --preset fuzz-coverage -- -j"$(nproc)" >/dev/null
 declare -A sources=(
   [lsys]="grammar compiler/src runtime/derive/src runtime/turtle/src runtime/mesh/src"
-  [cloud]="extractor/io runtime/render/src/points.cpp"
+  [cloud]="core/src/io"
   [extract]="extractor/src"
 )
 for t in "${targets[@]}"; do

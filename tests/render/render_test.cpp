@@ -1,10 +1,9 @@
 // The renderer: framing and orientation of the views (pixel boxes computed by hand beside
-// each check), shading colours, point dots, composition, PNG files and point cloud readers.
+// each check), shading colours, point dots, composition and PNG files.
 #include "lsys/render/render.hpp"
 
 #include <array>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -369,96 +368,6 @@ TEST_CASE("render: side by side and contact sheets") {
   CHECK_THROWS_AS(lsys::render::contact_sheet({a, b}, {"1"}, 2), RenderError);
   CHECK_THROWS_AS(lsys::render::contact_sheet({a, b}, {"1", "2"}, 0), RenderError);
   CHECK_THROWS_AS(lsys::render::side_by_side({}), RenderError);
-}
-
-TEST_CASE("render: point cloud files") {
-  auto dir = lsys::test::fresh_dir("render-points");
-  std::vector<float> xyz, rgb;
-
-  SUBCASE("text with a header, commas and 0..255 colours") {
-    spit(dir / "a.xyz", "# a cloud\nX Y Z R G B\n1,2,3,255,0,0\n\n4 5 6 0 255 51\n");
-    lsys::render::read_points((dir / "a.xyz").string(), xyz, rgb);
-    CHECK(xyz == std::vector<float>{1, 2, 3, 4, 5, 6});
-    REQUIRE(rgb.size() == 6);
-    CHECK(rgb[0] == doctest::Approx(1));
-    CHECK(rgb[4] == doctest::Approx(1));
-    CHECK(rgb[5] == doctest::Approx(0.2));
-  }
-  SUBCASE("text without colours") {
-    spit(dir / "b.txt", "0 0 0\n1 1 1\r\n");
-    lsys::render::read_points((dir / "b.txt").string(), xyz, rgb);
-    CHECK(xyz.size() == 6);
-    CHECK(rgb.empty());
-  }
-  SUBCASE("a bad line after the points names the line") {
-    spit(dir / "c.xyz", "header\n0 0 0\n1 1 1\noops 2 2\n");
-    try {
-      lsys::render::read_points((dir / "c.xyz").string(), xyz, rgb);
-      FAIL("no error");
-    } catch (const RenderError& e) {
-      CHECK(std::string(e.what()).find(":4:") != std::string::npos);
-    }
-  }
-  SUBCASE("non-finite coordinates") {
-    spit(dir / "d.asc", "0 0 0\nnan 1 1\n");
-    CHECK_THROWS_AS(lsys::render::read_points((dir / "d.asc").string(), xyz, rgb), RenderError);
-    spit(dir / "e.asc", "0 0 1e999\n");
-    CHECK_THROWS_AS(lsys::render::read_points((dir / "e.asc").string(), xyz, rgb), RenderError);
-  }
-  SUBCASE("ascii PLY with a face element and colours") {
-    spit(dir / "f.ply",
-         "ply\nformat ascii 1.0\ncomment test\nelement vertex 2\nproperty float x\n"
-         "property float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
-         "property uchar blue\nelement face 1\nproperty list uchar int vertex_indices\n"
-         "end_header\n1 2 3 255 0 0\n-1 -2 -3.5 0 0 255\n3 0 1 1\n");
-    lsys::render::read_points((dir / "f.ply").string(), xyz, rgb);
-    CHECK(xyz == std::vector<float>{1, 2, 3, -1, -2, -3.5f});
-    CHECK(rgb == std::vector<float>{1, 0, 0, 0, 0, 1});
-  }
-  SUBCASE("binary little endian PLY with doubles") {
-    std::string data =
-        "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\n"
-        "property double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
-        "property uchar blue\nend_header\n";
-    auto put = [&](double x, double y, double z, std::uint8_t r, std::uint8_t g, std::uint8_t bl) {
-      for (double v : {x, y, z}) {
-        char bytes[8];
-        std::memcpy(bytes, &v, 8);  // the test machine is little endian
-        data.append(bytes, 8);
-      }
-      data.push_back(static_cast<char>(r));
-      data.push_back(static_cast<char>(g));
-      data.push_back(static_cast<char>(bl));
-    };
-    put(0.5, 1.5, 2.5, 0, 255, 0);
-    put(-1, 0, 1, 255, 255, 255);
-    spit(dir / "g.ply", data);
-    lsys::render::read_points((dir / "g.ply").string(), xyz, rgb);
-    CHECK(xyz == std::vector<float>{0.5f, 1.5f, 2.5f, -1, 0, 1});
-    CHECK(rgb == std::vector<float>{0, 1, 0, 1, 1, 1});
-
-    SUBCASE("truncated") {
-      spit(dir / "h.ply", data.substr(0, data.size() - 5));
-      CHECK_THROWS_AS(lsys::render::read_points((dir / "h.ply").string(), xyz, rgb), RenderError);
-    }
-    SUBCASE("non-finite vertex") {
-      std::string bad = data;
-      double inf = std::numeric_limits<double>::infinity();
-      std::memcpy(bad.data() + bad.size() - 27, &inf, 8);  // second vertex's x
-      spit(dir / "i.ply", bad);
-      try {
-        lsys::render::read_points((dir / "i.ply").string(), xyz, rgb);
-        FAIL("no error");
-      } catch (const RenderError& e) {
-        CHECK(std::string(e.what()).find("vertex 1") != std::string::npos);
-      }
-    }
-  }
-  SUBCASE("unknown extension") {
-    spit(dir / "j.obj", "v 0 0 0\n");
-    CHECK_THROWS_AS(lsys::render::read_points((dir / "j.obj").string(), xyz, rgb), RenderError);
-  }
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("render: a known figure, the turtle's unit square, lands in the framed pixel box") {

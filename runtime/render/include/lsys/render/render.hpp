@@ -78,8 +78,4 @@ void write_png(const Image& image, const std::string& path);
 // Reads a PNG (for tests).
 Image read_png(const std::string& path);
 
-// Point clouds for `lsys render CLOUD`: .xyz/.txt/.asc (x y z [r g b] per line) and .ply
-// (ascii or binary, vertex x y z, optional red green blue). Throws RenderError.
-void read_points(const std::string& path, std::vector<float>& xyz, std::vector<float>& rgb);
-
 }  // namespace lsys::render
