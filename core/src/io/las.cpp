@@ -1,9 +1,9 @@
 // The LAS reader: versions 1.0 to 1.4, point data formats 0 to 10, records of the header's
 // length (extra bytes skipped). X, Y and Z are read, the first 12 bytes of every format:
-// file coordinate = int32 * scale + offset; and the colour of the formats that have one. The origin
-// is the header's offset, unless the first point lies more than 10 km from it (an offset of 0 with
-// UTM coordinates): then that point, rounded to a metre. Messages read `path: header: what` and
-// `path: point N: what`.
+// file coordinate = int32 * scale + offset; and the colour of the formats that have one. The
+// origin is the header's offset, unless the first point lies more than 10 km from it (an
+// offset of 0 with UTM coordinates): then that point, rounded to a metre. Messages read
+// `path: header: what` and `path: point N: what`.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -49,10 +49,10 @@ struct LasHeader {
 // values) starts, 0 for the formats without colour.
 constexpr std::size_t kRecord[11] = {20, 28, 26, 34, 57, 63, 30, 36, 38, 59, 67};
 constexpr std::size_t kColourAt[11] = {0, 0, 20, 28, 0, 28, 0, 30, 30, 0, 30};
-// Colours whose values all stay at or below this were written as 8-bit ones, not 16-bit as
-// the specification asks (a common writer's habit).
-constexpr float kByteColour = 255;
+// The full scale of the 16-bit colours the specification asks for; and of 8-bit ones, which
+// colours whose values all stay at or below it are taken to be (a common writer's habit).
 constexpr float kShortColour = 65535;
+constexpr float kByteColour = 255;
 
 [[noreturn]] void bad(const std::string& path, const std::string& what) {
   fail(fmt::format("{}: header: {}", path, what));

@@ -252,7 +252,8 @@ void read_ply(MappedFile& file, Sink& sink) {
     }
   }
   // Room for the points, or for as many as the bytes left could hold when the count lies.
-  const std::uint64_t fit = (file.bytes().size() - h.body) / (h.encoding == ply::Encoding::Ascii ? 6 : row_size) + 1;
+  const std::size_t least_row = h.encoding == ply::Encoding::Ascii ? 6 : row_size;  // "0 0 0\n"
+  const std::uint64_t fit = (file.bytes().size() - h.body) / least_row + 1;
   sink.reserve(static_cast<std::size_t>(std::min(v.count, fit)));
   const std::string point = "point";
   for (std::uint64_t r = 0; r < v.count; ++r) {
