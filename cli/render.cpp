@@ -32,6 +32,7 @@ void cloud_points(const std::string& path, core::Up up, std::vector<float>& xyz,
                   std::vector<float>& rgb) {
   core::ReadOptions options;
   options.up = up;
+  options.colours = true;
   core::PointCloud cloud;
   try {
     cloud = core::read_cloud(path, options);

@@ -47,6 +47,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   lsys::core::ReadOptions options;
   options.up = static_cast<lsys::core::Up>((selector / 6) % 3);
   options.skip_invalid = (selector / 18) % 2 != 0;
+  options.colours = true;
   try {
     check(lsys::core::read_cloud(path, options));
   } catch (const lsys::core::CloudError&) {

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <doctest/doctest.h>
+#include <Eigen/Geometry>
 
 #include "lsys/core/point_cloud.hpp"
 
@@ -204,19 +204,24 @@ TEST_CASE("read_cloud: xyz with comments, a header line, commas, semicolons, ext
   CHECK(read_cloud(dir.file("e.xyz", "")).points.empty());
   CHECK(read_cloud(dir.file("c.xyz", "# nothing\n\n")).points.empty());
   const std::string header = dir.file("h.xyz", "x y z\n# nothing\nsome text\n");
-  CHECK(error_of(header) == header + ": no line of x y z numbers in 3 lines of text (the first: "
-                                     "'x y z')");
+  CHECK(error_of(header) == header +
+                                ": no line of x y z numbers in 3 lines of text (the first: "
+                                "'x y z')");
 }
 
 TEST_CASE("read_cloud: binary bytes, far coordinates and the point limit") {
   TempDir dir("xyz-limits");
-  const std::string binary = dir.file("b.xyz", std::string("\x7f" "ELF\x02\x01\x00\x00\n", 9));
-  CHECK(error_of(binary) == binary + ":1: a control byte: this is a binary file, not an x y z "
-                                     "text table");
+  const std::string binary = dir.file("b.xyz", std::string("\x7f"
+                                                           "ELF\x02\x01\x00\x00\n",
+                                                           9));
+  CHECK(error_of(binary) == binary +
+                                ":1: a control byte: this is a binary file, not an x y z "
+                                "text table");
   // A float keeps no precision (and may overflow) that far from the origin.
   const std::string far = dir.file("f.xyz", "0 0 0\n1 2 3\n0 -2e7 0\n");
-  CHECK(error_of(far) == far + ":3: coordinate lies more than 1e7 from the cloud's origin (the "
-                               "first point, or the LAS offset)");
+  CHECK(error_of(far) == far +
+                             ":3: coordinate lies more than 1e7 from the cloud's origin (the "
+                             "first point, or the LAS offset)");
   ReadOptions skip;
   skip.skip_invalid = true;
   CHECK(read_cloud(far, skip).skipped == 1);
@@ -257,8 +262,8 @@ TEST_CASE("read_cloud: xyz errors name the line") {
 TEST_CASE("read_cloud: pts counts, blocks and counts that lie") {
   TempDir dir("pts");
   PointCloud c = read_cloud(dir.file("a.pts",
-                                "3\n1 2 3 -120 255 0 0\n4 5 6 10 0 255 0\n7 8 9 0 0 0 255\n"
-                                "1\n10 11 12\n\n"));
+                                     "3\n1 2 3 -120 255 0 0\n4 5 6 10 0 255 0\n7 8 9 0 0 0 255\n"
+                                     "1\n10 11 12\n\n"));
   check_points(c, {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}, {10, 11, 12}}, 0);
 
   const std::string fewer = dir.file("f.pts", "3\n1 2 3\n4 5 6\n");
@@ -517,28 +522,37 @@ TEST_CASE("read_cloud: up Y and up X turn the file's up axis to +Z, properly and
 
 using Colours = std::vector<std::array<float, 3>>;
 
+// Colours are kept only when asked for (the renderer does, the extractor does not).
+ReadOptions with_colours() {
+  ReadOptions o;
+  o.colours = true;
+  return o;
+}
+
 TEST_CASE("read_cloud: colours of text, the first point deciding, 0..1 or 0..255") {
   TempDir dir("colours-text");
   PointCloud c =
-      read_cloud(dir.file("a.xyz", "# a cloud\nX Y Z R G B\n1,2,3,255,0,0\n\n4 5 6 0 255 51\n"));
+      read_cloud(dir.file("a.xyz", "# a cloud\nX Y Z R G B\n1,2,3,255,0,0\n\n4 5 6 0 255 51\n"),
+                 with_colours());
   check_points(c, {{1, 2, 3}, {4, 5, 6}}, 0);
   CHECK(c.rgb == Colours{{1, 0, 0}, {0, 1, 51 / 255.0f}});
+  CHECK(read_cloud(dir.file("a2.xyz", "1,2,3,255,0,0\n")).rgb.empty());  // not asked for
   // Values up to 1 are taken as they are; beyond 0..1 they are clamped.
-  c = read_cloud(dir.file("b.asc", "0 0 0 0.5 0.25 1\n1 1 1 -0.5 0 1 7\n"));
+  c = read_cloud(dir.file("b.asc", "0 0 0 0.5 0.25 1\n1 1 1 -0.5 0 1 7\n"), with_colours());
   CHECK(c.rgb == Colours{{0.5f, 0.25f, 1}, {0, 0, 1}});
   // One value above 1 anywhere makes the whole file 0..255.
-  c = read_cloud(dir.file("c.txt", "0 0 0 1 1 1\n1 1 1 2 0 0\n"));
+  c = read_cloud(dir.file("c.txt", "0 0 0 1 1 1\n1 1 1 2 0 0\n"), with_colours());
   CHECK(c.rgb == Colours{{1 / 255.0f, 1 / 255.0f, 1 / 255.0f}, {2 / 255.0f, 0, 0}});
   // No colours: three columns, or a first point without them, or a later point without them,
   // or a colour that is not finite.
-  CHECK(read_cloud(dir.file("d.txt", "0 0 0\n1 1 1\r\n")).rgb.empty());
-  CHECK(read_cloud(dir.file("e.xyz", "0 0 0 9\n1 1 1 1 1 1\n")).rgb.empty());
-  c = read_cloud(dir.file("f.xyz", "0 0 0 1 1 1\n1 1 1\n2 2 2 1 1 1\n"));
+  CHECK(read_cloud(dir.file("d.txt", "0 0 0\n1 1 1\r\n"), with_colours()).rgb.empty());
+  CHECK(read_cloud(dir.file("e.xyz", "0 0 0 9\n1 1 1 1 1 1\n"), with_colours()).rgb.empty());
+  c = read_cloud(dir.file("f.xyz", "0 0 0 1 1 1\n1 1 1\n2 2 2 1 1 1\n"), with_colours());
   CHECK(c.points.size() == 3);
   CHECK(c.rgb.empty());
-  CHECK(read_cloud(dir.file("g.xyz", "0 0 0 1 nan 1\n")).rgb.empty());
+  CHECK(read_cloud(dir.file("g.xyz", "0 0 0 1 nan 1\n"), with_colours()).rgb.empty());
   // A point dropped as invalid takes its colour with it.
-  ReadOptions skip;
+  ReadOptions skip = with_colours();
   skip.skip_invalid = true;
   c = read_cloud(dir.file("h.xyz", "0 0 0 255 0 0\n0 nan 0 0 255 0\n1 1 1 0 0 255\n"), skip);
   CHECK(c.rgb == Colours{{1, 0, 0}, {0, 0, 1}});
@@ -551,19 +565,22 @@ TEST_CASE("read_cloud: colours of ply, integers scaled by their type's maximum, 
                "ply\nformat ascii 1.0\ncomment test\nelement vertex 2\nproperty float x\n"
                "property float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
                "property uchar blue\nelement face 1\nproperty list uchar int vertex_indices\n"
-               "end_header\n1 2 3 255 0 0\n-1 -2 -3.5 0 0 255\n3 0 1 1\n"));
+               "end_header\n1 2 3 255 0 0\n-1 -2 -3.5 0 0 255\n3 0 1 1\n"),
+      with_colours());
   check_points(c, {{1, 2, 3}, {-1, -2, -3.5}}, 0);
   CHECK(c.rgb == Colours{{1, 0, 0}, {0, 0, 1}});
   c = read_cloud(dir.file("s.ply",
                           "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
                           "property float y\nproperty float z\nproperty ushort r\n"
                           "property float g\nproperty char diffuse_blue\nend_header\n"
-                          "0 0 0 65535 2 -1\n"));
+                          "0 0 0 65535 2 -1\n"),
+                 with_colours());
   CHECK(c.rgb == Colours{{1, 1, 0}});
   CHECK(read_cloud(dir.file("n.ply",
                             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
                             "property float y\nproperty float z\nproperty uchar red\n"
-                            "property uchar green\nend_header\n0 0 0 1 2\n"))
+                            "property uchar green\nend_header\n0 0 0 1 2\n"),
+                   with_colours())
             .rgb.empty());
 
   std::string data =
@@ -576,7 +593,7 @@ TEST_CASE("read_cloud: colours of ply, integers scaled by their type's maximum, 
     for (int k = 0; k < 3; ++k) put(data, p[k]);
     for (std::uint8_t v : rgb) put(data, v);
   }
-  c = read_cloud(dir.file("g.ply", data));
+  c = read_cloud(dir.file("g.ply", data), with_colours());
   check_points(c, {{0.5, 1.5, 2.5}, {-1, 0, 1}}, 0);
   CHECK(c.rgb == Colours{{0, 1, 0}, {1, 1, 1}});
 }
@@ -589,11 +606,13 @@ TEST_CASE("read_cloud: colours of las, 16-bit or 8-bit") {
   las.colour_at = 20;
   las.points = {{0, 0, 0}, {1000, 0, 0}};
   las.rgb = {{65535, 0, 0}, {0, 0, 13107}};
-  CHECK(read_cloud(dir.file("a.las", las.bytes())).rgb == Colours{{1, 0, 0}, {0, 0, 0.2f}});
+  CHECK(read_cloud(dir.file("a.las", las.bytes()), with_colours()).rgb ==
+        Colours{{1, 0, 0}, {0, 0, 0.2f}});
   las.rgb = {{255, 0, 0}, {0, 0, 51}};
-  CHECK(read_cloud(dir.file("b.las", las.bytes())).rgb == Colours{{1, 0, 0}, {0, 0, 0.2f}});
+  CHECK(read_cloud(dir.file("b.las", las.bytes()), with_colours()).rgb ==
+        Colours{{1, 0, 0}, {0, 0, 0.2f}});
   las.format = 0;
   las.record = 20;
   las.rgb.clear();
-  CHECK(read_cloud(dir.file("c.las", las.bytes())).rgb.empty());
+  CHECK(read_cloud(dir.file("c.las", las.bytes()), with_colours()).rgb.empty());
 }

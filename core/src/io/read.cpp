@@ -77,6 +77,7 @@ Sink::Sink(const ReadOptions& options)
       too_many_(fmt::format("more than {} points, the limit{}", max_points_,
                             options.max_points ? "" : " sized to this machine's memory")) {
   cloud_.up = options.up;
+  colours_ = options.colours;
 }
 
 void Sink::set_origin(const Eigen::Vector3d& origin) {

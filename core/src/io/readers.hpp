@@ -83,7 +83,7 @@ class Sink {
   std::uint64_t max_points_;
   std::string too_many_;
   bool has_origin_ = false;
-  bool colours_ = true;  // until a point comes without one
+  bool colours_;  // asked for, until a point comes without one
 };
 
 // The number at the start of [first, last) (a leading '+' allowed; out-of-range values become

@@ -55,6 +55,7 @@ struct ReadOptions {
   Up up = Up::Z;
   bool skip_invalid = false;  // drop invalid points (see io::Sink::add; counted in skipped)
   std::uint64_t max_points = 0;  // an error past this many points; 0: default_max_points()
+  bool colours = false;  // keep the points' colours (PointCloud::rgb); 12 bytes more a point
 };
 
 // What fits in about a quarter of this machine's memory (a growing vector may double).
