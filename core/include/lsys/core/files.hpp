@@ -1,41 +1,69 @@
-// Writing a whole file so that it is never seen half-written: the bytes go to a temporary file
-// beside the target (same folder, so the rename is atomic), which is then renamed over it.
+// Output files that are never seen half-written, and whole-file reads with a size limit.
+//
+// An output is written to a temporary file beside its target (the same folder, so that the
+// rename is atomic), named ".NAME.tmp-PID-THREAD" so that concurrent writers of one target,
+// in other processes or threads, never share one. The temporary is created exclusively (never
+// through a link, nor into a file someone made in between), flushed and closed with every
+// error checked, then renamed over the target. On any failure the temporary is removed, the
+// target is left as it was, and core::IoError says "cannot write 'TARGET': why".
 #pragma once
 
-#include <unistd.h>
-
-#include <cerrno>
-#include <filesystem>
-#include <fstream>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
 #include <string>
 #include <string_view>
-#include <system_error>
+
+#include "lsys/core/error.hpp"
 
 namespace lsys::core {
 
-// On failure the temporary is removed, the target is left as it was, and
-// std::filesystem::filesystem_error names the target and the cause.
-inline void write_file_atomically(const std::string& path, std::string_view bytes) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp-" +
-                                                std::to_string(static_cast<long>(::getpid())));
-  auto fail = [&](const char* what, std::error_code ec) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    if (!ec) ec = std::make_error_code(std::errc::io_error);
-    throw fs::filesystem_error(what, target, ec);
-  };
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot create a temporary file for", {errno, std::generic_category()});
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) fail("cannot write", {errno, std::generic_category()});
-  }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) fail("cannot rename a temporary file to", ec);
-}
+// One output being written: its temporary is open from construction to close(); commit()
+// renames it over the target. Destroyed uncommitted (a failure, an exception), it removes
+// the temporary. Every member that fails throws IoError.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string target);
+  AtomicFile(AtomicFile&& other) noexcept;
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  AtomicFile& operator=(AtomicFile&&) = delete;
+  ~AtomicFile();
+
+  // The open temporary, for writers that produce their output in pieces.
+  std::FILE* stream() const { return file_; }
+  void write(std::string_view bytes);
+  // Flushes and closes the temporary, checking both and every write before them.
+  void close();
+  // Closes the temporary if it is open, then renames it over the target.
+  void commit();
+
+ private:
+  [[noreturn]] void fail(const std::string& why);
+
+  std::string target_, temporary_;
+  std::FILE* file_ = nullptr;
+  bool committed_ = false;
+};
+
+// Writes `path` through `write`, which gets the open temporary. What `write` throws
+// propagates (the temporary removed), a std::system_error (a failed write of fmt or of a
+// stream) as an IoError.
+void write_atomically(const std::string& path, const std::function<void(std::FILE*)>& write);
+
+// Writes `bytes` as the whole content of `path`.
+void write_file_atomically(const std::string& path, std::string_view bytes);
+
+// A file that cannot be read whole: "cannot read 'PATH': REASON", the reason kept apart for
+// callers that name the file themselves (a diagnostic of an include, say).
+struct ReadError : IoError {
+  ReadError(const std::string& path, const std::string& why);
+  std::string reason;
+};
+
+// The whole content of `path`, which may be any file that can be read to its end (a pipe,
+// say), but not a folder. Past `max_bytes` it stops with the reason "larger than 64 MiB, the
+// limit of LIMIT_OF" (so that /dev/zero does not fill the memory).
+std::string read_file(const std::string& path, std::uint64_t max_bytes, std::string_view limit_of);
 
 }  // namespace lsys::core
