@@ -2,16 +2,14 @@
 // file, then in the library paths), each file once; reports missing files and include
 // cycles; builds every AST with the declarations of all files; flattens the statements.
 #include <algorithm>
-#include <cerrno>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 
 #include <fmt/format.h>
 
 #include "lsys/compiler/compile.hpp"
+#include "lsys/core/files.hpp"
 #include "passes.hpp"
 
 namespace lsys {
@@ -30,19 +28,11 @@ struct Text {
 constexpr std::size_t kMaxSourceBytes = std::size_t{64} << 20;
 
 Text read_text(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return {std::nullopt, "it is a folder"};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {std::nullopt, std::strerror(errno)};
-  std::string text;
-  std::vector<char> buffer(std::size_t{1} << 16);
-  while (in.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || in.gcount() > 0) {
-    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxSourceBytes)
-      return {std::nullopt, "larger than 64 MiB, the limit of a .lsys source"};
+  try {
+    return {core::read_file(path, kMaxSourceBytes, "a .lsys source"), {}};
+  } catch (const core::ReadError& e) {
+    return {std::nullopt, e.reason};
   }
-  if (in.bad()) return {std::nullopt, "read error"};
-  return {std::move(text), {}};
 }
 
 struct Loaded {
