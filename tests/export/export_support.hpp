@@ -220,12 +220,15 @@ inline float f32_at(const std::string& bytes, std::size_t offset) {
   return v;
 }
 
-// The message of the ExportError `read` throws, or "" when it throws nothing; any other
-// exception fails the test.
+// The message of the ExportError (a malformed file or mesh) or core::IoError (a file that
+// cannot be read or written) `read` throws, or "" when it throws nothing; any other exception
+// fails the test.
 inline std::string read_error(const fs::path& p, Format f) {
   try {
     lsys::exporter::read(p.string(), f);
   } catch (const ExportError& e) {
+    return e.what();
+  } catch (const lsys::core::IoError& e) {
     return e.what();
   }
   return "";
@@ -235,6 +238,8 @@ inline std::string write_error(const Mesh& m, const fs::path& p, Format f) {
   try {
     lsys::exporter::write(m, p.string(), f);
   } catch (const ExportError& e) {
+    return e.what();
+  } catch (const lsys::core::IoError& e) {
     return e.what();
   }
   return "";

@@ -244,8 +244,9 @@ TEST_CASE("export: a failed write throws and leaves no file behind") {
   for (Format f : kFormats) {
     fs::path p = missing / (std::string("t") + extension(f));
     INFO(p.string());
+    // The first file that cannot be written is named: for OBJ, its material library.
     std::string error = write_error(tetrahedron(), p, f);
-    CHECK(error.find(p.string()) != std::string::npos);
+    CHECK(error.find(fs::path(p).replace_extension().string() + ".") != std::string::npos);
     CHECK(!fs::exists(p));
   }
   CHECK(!fs::exists(dir / "no"));

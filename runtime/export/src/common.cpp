@@ -1,111 +1,45 @@
 // Shared helpers of the exporters: see common.hpp.
 #include "common.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <functional>
-#include <thread>
 
 #include <fmt/format.h>
 
-namespace lsys::exporter::detail {
+#include "lsys/core/files.hpp"
+#include "lsys/core/limits.hpp"
 
-namespace fs = std::filesystem;
+namespace lsys::exporter::detail {
 
 void fail(const std::string& reason) {
   throw Problem(reason);
 }
 
-namespace {
-
-// A hidden name beside the target, unique per process and thread, so that concurrent
-// exports of the same file do not write into each other's temporaries.
-fs::path temporary_for(const std::string& path) {
-  fs::path target(path);
-  std::size_t thread = std::hash<std::thread::id>{}(std::this_thread::get_id());
-  std::string name = fmt::format(".{}.tmp-{}-{:x}", target.filename().string(),
-                                 static_cast<long>(::getpid()), thread);
-  return target.parent_path() / name;
-}
-
-void write_one(const fs::path& temp, const std::string& bytes) {
-  std::error_code ignored;
-  fs::remove(temp, ignored);  // a stale temporary of a crashed run with the same pid
-  // "x": never follow a link or reuse a file someone created in between.
-  std::FILE* f = std::fopen(temp.c_str(), "wbx");
-  if (f == nullptr) {
-    fail(fmt::format("cannot create the temporary file '{}': {}", temp.string(),
-                     std::strerror(errno)));
-  }
-  bool ok = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  int error = ok ? 0 : errno;
-  if (std::fflush(f) != 0 && ok) {
-    ok = false;
-    error = errno;
-  }
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    error = errno;
-  }
-  if (!ok) {
-    fail(fmt::format("cannot write the temporary file '{}': {}", temp.string(),
-                     std::strerror(error)));
-  }
-}
-
-}  // namespace
-
 void write_atomically(const std::vector<OutputFile>& files) {
-  std::vector<fs::path> temps;
-  temps.reserve(files.size());
-  for (const OutputFile& f : files) temps.push_back(temporary_for(f.path));
-  auto remove_from = [&](std::size_t first) {
-    for (std::size_t i = first; i < temps.size(); ++i) {
-      std::error_code ignored;
-      fs::remove(temps[i], ignored);
-    }
-  };
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    try {
-      write_one(temps[i], files[i].bytes);
-    } catch (...) {
-      remove_from(0);
-      throw;
-    }
+  std::vector<core::AtomicFile> outputs;
+  outputs.reserve(files.size());
+  for (const OutputFile& f : files) {
+    outputs.emplace_back(f.path);
+    outputs.back().write(f.bytes);
+    outputs.back().close();
   }
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    std::error_code ec;
-    fs::rename(temps[i], files[i].path, ec);
-    if (ec) {
-      remove_from(i);
-      fail(fmt::format("cannot rename '{}' to '{}': {}", temps[i].string(), files[i].path,
-                       ec.message()));
-    }
-  }
+  for (core::AtomicFile& out : outputs) out.commit();
 }
 
-std::string read_file(const std::string& path) {
-  // Only regular files: a material library named /dev/zero must not be read forever.
+std::string read_mesh_file(const std::string& path) {
+  // Only regular files (and folders, which read_file names): a material library named
+  // /dev/zero must not be read up to the limit.
   std::error_code ec;
-  fs::file_status status = fs::status(path, ec);
-  if (fs::is_directory(status)) fail("it is a folder");
-  if (fs::exists(status) && !fs::is_regular_file(status)) fail("it is not a regular file");
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) fail(fmt::format("cannot open it: {}", std::strerror(errno)));
-  std::string bytes;
-  char buffer[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes.append(buffer, n);
-  bool error = std::ferror(f) != 0;
-  int code = errno;
-  std::fclose(f);
-  if (error) fail(fmt::format("cannot read it: {}", std::strerror(code)));
-  return bytes;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+      !std::filesystem::is_directory(status)) {
+    throw core::ReadError(path, "it is not a regular file");
+  }
+  // A file is read whole and then decoded into arrays about as large: a quarter of the
+  // memory leaves room for both and for what the caller holds.
+  constexpr std::uint64_t kMemoryShare = 4;
+  return core::read_file(path, core::physical_memory() / kMemoryShare, "a mesh file");
 }
 
 void facet_normal(const float* a, const float* b, const float* c, float out[3]) {

@@ -1,5 +1,5 @@
-// Shared by the format files: the failure type, atomic file output, whole-file input,
-// little-endian byte packing, a bounds-checked byte cursor, and the mesh checks every
+// Shared by the format files: the failure type, atomic output of several files, little-endian
+// byte packing, a bounds-checked byte cursor, and the mesh checks every
 // writer runs first.
 #pragma once
 
@@ -14,8 +14,8 @@
 
 namespace lsys::exporter::detail {
 
-// What is wrong, without the file name: `read` and `write` add the path and turn it into an
-// ExportError.
+// What is wrong with a mesh or a file's content, without the file name: `read` and `write`
+// add the path and turn it into an ExportError.
 struct Problem : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -28,12 +28,13 @@ struct OutputFile {
   std::string bytes;
 };
 
-// Writes every file to a temporary beside it, then renames them in order. On failure the
-// temporaries not yet renamed are removed and a Problem naming the file is thrown.
+// Writes every file to a temporary beside it (core::AtomicFile), then renames them in order.
+// On failure the temporaries not yet renamed are removed and core::IoError names the file.
 void write_atomically(const std::vector<OutputFile>& files);
 
-// The whole content of a file; a Problem when it cannot be read.
-std::string read_file(const std::string& path);
+// The whole content of a mesh file or a material library: core::read_file, with a limit
+// sized from the memory; core::ReadError when it cannot be read.
+std::string read_mesh_file(const std::string& path);
 
 // Checks a mesh (array sizes, index range, finite numbers) and returns the copy every writer
 // writes: unit normals (area-weighted face normals where the mesh has none; a zero normal

@@ -1,5 +1,6 @@
 // The exporters' entry points: format by extension, and dispatch to the format files
-// (obj.cpp, ply.cpp, stl.cpp, gltf.cpp). Every failure becomes an ExportError naming the file.
+// (obj.cpp, ply.cpp, stl.cpp, gltf.cpp). What is wrong with a mesh or a file's content becomes
+// an ExportError naming the file; a file that cannot be written or read is core's IoError.
 #include "lsys/export/export.hpp"
 
 #include <algorithm>
@@ -43,8 +44,8 @@ void write(const mesh::Mesh& m, const std::string& path, Format format) {
 }
 
 mesh::Mesh read(const std::string& path, Format format) {
+  const std::string bytes = detail::read_mesh_file(path);
   try {
-    std::string bytes = detail::read_file(path);
     mesh::Mesh m;
     switch (format) {
       case Format::Obj: m = detail::decode_obj(bytes, path); break;

@@ -24,6 +24,7 @@
 #include <fmt/format.h>
 
 #include "formats.hpp"
+#include "lsys/core/files.hpp"
 
 namespace lsys::exporter::detail {
 
@@ -188,9 +189,9 @@ struct Material {
 void read_library(const fs::path& path, std::map<std::string, Material, std::less<>>& out) {
   std::string bytes;
   try {
-    bytes = read_file(path.string());
-  } catch (const Problem& e) {
-    fail(fmt::format("material library '{}': {}", path.string(), e.what()));
+    bytes = read_mesh_file(path.string());
+  } catch (const core::ReadError& e) {
+    fail(fmt::format("material library '{}': {}", path.string(), e.reason));
   }
   auto bad = [&](std::size_t line, const std::string& what) {
     fail(fmt::format("material library '{}': line {}: {}", path.string(), line, what));
