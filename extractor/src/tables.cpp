@@ -10,7 +10,7 @@
 // linear part, rounded to 1e-12, so that they are in the file's frame too (for a Y-up cloud,
 // L is then horizontal in that frame). `fork` is fork_class() of the segment's end node. Numbers
 // are in shortest round-trip form. Each file is written to a temporary file beside it, then renamed
-// over it; a failure throws std::filesystem::filesystem_error naming the file.
+// over it (core::write_file_atomically); a failure throws core::IoError naming the file.
 #include <cmath>
 #include <filesystem>
 
@@ -91,7 +91,12 @@ std::string parameter_table(const Tree& tree, const ToFile& to_file) {
 
 void write_tables(const Tree& tree, const std::string& dir, const ToFile& to_file) {
   const fs::path folder(dir);
-  fs::create_directories(folder);
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) {
+    throw core::IoError(
+        fmt::format("cannot write '{}': cannot make the folder: {}", dir, ec.message()));
+  }
   core::write_file_atomically((folder / "nodes.csv").string(), node_table(tree, to_file));
   core::write_file_atomically((folder / "segments.csv").string(), segment_table(tree));
   core::write_file_atomically((folder / "segment-nodes.csv").string(), segment_node_table(tree));

@@ -12,6 +12,7 @@
 #include <doctest/doctest.h>
 #include <Eigen/LU>
 
+#include "lsys/core/error.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/extractor/tree.hpp"
 #include "support.hpp"
@@ -277,6 +278,6 @@ TEST_CASE("topology: write_tables reports a folder it cannot make") {
   const Tree t = fork(2);
   CHECK_THROWS_AS(write_tables(t, (dir / "file" / "out").string(),
                                [](const Vector3d& p) -> Vector3d { return p; }),
-                  fs::filesystem_error);
+                  lsys::core::IoError);
   fs::remove_all(dir);
 }

@@ -1,6 +1,7 @@
 // The renderer: framing and orientation of the views (pixel boxes computed by hand beside
 // each check), shading colours, point dots, composition, PNG files and point cloud readers.
 #include "lsys/render/render.hpp"
+#include "lsys/core/error.hpp"
 
 #include <array>
 #include <cstdint>
@@ -11,8 +12,8 @@
 #include <vector>
 
 #include <doctest/doctest.h>
-
 #include "lsys/turtle/turtle.hpp"
+
 #include "lsys/grow/grow.hpp"
 #include "support.hpp"
 
@@ -312,14 +313,16 @@ TEST_CASE("render: PNG round trip through a temporary file") {
   for (const auto& e : std::filesystem::directory_iterator(dir)) (void)e, ++files;
   CHECK(files == 1);
   // A folder that does not exist: an error and no file.
-  CHECK_THROWS_AS(lsys::render::write_png(img, (dir / "no" / "b.png").string()), RenderError);
+  CHECK_THROWS_AS(lsys::render::write_png(img, (dir / "no" / "b.png").string()),
+                  lsys::core::IoError);
   CHECK(!std::filesystem::exists(dir / "no"));
   // A malformed image is refused before anything is written.
   Image broken = img;
   broken.rgb.pop_back();
   CHECK_THROWS_AS(lsys::render::write_png(broken, (dir / "c.png").string()), RenderError);
-  CHECK(!std::filesystem::exists(dir / "c.png"));
-  CHECK(!std::filesystem::exists(dir / "c.png.lsys-tmp"));
+  files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) (void)e, ++files;
+  CHECK(files == 1);
   // Not a PNG.
   spit(dir / "d.png", "hello");
   CHECK_THROWS_AS(lsys::render::read_png((dir / "d.png").string()), RenderError);

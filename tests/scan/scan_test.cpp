@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 
+#include "lsys/grow/grow.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/turtle.hpp"
-#include "lsys/grow/grow.hpp"
 #include "support.hpp"
 
 namespace {
@@ -285,7 +287,9 @@ TEST_CASE("scan: the truth skeleton of F F [ + F ] F has one fork") {
   CHECK(line == "0,,0,0,0,0.05");
   std::getline(in, line);
   CHECK(line == "1,0,0,0,1,0.05");
-  CHECK(!std::filesystem::exists(path + ".tmp"));
+  // Only the target is left.
+  CHECK(std::distance(std::filesystem::directory_iterator(dir),
+                      std::filesystem::directory_iterator()) == 1);
 }
 
 TEST_CASE("scan: clouds are written as binary PLY and as xyz text") {

@@ -8,12 +8,11 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <system_error>
 
 #include <fmt/format.h>
 
 #include "font.hpp"
+#include "lsys/core/files.hpp"
 #include "lsys/render/render.hpp"
 
 namespace lsys::render {
@@ -253,34 +252,12 @@ Image contact_sheet(const std::vector<Image>& images, const std::vector<std::str
 
 void write_png(const Image& image, const std::string& path) {
   check_image(image, 0);
-  namespace fs = std::filesystem;
-  fs::path target(path);
-  fs::path tmp = target;
-  tmp += ".lsys-tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f)
-    throw RenderError(fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(errno)));
-  PngErrors errors;
-  bool ok = write_png_stream(f, image, &errors);
-  if (std::ferror(f)) {
-    ok = false;
-    std::snprintf(errors.message, sizeof errors.message, "write error");
-  }
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    std::snprintf(errors.message, sizeof errors.message, "%s", std::strerror(errno));
-  }
-  std::error_code ec;
-  if (!ok) {
-    fs::remove(tmp, ec);
-    throw RenderError(fmt::format("cannot write '{}': {}", path, errors.message));
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw RenderError(fmt::format("cannot write '{}': {}", path, ec.message()));
-  }
+  core::write_atomically(path, [&](std::FILE* f) {
+    PngErrors errors;
+    if (!write_png_stream(f, image, &errors)) {
+      throw core::IoError(fmt::format("cannot write '{}': {}", path, errors.message));
+    }
+  });
 }
 
 Image read_png(const std::string& path) {

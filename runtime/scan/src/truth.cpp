@@ -1,11 +1,10 @@
 // truth_skeleton() and write_truth_csv(): the turtle's segments as a tree of nodes.
 #include <cstdio>
-#include <filesystem>
 
 #include <fmt/format.h>
 
+#include "lsys/core/files.hpp"
 #include "lsys/scan/scan.hpp"
-#include "write.hpp"
 
 namespace lsys::scan {
 
@@ -38,7 +37,7 @@ std::vector<TruthNode> truth_skeleton(const geom::Geometry& g) {
 }
 
 void write_truth_csv(const std::vector<TruthNode>& nodes, const std::string& path) {
-  write_through_temporary(path, [&](std::FILE* f) {
+  core::write_atomically(path, [&](std::FILE* f) {
     fmt::print(f, "node_id,parent_id,x,y,z,radius\n");
     for (const TruthNode& t : nodes) {
       const std::string parent = t.parent < 0 ? std::string() : fmt::format("{}", t.parent);

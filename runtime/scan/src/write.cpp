@@ -1,44 +1,14 @@
-// write_cloud() and the temporary-file helper.
-#include "write.hpp"
-
+// write_cloud(): a cloud as binary PLY or as xyz text, through core's atomic output file.
 #include <bit>
 #include <cctype>
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
+#include <cstdio>
 
 #include <fmt/format.h>
 
+#include "lsys/core/files.hpp"
 #include "lsys/scan/scan.hpp"
 
 namespace lsys::scan {
-
-void write_through_temporary(const std::string& path, const std::function<void(std::FILE*)>& body) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  fs::path tmp = target;
-  tmp += ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw ScanError(fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(errno)));
-  std::string failure;
-  try {
-    body(f);
-  } catch (const std::exception& e) {
-    failure = e.what();
-  }
-  if (failure.empty() && std::ferror(f)) failure = "write error";
-  if (std::fclose(f) != 0 && failure.empty()) failure = std::strerror(errno);
-  std::error_code ec;
-  if (failure.empty()) {
-    fs::rename(tmp, target, ec);
-    if (ec) failure = ec.message();
-  }
-  if (!failure.empty()) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw ScanError(fmt::format("cannot write '{}': {}", path, failure));
-  }
-}
 
 namespace {
 
@@ -65,7 +35,7 @@ void write_cloud(const Cloud& c, const std::string& path) {
     if (s > 255) throw ScanError("write_cloud: a station index does not fit a uchar");
   const std::size_t n = c.station.size();
   if (ends_with(path, ".ply")) {
-    write_through_temporary(path, [&](std::FILE* f) {
+    core::write_atomically(path, [&](std::FILE* f) {
       fmt::print(f,
                  "ply\nformat binary_little_endian 1.0\ncomment lsys virtual scan\n"
                  "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n"
@@ -86,7 +56,7 @@ void write_cloud(const Cloud& c, const std::string& path) {
       }
     });
   } else if (ends_with(path, ".xyz")) {
-    write_through_temporary(path, [&](std::FILE* f) {
+    core::write_atomically(path, [&](std::FILE* f) {
       for (std::size_t i = 0; i < n; ++i)
         fmt::print(f, "{} {} {} {}\n", c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2],
                    c.station[i]);

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <string_view>
 #include <unordered_map>
@@ -16,8 +15,6 @@
 
 namespace lsys::skeleton {
 namespace {
-
-namespace fs = std::filesystem;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -169,11 +166,7 @@ void write_csv(const Skeleton& s, const std::string& path) {
                      n.position.x(), n.position.y(), n.position.z(), n.radius);
     }
   }
-  try {
-    core::write_file_atomically(path, buffer);
-  } catch (const fs::filesystem_error& e) {
-    throw SkeletonError(e.what());
-  }
+  core::write_file_atomically(path, buffer);
 }
 
 std::vector<std::ptrdiff_t> parent_indices(const Skeleton& s) {

@@ -72,8 +72,8 @@ std::string text(const Grammar& g);
 
 // Writes nodes.csv (Table 1), segments.csv (Table 2), segment-nodes.csv (Table 3) and
 // parameters.csv (F_ij(d, l, r, a)) into `dir`, creating it. `to_file` maps working-frame
-// positions to the cloud's frame. Throws std::filesystem::filesystem_error when a folder or
-// file cannot be made or written.
+// positions to the cloud's frame. Throws core::IoError when a folder or file cannot be made
+// or written.
 void write_tables(const Tree& tree, const std::string& dir,
                   const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& to_file);
 

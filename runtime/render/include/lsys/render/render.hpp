@@ -73,7 +73,8 @@ Image side_by_side(const std::vector<Image>& images, const std::vector<std::stri
                    const std::array<float, 3>& background);
 Image contact_sheet(const std::vector<Image>& images, const std::vector<std::string>& labels,
                     int columns, const std::array<float, 3>& background);
-// Writes through a temporary file and a rename. Throws RenderError.
+// Writes through a temporary file and a rename (core::write_atomically). Throws RenderError
+// for a malformed image, core::IoError when the file cannot be written.
 void write_png(const Image& image, const std::string& path);
 // Reads a PNG (for tests).
 Image read_png(const std::string& path);

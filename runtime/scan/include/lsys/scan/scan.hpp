@@ -65,7 +65,7 @@ struct Cloud {
   std::size_t size() const { return station.size(); }
 };
 
-// Bad options, an empty mesh, a limit passed, or a file that cannot be written.
+// Bad options, an empty mesh, a limit passed (a file that cannot be written is core::IoError).
 struct ScanError : core::InputError {
   using core::InputError::InputError;
 };
@@ -92,7 +92,7 @@ struct FoliageOptions {
 geom::Geometry with_foliage(const geom::Geometry& g, const FoliageOptions& o);
 
 // Binary little-endian PLY (float x y z, uchar station) for ".ply", text "x y z station"
-// lines for ".xyz"; through a temporary file and a rename.
+// lines for ".xyz"; through a temporary file and a rename (core::write_atomically).
 void write_cloud(const Cloud& c, const std::string& path);
 
 // The skeleton the turtle drew: one node per segment end, plus a root node at the start of
@@ -109,7 +109,7 @@ struct TruthNode {
 std::vector<TruthNode> truth_skeleton(const geom::Geometry& g);
 
 // CSV "node_id,parent_id,x,y,z,radius" with a header, parent empty for roots; through a
-// temporary file and a rename.
+// temporary file and a rename (core::write_atomically).
 void write_truth_csv(const std::vector<TruthNode>& nodes, const std::string& path);
 
 }  // namespace lsys::scan

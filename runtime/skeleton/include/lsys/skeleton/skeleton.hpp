@@ -50,7 +50,8 @@ struct SkeletonError : core::InputError {
 Skeleton read_csv(const std::string& path);
 
 // Writes the CSV (shortest round-trip numbers) to a temporary file beside `path`, then
-// renames it. Throws SkeletonError when the file cannot be written.
+// renames it. Throws SkeletonError for a skeleton that could not be read back (see
+// parent_indices), core::IoError when the file cannot be written.
 void write_csv(const Skeleton& s, const std::string& path);
 
 // The index in `s.nodes` of each node's parent (-1 for a root). Throws SkeletonError on a
