@@ -14,8 +14,9 @@
 #include <CLI/CLI.hpp>
 
 #include "lsys/compiler/compile.hpp"
-#include "lsys/derive/derive.hpp"
+#include "lsys/core/error.hpp"
 #include "lsys/core/point_cloud.hpp"
+#include "lsys/derive/derive.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/turtle/geometry.hpp"
 
@@ -38,9 +39,8 @@ struct Command {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-struct IoError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// An output the command cannot write: core's I/O error, exit status 74.
+using IoError = core::IoError;
 
 // The options of `lsys derive` that every deriving subcommand also takes.
 struct DeriveArgs {

@@ -49,17 +49,20 @@ int run(const std::function<int()>& command) {
   } catch (const lsys::core::InputError& e) {  // derivation, turtle, mesh, render, point cloud
     std::cerr << "lsys: error: " << e.what() << "\n";
     return kInvalid;
-  } catch (const IoError& e) {
+  } catch (const lsys::core::IoError& e) {  // a file that cannot be read or written
     std::cerr << "lsys: " << e.what() << "\n";
     return kIo;
-  } catch (const std::filesystem::filesystem_error& e) {  // an output that cannot be written
+  } catch (const std::filesystem::filesystem_error& e) {  // a folder the CLI makes itself
     std::cerr << "lsys: " << e.what() << "\n";
     return kIo;
   } catch (const std::bad_alloc&) {
     std::cerr << "lsys: out of memory (lower the derivation length or --max-modules)\n";
     return kInvalid;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // core::InternalError, and anything else: a bug
     std::cerr << "lsys: internal error: " << e.what() << "\n";
+    return kInternal;
+  } catch (...) {
+    std::cerr << "lsys: internal error: an exception of an unknown type\n";
     return kInternal;
   }
 }

@@ -13,11 +13,11 @@
 
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "branches.hpp"
+#include "lsys/core/error.hpp"
 #include "lsys/core/limits.hpp"
 #include "polygons.hpp"
 #include "spheres.hpp"
@@ -103,7 +103,7 @@ Mesh build(const geom::Geometry& g, const Options& options) {
   }
   if (w.position_cursor() != m.positions.data() + m.positions.size() ||
       w.index_cursor() != m.indices.data() + m.indices.size()) {
-    throw std::logic_error("internal error: the mesher wrote other sizes than it counted");
+    throw core::InternalError("the mesher wrote other sizes than it counted");
   }
   return m;
 }
