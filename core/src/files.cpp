@@ -73,6 +73,7 @@ void AtomicFile::write(std::string_view bytes) {
 }
 
 void AtomicFile::close() {
+  if (file_ == nullptr) return;
   int error = 0;
   bool ok = std::ferror(file_) == 0;  // a write of a streaming writer that failed unchecked
   if (!ok) error = errno;
@@ -91,7 +92,7 @@ void AtomicFile::close() {
 }
 
 void AtomicFile::commit() {
-  if (file_ != nullptr) close();
+  close();
   std::error_code ec;
   fs::rename(temporary_, target_, ec);
   if (ec) fail(fmt::format("cannot rename '{}' to '{}': {}", temporary_, target_, ec.message()));

@@ -91,6 +91,7 @@ TEST_CASE("files: a failed write leaves the target as it was and no temporary") 
     AtomicFile out(target);
     out.write("abandoned");
     out.close();
+    out.close();  // once closed, closing again does nothing
   }
   CHECK(slurp(target) == "old");
   CHECK(listing(dir) == std::set<std::string>{"keep.txt"});

@@ -33,7 +33,8 @@ class AtomicFile {
   // The open temporary, for writers that produce their output in pieces.
   std::FILE* stream() const { return file_; }
   void write(std::string_view bytes);
-  // Flushes and closes the temporary, checking both and every write before them.
+  // Flushes and closes the temporary, checking both and every write before them;
+  // a second call does nothing.
   void close();
   // Closes the temporary if it is open, then renames it over the target.
   void commit();
