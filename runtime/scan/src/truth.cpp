@@ -1,16 +1,15 @@
 // write_truth_csv(): the skeleton the turtle drew, as `scan --truth` writes it.
 #include <cstdio>
-#include <filesystem>
 
 #include <fmt/format.h>
 
+#include "lsys/core/files.hpp"
 #include "lsys/scan/scan.hpp"
-#include "write.hpp"
 
 namespace lsys::scan {
 
 void write_truth_csv(const core::Skeleton& truth, const std::string& path) {
-  write_through_temporary(path, [&](std::FILE* f) {
+  core::write_atomically(path, [&](std::FILE* f) {
     fmt::print(f, "node_id,parent_id,x,y,z,radius\n");
     for (const core::SkeletonNode& t : truth.nodes) {
       const std::string parent = t.parent < 0 ? std::string() : fmt::format("{}", t.parent);

@@ -66,7 +66,7 @@ struct Cloud {
   std::size_t size() const { return station.size(); }
 };
 
-// Bad options, an empty mesh, a limit passed, or a file that cannot be written.
+// Bad options, an empty mesh, a limit passed (a file that cannot be written is core::IoError).
 struct ScanError : core::InputError {
   using core::InputError::InputError;
 };
@@ -93,11 +93,12 @@ struct FoliageOptions {
 geom::Geometry with_foliage(const geom::Geometry& g, const FoliageOptions& o);
 
 // Binary little-endian PLY (float x y z, uchar station) for ".ply", text "x y z station"
-// lines for ".xyz"; through a temporary file and a rename.
+// lines for ".xyz"; through a temporary file and a rename (core::write_atomically).
 void write_cloud(const Cloud& c, const std::string& path);
 
-// The true skeleton (turtle::skeleton_of) as CSV "node_id,parent_id,x,y,z,radius" with a header, parent empty for roots; through a
-// temporary file and a rename.
+// The true skeleton (turtle::skeleton_of) as CSV "node_id,parent_id,x,y,z,radius" with a
+// header, parent empty for roots; through a temporary file and a rename
+// (core::write_atomically).
 void write_truth_csv(const core::Skeleton& truth, const std::string& path);
 
 }  // namespace lsys::scan
