@@ -27,71 +27,82 @@ const FunctionInfo* find_function(std::string_view name) {
   return nullptr;
 }
 
+namespace {
+
+// A name: a define, pi, or an error (a table named without an index, an unknown name).
+std::optional<double> fold_variable(const ast::Expr& e, const Context& ctx, std::string_view what) {
+  if (auto it = ctx.defines.find(e.text); it != ctx.defines.end()) return it->second;
+  if (e.text == "pi") return M_PI;
+  if (ctx.unresolved.count(e.text) != 0) return std::nullopt;
+  if (ctx.tables.count(e.text) != 0)
+    ctx.diagnostics.error(e.span,
+                          fmt::format("'{}' is a table: index it as {}[i]", e.text, e.text));
+  else
+    ctx.diagnostics.error(e.span, fmt::format("unknown name '{}' in {}", e.text, what));
+  return std::nullopt;
+}
+
+// `table[i]`: the entry at the floor of i, which must be in range.
+std::optional<double> fold_index(const ast::Expr& e, const Context& ctx, std::string_view what) {
+  auto it = ctx.tables.find(e.text);
+  std::optional<double> i = fold(e.args[0], ctx, what);
+  if (it == ctx.tables.end()) {
+    if (ctx.unresolved.count(e.text) == 0)
+      ctx.diagnostics.error(e.span, fmt::format("unknown table '{}'", e.text));
+    return std::nullopt;
+  }
+  if (!i) return std::nullopt;
+  const auto& values = ctx.table_values[it->second];
+  double k = std::floor(*i);
+  if (!(k >= 0 && k < static_cast<double>(values.size()))) {
+    ctx.diagnostics.error(e.args[0].span, fmt::format("index {} is out of range of table '{}' "
+                                                      "({} {})",
+                                                      *i, e.text, values.size(),
+                                                      values.size() == 1 ? "entry" : "entries"));
+    return std::nullopt;
+  }
+  return values[static_cast<std::size_t>(k)];
+}
+
+// A call of a built-in function with the right number of constant arguments; no random draw.
+std::optional<double> fold_call(const ast::Expr& e, const Context& ctx, std::string_view what) {
+  if (e.text == "rand" || e.text == "nrand") {
+    ctx.diagnostics.error(e.span, fmt::format("'{}' cannot be used in {}: random draws belong "
+                                              "in productions",
+                                              e.text, what));
+    return std::nullopt;
+  }
+  const FunctionInfo* f = find_function(e.text);
+  if (!f) {
+    ctx.diagnostics.error(e.span, fmt::format("unknown function '{}'", e.text));
+    return std::nullopt;
+  }
+  if (e.args.size() != f->arity) {
+    ctx.diagnostics.error(e.span, fmt::format("'{}' takes {} argument{}, found {}", e.text,
+                                              f->arity, f->arity == 1 ? "" : "s", e.args.size()));
+    return std::nullopt;
+  }
+  double a[3] = {0, 0, 0};
+  bool ok = true;
+  for (std::size_t i = 0; i < e.args.size(); ++i) {
+    std::optional<double> v = fold(e.args[i], ctx, what);
+    if (v) a[i] = *v;
+    ok = ok && v.has_value();
+  }
+  if (!ok) return std::nullopt;
+  return ir::apply(f->function, a);
+}
+
+}  // namespace
+
 std::optional<double> fold(const ast::Expr& e, const Context& ctx, std::string_view what) {
   using K = ast::Expr::Kind;
   auto sub = [&](std::size_t i) { return fold(e.args[i], ctx, what); };
   switch (e.kind) {
     case K::Number: return e.number;
-    case K::Variable: {
-      if (auto it = ctx.defines.find(e.text); it != ctx.defines.end()) return it->second;
-      if (e.text == "pi") return M_PI;
-      if (ctx.unresolved.count(e.text) != 0) return std::nullopt;
-      if (ctx.tables.count(e.text) != 0)
-        ctx.diagnostics.error(e.span,
-                              fmt::format("'{}' is a table: index it as {}[i]", e.text, e.text));
-      else
-        ctx.diagnostics.error(e.span, fmt::format("unknown name '{}' in {}", e.text, what));
-      return std::nullopt;
-    }
-    case K::Index: {
-      auto it = ctx.tables.find(e.text);
-      std::optional<double> i = sub(0);
-      if (it == ctx.tables.end()) {
-        if (ctx.unresolved.count(e.text) == 0)
-          ctx.diagnostics.error(e.span, fmt::format("unknown table '{}'", e.text));
-        return std::nullopt;
-      }
-      if (!i) return std::nullopt;
-      const auto& values = ctx.table_values[it->second];
-      double k = std::floor(*i);
-      if (!(k >= 0 && k < static_cast<double>(values.size()))) {
-        ctx.diagnostics.error(
-            e.args[0].span,
-            fmt::format("index {} is out of range of table '{}' "
-                        "({} {})",
-                        *i, e.text, values.size(), values.size() == 1 ? "entry" : "entries"));
-        return std::nullopt;
-      }
-      return values[static_cast<std::size_t>(k)];
-    }
-    case K::Call: {
-      if (e.text == "rand" || e.text == "nrand") {
-        ctx.diagnostics.error(e.span, fmt::format("'{}' cannot be used in {}: random draws belong "
-                                                  "in productions",
-                                                  e.text, what));
-        return std::nullopt;
-      }
-      const FunctionInfo* f = find_function(e.text);
-      if (!f) {
-        ctx.diagnostics.error(e.span, fmt::format("unknown function '{}'", e.text));
-        return std::nullopt;
-      }
-      if (e.args.size() != f->arity) {
-        ctx.diagnostics.error(e.span,
-                              fmt::format("'{}' takes {} argument{}, found {}", e.text, f->arity,
-                                          f->arity == 1 ? "" : "s", e.args.size()));
-        return std::nullopt;
-      }
-      double a[3] = {0, 0, 0};
-      bool ok = true;
-      for (std::size_t i = 0; i < e.args.size(); ++i) {
-        std::optional<double> v = sub(i);
-        if (v) a[i] = *v;
-        ok = ok && v.has_value();
-      }
-      if (!ok) return std::nullopt;
-      return ir::apply(f->function, a);
-    }
+    case K::Variable: return fold_variable(e, ctx, what);
+    case K::Index: return fold_index(e, ctx, what);
+    case K::Call: return fold_call(e, ctx, what);
     case K::Unary: {
       std::optional<double> v = sub(0);
       if (!v) return std::nullopt;
