@@ -2,7 +2,8 @@
 add_library(lsys_export
   src/export.cpp
   src/common.cpp
-  src/obj.cpp
+  src/obj_write.cpp
+  src/obj_read.cpp
   src/ply.cpp
   src/stl.cpp
   src/gltf_write.cpp
