@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -50,8 +51,8 @@ using core::ply::Element;
 using core::ply::Encoding;
 using core::ply::Header;
 using core::ply::Property;
-using core::ply::Type;
 using core::ply::size_of;
+using core::ply::Type;
 
 Header parse_header(std::string_view bytes) {
   try {
@@ -130,10 +131,136 @@ std::uint32_t whole(double v, double limit, const char* what) {
   return static_cast<std::uint32_t>(v);
 }
 
+// Counts and vertex indices are read into 32 bits.
+constexpr double kMaxWhole = 4294967295.0;
+
 float channel(double v, Type t) {
   if (t == Type::U8) return static_cast<float>(v / 255.0);
   if (t == Type::U16) return static_cast<float>(v / 65535.0);
   return static_cast<float>(v);
+}
+
+std::uint32_t list_count(Values& in, const Property& p) {
+  return whole(in.next(p.count_type, "a list count"), kMaxWhole, "list count");
+}
+
+void skip_list(Values& in, const Property& p) {
+  std::uint32_t items = list_count(in, p);
+  for (std::uint32_t k = 0; k < items; ++k) in.next(p.type, "a list item");
+}
+
+// Where each vertex property goes: 0-2 position, 3-5 normal, 6-8 colour, -1 skipped.
+struct VertexLayout {
+  std::vector<int> slot;
+  bool has_normals = false;
+  bool has_colors = false;
+};
+
+VertexLayout vertex_layout(const Element& e) {
+  VertexLayout out;
+  out.slot.assign(e.properties.size(), -1);
+  int found[9] = {0};
+  for (std::size_t i = 0; i < e.properties.size(); ++i) {
+    const Property& p = e.properties[i];
+    if (p.list) continue;
+    static constexpr const char* kNames[9][3] = {{"x", "", ""},
+                                                 {"y", "", ""},
+                                                 {"z", "", ""},
+                                                 {"nx", "", ""},
+                                                 {"ny", "", ""},
+                                                 {"nz", "", ""},
+                                                 {"red", "r", "diffuse_red"},
+                                                 {"green", "g", "diffuse_green"},
+                                                 {"blue", "b", "diffuse_blue"}};
+    for (int s = 0; s < 9; ++s) {
+      for (const char* name : kNames[s]) {
+        if (*name != '\0' && p.name == name && found[s] == 0) {
+          out.slot[i] = s;
+          found[s] = 1;
+        }
+      }
+    }
+  }
+  if (!found[0] || !found[1] || !found[2]) fail("the vertex element has no x, y and z");
+  out.has_normals = found[3] && found[4] && found[5];
+  out.has_colors = found[6] && found[7] && found[8];
+  return out;
+}
+
+void read_vertices(Values& in, const Element& e, std::size_t count, mesh::Mesh& m) {
+  const VertexLayout layout = vertex_layout(e);
+  m.positions.resize(3 * count);
+  if (layout.has_normals) m.normals.resize(3 * count);
+  if (layout.has_colors) m.colors.resize(3 * count);
+  for (std::size_t v = 0; v < count; ++v) {
+    for (std::size_t i = 0; i < e.properties.size(); ++i) {
+      const Property& p = e.properties[i];
+      if (p.list) {
+        skip_list(in, p);
+        continue;
+      }
+      double value = in.next(p.type, "a vertex property");
+      int s = layout.slot[i];
+      if (s < 0) continue;
+      if (s < 3) {
+        m.positions[3 * v + s] = static_cast<float>(value);
+      } else if (s < 6) {
+        if (layout.has_normals) m.normals[3 * v + s - 3] = static_cast<float>(value);
+      } else if (layout.has_colors) {
+        m.colors[3 * v + s - 6] = channel(value, p.type);
+      }
+    }
+  }
+}
+
+// The faces' vertex_indices (or vertex_index) lists, fan-triangulated.
+void read_faces(Values& in, const Element& e, std::size_t count, mesh::Mesh& m) {
+  int list = -1;
+  for (std::size_t i = 0; i < e.properties.size(); ++i) {
+    const Property& p = e.properties[i];
+    if (p.list && list < 0 && (p.name == "vertex_indices" || p.name == "vertex_index")) {
+      list = static_cast<int>(i);
+    }
+  }
+  if (list < 0) fail("the face element has no vertex_indices list");
+  m.indices.reserve(3 * count);
+  std::vector<std::uint32_t> polygon;
+  for (std::size_t f = 0; f < count; ++f) {
+    for (std::size_t i = 0; i < e.properties.size(); ++i) {
+      const Property& p = e.properties[i];
+      if (!p.list) {
+        in.next(p.type, "a face property");
+        continue;
+      }
+      std::uint32_t items = list_count(in, p);
+      if (static_cast<int>(i) != list) {
+        for (std::uint32_t k = 0; k < items; ++k) in.next(p.type, "a list item");
+        continue;
+      }
+      if (items < 3) fail(fmt::format("face {} has {} vertices", f, items));
+      polygon.clear();
+      for (std::uint32_t k = 0; k < items; ++k) {
+        polygon.push_back(whole(in.next(p.type, "a vertex index"), kMaxWhole, "vertex index"));
+      }
+      for (std::uint32_t k = 1; k + 1 < items; ++k) {
+        m.indices.push_back(polygon[0]);
+        m.indices.push_back(polygon[k]);
+        m.indices.push_back(polygon[k + 1]);
+      }
+    }
+  }
+}
+
+void skip_rows(Values& in, const Element& e, std::size_t count) {
+  for (std::size_t r = 0; r < count; ++r) {
+    for (const Property& p : e.properties) {
+      if (p.list) {
+        skip_list(in, p);
+      } else {
+        in.next(p.type, "a property");
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -142,8 +269,6 @@ mesh::Mesh decode_ply(std::string_view bytes) {
   Header h = parse_header(bytes);
   Values in(bytes, h.body, h.encoding);
   mesh::Mesh m;
-  bool has_normals = false;
-  bool has_colors = false;
   bool saw_vertices = false;
   for (const Element& e : h.elements) {
     std::uint64_t row = min_row_size(e, h.encoding);
@@ -155,106 +280,11 @@ mesh::Mesh decode_ply(std::string_view bytes) {
     std::size_t count = static_cast<std::size_t>(e.count);
     if (e.name == "vertex" && !saw_vertices) {
       saw_vertices = true;
-      // Slot of each property: 0-2 position, 3-5 normal, 6-8 colour, -1 skipped.
-      std::vector<int> slot(e.properties.size(), -1);
-      int found[9] = {0};
-      for (std::size_t i = 0; i < e.properties.size(); ++i) {
-        const Property& p = e.properties[i];
-        if (p.list) continue;
-        static constexpr const char* kNames[9][3] = {{"x", "", ""},
-                                                     {"y", "", ""},
-                                                     {"z", "", ""},
-                                                     {"nx", "", ""},
-                                                     {"ny", "", ""},
-                                                     {"nz", "", ""},
-                                                     {"red", "r", "diffuse_red"},
-                                                     {"green", "g", "diffuse_green"},
-                                                     {"blue", "b", "diffuse_blue"}};
-        for (int s = 0; s < 9; ++s) {
-          for (const char* name : kNames[s]) {
-            if (*name != '\0' && p.name == name && found[s] == 0) {
-              slot[i] = s;
-              found[s] = 1;
-            }
-          }
-        }
-      }
-      if (!found[0] || !found[1] || !found[2]) fail("the vertex element has no x, y and z");
-      has_normals = found[3] && found[4] && found[5];
-      has_colors = found[6] && found[7] && found[8];
-      m.positions.resize(3 * count);
-      if (has_normals) m.normals.resize(3 * count);
-      if (has_colors) m.colors.resize(3 * count);
-      for (std::size_t v = 0; v < count; ++v) {
-        for (std::size_t i = 0; i < e.properties.size(); ++i) {
-          const Property& p = e.properties[i];
-          if (p.list) {
-            double n = in.next(p.count_type, "a list count");
-            std::uint32_t items = whole(n, 4294967295.0, "list count");
-            for (std::uint32_t k = 0; k < items; ++k) in.next(p.type, "a list item");
-            continue;
-          }
-          double value = in.next(p.type, "a vertex property");
-          int s = slot[i];
-          if (s < 0) continue;
-          if (s < 3) {
-            m.positions[3 * v + s] = static_cast<float>(value);
-          } else if (s < 6) {
-            if (has_normals) m.normals[3 * v + s - 3] = static_cast<float>(value);
-          } else if (has_colors) {
-            m.colors[3 * v + s - 6] = channel(value, p.type);
-          }
-        }
-      }
+      read_vertices(in, e, count, m);
     } else if (e.name == "face") {
-      int list = -1;
-      for (std::size_t i = 0; i < e.properties.size(); ++i) {
-        const Property& p = e.properties[i];
-        if (p.list && list < 0 && (p.name == "vertex_indices" || p.name == "vertex_index")) {
-          list = static_cast<int>(i);
-        }
-      }
-      if (list < 0) fail("the face element has no vertex_indices list");
-      m.indices.reserve(3 * count);
-      std::vector<std::uint32_t> polygon;
-      for (std::size_t f = 0; f < count; ++f) {
-        for (std::size_t i = 0; i < e.properties.size(); ++i) {
-          const Property& p = e.properties[i];
-          if (!p.list) {
-            in.next(p.type, "a face property");
-            continue;
-          }
-          std::uint32_t items =
-              whole(in.next(p.count_type, "a list count"), 4294967295.0, "list count");
-          if (static_cast<int>(i) != list) {
-            for (std::uint32_t k = 0; k < items; ++k) in.next(p.type, "a list item");
-            continue;
-          }
-          if (items < 3) fail(fmt::format("face {} has {} vertices", f, items));
-          polygon.clear();
-          for (std::uint32_t k = 0; k < items; ++k) {
-            polygon.push_back(
-                whole(in.next(p.type, "a vertex index"), 4294967295.0, "vertex index"));
-          }
-          for (std::uint32_t k = 1; k + 1 < items; ++k) {
-            m.indices.push_back(polygon[0]);
-            m.indices.push_back(polygon[k]);
-            m.indices.push_back(polygon[k + 1]);
-          }
-        }
-      }
+      read_faces(in, e, count, m);
     } else {
-      for (std::size_t r = 0; r < count; ++r) {
-        for (const Property& p : e.properties) {
-          if (p.list) {
-            std::uint32_t items =
-                whole(in.next(p.count_type, "a list count"), 4294967295.0, "list count");
-            for (std::uint32_t k = 0; k < items; ++k) in.next(p.type, "a list item");
-          } else {
-            in.next(p.type, "a property");
-          }
-        }
-      }
+      skip_rows(in, e, count);
     }
   }
   if (!saw_vertices) fail("no vertex element");
