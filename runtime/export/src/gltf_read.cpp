@@ -242,6 +242,79 @@ class Document {
   std::vector<std::optional<std::string>> buffers_;
 };
 
+// One primitive's own normals and colours, kept apart until every primitive has been read
+// and it is known whether all have normals and whether any has colours.
+struct Part {
+  std::size_t vertices = 0;
+  std::vector<float> normals, colors;
+};
+
+// The primitive at `where`: its positions and (offset) indices go straight into `m`.
+Part read_primitive(Document& d, const json& p, const std::string& where, mesh::Mesh& m,
+                    bool& all_normals, bool& any_colors) {
+  std::uint64_t mode = whole_or(p, "mode", 4, where);
+  if (mode != 4) fail(fmt::format("{} has mode {}, not triangles", where, mode));
+  const json& attributes = member(p, "attributes", where);
+  std::string attr_where = where + ".attributes";
+  std::vector<float> positions = d.floats(
+      whole(member(attributes, "POSITION", attr_where), attr_where + ".POSITION"), false, false);
+  std::size_t vertices = positions.size() / 3;
+  Part part;
+  part.vertices = vertices;
+  auto normal = attributes.find("NORMAL");
+  if (normal != attributes.end()) {
+    part.normals = d.floats(whole(*normal, attr_where + ".NORMAL"), false, false);
+    if (part.normals.size() != positions.size()) {
+      fail(fmt::format("{}: NORMAL and POSITION counts differ", where));
+    }
+  } else {
+    all_normals = false;
+  }
+  auto color = attributes.find("COLOR_0");
+  if (color != attributes.end()) {
+    part.colors = d.floats(whole(*color, attr_where + ".COLOR_0"), true, true);
+    if (part.colors.size() != positions.size()) {
+      fail(fmt::format("{}: COLOR_0 and POSITION counts differ", where));
+    }
+    any_colors = true;
+  }
+  std::vector<std::uint32_t> indices;
+  auto index = p.find("indices");
+  if (index != p.end()) {
+    indices = d.indices(whole(*index, where + ".indices"));
+  } else {
+    indices.resize(vertices);
+    for (std::size_t i = 0; i < vertices; ++i) indices[i] = static_cast<std::uint32_t>(i);
+  }
+  if (indices.size() % 3 != 0) {
+    fail(fmt::format("{} has {} indices, not a multiple of 3", where, indices.size()));
+  }
+  std::size_t base = m.vertex_count();
+  if (base + vertices > 0xffffffffu) fail("too many vertices for 32-bit indices");
+  for (std::uint32_t i : indices) {
+    if (i >= vertices) {
+      fail(fmt::format("{} uses vertex {} of {}", where, i, vertices));
+    }
+    m.indices.push_back(static_cast<std::uint32_t>(base + i));
+  }
+  m.positions.insert(m.positions.end(), positions.begin(), positions.end());
+  return part;
+}
+
+// Normals when every part has them; colours when any has them, white for the others.
+void add_parts(const std::vector<Part>& parts, bool all_normals, bool any_colors, mesh::Mesh& m) {
+  for (const Part& part : parts) {
+    if (all_normals) m.normals.insert(m.normals.end(), part.normals.begin(), part.normals.end());
+    if (any_colors) {
+      if (part.colors.empty()) {
+        m.colors.resize(m.colors.size() + 3 * part.vertices, 1.0f);
+      } else {
+        m.colors.insert(m.colors.end(), part.colors.begin(), part.colors.end());
+      }
+    }
+  }
+}
+
 // `file_size` bounds what the primitives may add up to: several primitives can share one
 // accessor, and a small file must not expand into an allocation the machine cannot make.
 mesh::Mesh decode_document(std::string_view text, std::optional<std::string_view> bin,
@@ -258,10 +331,6 @@ mesh::Mesh decode_document(std::string_view text, std::optional<std::string_view
     mesh::Mesh m;
     bool all_normals = true;
     bool any_colors = false;
-    struct Part {
-      std::size_t vertices = 0;
-      std::vector<float> normals, colors;
-    };
     std::vector<Part> parts;
     auto meshes = doc.find("meshes");
     if (meshes == doc.end()) return m;
@@ -272,70 +341,13 @@ mesh::Mesh decode_document(std::string_view text, std::optional<std::string_view
       if (!primitives.is_array()) fail(fmt::format("{}.primitives is not an array", mesh_where));
       for (std::size_t pi = 0; pi < primitives.size(); ++pi) {
         std::string where = fmt::format("{}.primitives[{}]", mesh_where, pi);
-        const json& p = primitives[pi];
-        std::uint64_t mode = whole_or(p, "mode", 4, where);
-        if (mode != 4) fail(fmt::format("{} has mode {}, not triangles", where, mode));
-        const json& attributes = member(p, "attributes", where);
-        std::string attr_where = where + ".attributes";
-        std::vector<float> positions =
-            d.floats(whole(member(attributes, "POSITION", attr_where), attr_where + ".POSITION"),
-                     false, false);
-        std::size_t vertices = positions.size() / 3;
-        Part part;
-        part.vertices = vertices;
-        auto normal = attributes.find("NORMAL");
-        if (normal != attributes.end()) {
-          part.normals = d.floats(whole(*normal, attr_where + ".NORMAL"), false, false);
-          if (part.normals.size() != positions.size()) {
-            fail(fmt::format("{}: NORMAL and POSITION counts differ", where));
-          }
-        } else {
-          all_normals = false;
-        }
-        auto color = attributes.find("COLOR_0");
-        if (color != attributes.end()) {
-          part.colors = d.floats(whole(*color, attr_where + ".COLOR_0"), true, true);
-          if (part.colors.size() != positions.size()) {
-            fail(fmt::format("{}: COLOR_0 and POSITION counts differ", where));
-          }
-          any_colors = true;
-        }
-        std::vector<std::uint32_t> indices;
-        auto index = p.find("indices");
-        if (index != p.end()) {
-          indices = d.indices(whole(*index, where + ".indices"));
-        } else {
-          indices.resize(vertices);
-          for (std::size_t i = 0; i < vertices; ++i) indices[i] = static_cast<std::uint32_t>(i);
-        }
-        if (indices.size() % 3 != 0) {
-          fail(fmt::format("{} has {} indices, not a multiple of 3", where, indices.size()));
-        }
-        std::size_t base = m.vertex_count();
-        if (base + vertices > 0xffffffffu) fail("too many vertices for 32-bit indices");
-        for (std::uint32_t i : indices) {
-          if (i >= vertices) {
-            fail(fmt::format("{} uses vertex {} of {}", where, i, vertices));
-          }
-          m.indices.push_back(static_cast<std::uint32_t>(base + i));
-        }
-        m.positions.insert(m.positions.end(), positions.begin(), positions.end());
-        parts.push_back(std::move(part));
+        parts.push_back(read_primitive(d, primitives[pi], where, m, all_normals, any_colors));
         if (4 * (3 * std::uint64_t{m.positions.size()} + m.indices.size()) > budget) {
           fail("the primitives add up to far more data than the file holds");
         }
       }
     }
-    for (const Part& part : parts) {
-      if (all_normals) m.normals.insert(m.normals.end(), part.normals.begin(), part.normals.end());
-      if (any_colors) {
-        if (part.colors.empty()) {
-          m.colors.resize(m.colors.size() + 3 * part.vertices, 1.0f);
-        } else {
-          m.colors.insert(m.colors.end(), part.colors.begin(), part.colors.end());
-        }
-      }
-    }
+    add_parts(parts, all_normals, any_colors, m);
     return m;
   } catch (const json::exception& e) {
     fail(fmt::format("malformed glTF: {}", e.what()));
