@@ -56,24 +56,8 @@ std::string buffer_of(const mesh::Mesh& m) {
   return out;
 }
 
-// The document; `uri` is the buffer's data URI (.gltf) or empty (.glb).
-ordered_json document_of(const mesh::Mesh& m, std::size_t buffer_length, const std::string& uri) {
-  ordered_json doc;
-  doc["asset"] = {{"version", "2.0"}, {"generator", "lsys"}};
-  doc["scene"] = 0;
-  ordered_json scene = ordered_json::object();
-  scene["name"] = "lsys";
-  if (m.triangle_count() == 0) {
-    doc["scenes"] = ordered_json::array({scene});
-    return doc;
-  }
-  scene["nodes"] = ordered_json::array({0});
-  doc["scenes"] = ordered_json::array({scene});
-  ordered_json node = ordered_json::object();
-  node["name"] = "lsys";
-  node["mesh"] = 0;
-  doc["nodes"] = ordered_json::array({node});
-
+// The one mesh: one triangle primitive over accessors 0-3 with material 0.
+ordered_json mesh_of() {
   ordered_json attributes = ordered_json::object();
   attributes["POSITION"] = 0;
   attributes["NORMAL"] = 1;
@@ -86,8 +70,11 @@ ordered_json document_of(const mesh::Mesh& m, std::size_t buffer_length, const s
   ordered_json mesh = ordered_json::object();
   mesh["name"] = "lsys";
   mesh["primitives"] = ordered_json::array({primitive});
-  doc["meshes"] = ordered_json::array({mesh});
+  return mesh;
+}
 
+// The one material: white, so that the vertex colours show.
+ordered_json material_of() {
   ordered_json pbr = ordered_json::object();
   pbr["baseColorFactor"] = ordered_json::array({1.0, 1.0, 1.0, 1.0});
   pbr["metallicFactor"] = 0.0;
@@ -95,10 +82,12 @@ ordered_json document_of(const mesh::Mesh& m, std::size_t buffer_length, const s
   ordered_json material = ordered_json::object();
   material["name"] = "lsys";
   material["pbrMetallicRoughness"] = pbr;
-  doc["materials"] = ordered_json::array({material});
+  return material;
+}
 
+// Positions (with the bounds glTF requires), normals, colours and indices.
+ordered_json accessors_of(const mesh::Mesh& m) {
   std::size_t vertices = m.vertex_count();
-  std::size_t vec3_bytes = 12 * vertices;
   float lo[3], hi[3];
   for (int i = 0; i < 3; ++i) lo[i] = hi[i] = m.positions[i];
   for (std::size_t v = 0; v < vertices; ++v) {
@@ -121,7 +110,12 @@ ordered_json document_of(const mesh::Mesh& m, std::size_t buffer_length, const s
                         {"componentType", kUnsignedInt},
                         {"count", m.indices.size()},
                         {"type", "SCALAR"}};
-  doc["accessors"] = ordered_json::array({position, normal, color, index});
+  return ordered_json::array({position, normal, color, index});
+}
+
+// The buffer's four views, in the order buffer_of writes them.
+ordered_json views_of(const mesh::Mesh& m) {
+  std::size_t vec3_bytes = 12 * m.vertex_count();
   ordered_json views = ordered_json::array();
   for (std::size_t k = 0; k < 3; ++k) {
     views.push_back({{"buffer", 0},
@@ -133,7 +127,30 @@ ordered_json document_of(const mesh::Mesh& m, std::size_t buffer_length, const s
                    {"byteOffset", 3 * vec3_bytes},
                    {"byteLength", 4 * m.indices.size()},
                    {"target", kElementArrayBuffer}});
-  doc["bufferViews"] = views;
+  return views;
+}
+
+// The document; `uri` is the buffer's data URI (.gltf) or empty (.glb).
+ordered_json document_of(const mesh::Mesh& m, std::size_t buffer_length, const std::string& uri) {
+  ordered_json doc;
+  doc["asset"] = {{"version", "2.0"}, {"generator", "lsys"}};
+  doc["scene"] = 0;
+  ordered_json scene = ordered_json::object();
+  scene["name"] = "lsys";
+  if (m.triangle_count() == 0) {
+    doc["scenes"] = ordered_json::array({scene});
+    return doc;
+  }
+  scene["nodes"] = ordered_json::array({0});
+  doc["scenes"] = ordered_json::array({scene});
+  ordered_json node = ordered_json::object();
+  node["name"] = "lsys";
+  node["mesh"] = 0;
+  doc["nodes"] = ordered_json::array({node});
+  doc["meshes"] = ordered_json::array({mesh_of()});
+  doc["materials"] = ordered_json::array({material_of()});
+  doc["accessors"] = accessors_of(m);
+  doc["bufferViews"] = views_of(m);
   ordered_json buffer = {{"byteLength", buffer_length}};
   if (!uri.empty()) buffer["uri"] = uri;
   doc["buffers"] = ordered_json::array({buffer});
