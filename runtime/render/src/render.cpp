@@ -2,13 +2,7 @@
 // computed per vertex on the CPU (exact hemisphere ambient plus one directional light), once
 // for the front side and once for the back side of every vertex; the two sides are drawn in
 // two passes with face culling, so a polygon seen from behind is lit with its flipped normal.
-//
-// Camera conventions (world Z up): azimuth 0 looks from -Y toward +Y with +X to the right;
-// positive azimuth turns the camera counter-clockwise seen from above (90: from +X, +Y to the
-// right); elevation raises it (90: looking down -Z, +Y up on screen). Orthographic framing
-// fits the projected bounding box into the central 90% of the image (a 5% margin on each side
-// of the limiting direction) and centres it; perspective uses a 30 degree vertical field of
-// view and fits the bounding sphere the same way.
+// The camera and its framing: see camera.hpp.
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
@@ -16,20 +10,19 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <limits>
-#include <numbers>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "camera.hpp"
 #include "lsys/render/render.hpp"
 
 namespace lsys::render {
 namespace {
 
+using namespace detail;
+
 constexpr int kMaxSize = 16384;
-constexpr double kFill = 0.9;   // fraction of the image the subject spans
-constexpr double kFovY = 30.0;  // perspective vertical field of view, degrees
 constexpr std::array<float, 3> kSky{0.46f, 0.47f, 0.50f};     // ambient from straight above
 constexpr std::array<float, 3> kGround{0.20f, 0.19f, 0.18f};  // ambient from straight below
 constexpr float kDiffuse = 0.58f;                             // directional light strength
@@ -37,170 +30,6 @@ constexpr std::array<float, 3> kDefaultAlbedo{0.72f, 0.72f, 0.72f};
 // Points without colours: dark olive, or a light one on dark backgrounds.
 constexpr std::array<float, 3> kDefaultPointColor{0.27f, 0.33f, 0.12f};
 constexpr std::array<float, 3> kDefaultPointColorOnDark{0.62f, 0.72f, 0.36f};
-
-using Vec3 = std::array<double, 3>;
-
-double dot(const Vec3& a, const Vec3& b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 normalized(const Vec3& a) {
-  double n = std::sqrt(dot(a, a));
-  return n > 0 ? Vec3{a[0] / n, a[1] / n, a[2] / n} : Vec3{0, 0, 0};
-}
-
-struct Bounds {
-  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
-  bool empty = true;
-};
-
-// The bounding box of the finite points; throws on a non-finite one.
-Bounds bounds_of(const std::vector<float>& xyz, const char* what) {
-  Bounds b;
-  b.lo = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-          std::numeric_limits<double>::infinity()};
-  b.hi = {-b.lo[0], -b.lo[1], -b.lo[2]};
-  std::size_t n = xyz.size() / 3;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      double v = xyz[3 * i + k];
-      if (!std::isfinite(v))
-        throw RenderError(fmt::format("{} {} has a non-finite coordinate", what, i));
-      b.lo[k] = std::min(b.lo[k], v);
-      b.hi[k] = std::max(b.hi[k], v);
-    }
-  }
-  b.empty = n == 0;
-  return b;
-}
-
-// The box to frame: the subject's, or the one the options ask for.
-Bounds framed(Bounds b, const Options& o) {
-  if (!o.frame || b.empty) return b;
-  const std::array<double, 6>& f = *o.frame;
-  b.lo = {f[0], f[1], f[2]};
-  b.hi = {f[3], f[4], f[5]};
-  return b;
-}
-
-// A camera as GL matrices (column-major) plus the light direction in world space.
-struct Camera {
-  std::array<double, 16> modelview{};
-  std::array<double, 16> projection{};
-  Vec3 light{0, 0, 1};  // unit vector toward the light
-};
-
-void view_angles(const Options& o, double& azimuth, double& elevation) {
-  switch (o.view) {
-    case View::Front: azimuth = 0, elevation = 0; break;
-    case View::Side: azimuth = 90, elevation = 0; break;
-    case View::Top: azimuth = 0, elevation = 90; break;
-    case View::Iso: azimuth = 45, elevation = 30; break;
-  }
-  if (o.azimuth) azimuth = *o.azimuth;
-  if (o.elevation) elevation = *o.elevation;
-  if (!std::isfinite(azimuth) || !std::isfinite(elevation))
-    throw RenderError("the view angles must be finite");
-}
-
-Camera make_camera(const Bounds& b, const Options& o) {
-  double azimuth = 0, elevation = 0;
-  view_angles(o, azimuth, elevation);
-  const double deg = std::numbers::pi / 180.0;
-  double a = azimuth * deg, e = elevation * deg;
-  // back: from the subject toward the eye. Azimuth 0 puts the eye at -Y; turning it
-  // counter-clockwise about +Z moves it toward +X.
-  Vec3 back{std::sin(a) * std::cos(e), -std::cos(a) * std::cos(e), std::sin(e)};
-  Vec3 right{std::cos(a), std::sin(a), 0};
-  Vec3 up = cross(back, right);
-
-  Vec3 centre{0, 0, 0};
-  double radius = 0;
-  if (!b.empty) {
-    for (int k = 0; k < 3; ++k) centre[k] = 0.5 * (b.lo[k] + b.hi[k]);
-    Vec3 half{0.5 * (b.hi[0] - b.lo[0]), 0.5 * (b.hi[1] - b.lo[1]), 0.5 * (b.hi[2] - b.lo[2])};
-    radius = std::sqrt(dot(half, half));
-  }
-  // A subject without extent (one point) is framed as if it had a unit radius.
-  double r = radius > 0 ? radius : 1.0;
-  double w = o.width, h = o.height;
-
-  Camera c;
-  double dist = 0, znear = 0, zfar = 0;
-  if (o.projection == Projection::Orthographic) {
-    // The extents of the box's eight corners along the screen axes.
-    double ex = 0, ey = 0;
-    if (!b.empty) {
-      Vec3 half{0.5 * (b.hi[0] - b.lo[0]), 0.5 * (b.hi[1] - b.lo[1]), 0.5 * (b.hi[2] - b.lo[2])};
-      for (int k = 0; k < 3; ++k) {
-        ex += 2 * half[k] * std::abs(right[k]);
-        ey += 2 * half[k] * std::abs(up[k]);
-      }
-    }
-    double tiny = 1e-12 * r;
-    double scale = 0;  // pixels per world unit
-    if (ex > tiny) scale = kFill * w / ex;
-    if (ey > tiny) scale = scale > 0 ? std::min(scale, kFill * h / ey) : kFill * h / ey;
-    if (scale <= 0) scale = kFill * std::min(w, h) / (2 * r);
-    double hw = 0.5 * w / scale, hh = 0.5 * h / scale;
-    dist = 2 * r;
-    znear = dist - 1.01 * r;
-    zfar = dist + 1.01 * r;
-    // glOrtho(-hw, hw, -hh, hh, znear, zfar)
-    c.projection = {1 / hw,
-                    0,
-                    0,
-                    0,
-                    0,
-                    1 / hh,
-                    0,
-                    0,
-                    0,
-                    0,
-                    -2 / (zfar - znear),
-                    0,
-                    0,
-                    0,
-                    -(zfar + znear) / (zfar - znear),
-                    1};
-  } else {
-    double ty = std::tan(0.5 * kFovY * deg), tx = ty * w / h;
-    double t = kFill * std::min(tx, ty);
-    dist = r / std::sin(std::atan(t));
-    znear = std::max(dist - 1.01 * r, 1e-3 * dist);
-    zfar = dist + 1.01 * r;
-    // glFrustum(-znear tx, znear tx, -znear ty, znear ty, znear, zfar)
-    c.projection = {1 / tx,
-                    0,
-                    0,
-                    0,
-                    0,
-                    1 / ty,
-                    0,
-                    0,
-                    0,
-                    0,
-                    -(zfar + znear) / (zfar - znear),
-                    -1,
-                    0,
-                    0,
-                    -2 * zfar * znear / (zfar - znear),
-                    0};
-  }
-  Vec3 eye{centre[0] + dist * back[0], centre[1] + dist * back[1], centre[2] + dist * back[2]};
-  // Rows: right, up, back; translation moves the eye to the origin.
-  c.modelview = {right[0], up[0], back[0], 0, right[1],         up[1],         back[1],         0,
-                 right[2], up[2], back[2], 0, -dot(right, eye), -dot(up, eye), -dot(back, eye), 1};
-  // The light comes from above, in front of and to the left of the subject, as the camera
-  // sees it (so every view is lit alike).
-  Vec3 l{-0.45 * right[0] + 0.60 * up[0] + 0.66 * back[0],
-         -0.45 * right[1] + 0.60 * up[1] + 0.66 * back[1],
-         -0.45 * right[2] + 0.60 * up[2] + 0.66 * back[2]};
-  c.light = normalized(l);
-  return c;
-}
 
 void check_size(const Options& o) {
   if (o.width <= 0 || o.height <= 0 || o.width > kMaxSize || o.height > kMaxSize)
