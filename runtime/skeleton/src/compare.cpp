@@ -148,8 +148,7 @@ struct Target {
     Eigen::Vector3d ab = b.position - a.position;
     double len2 = ab.squaredNorm();
     double t = len2 > 0 ? std::clamp((q - a.position).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    return {(q - (a.position + t * ab)).norm(),
-            core::edge_radius(a, b, t, radii)};
+    return {(q - (a.position + t * ab)).norm(), core::edge_radius(a, b, t, radii)};
   }
 
   // Distance from q to the skeleton and the radius there (kInf, 0 when it has no nodes).
@@ -260,6 +259,71 @@ double median_radius(const std::vector<Sample>& samples) {
   return 0;
 }
 
+// Radius errors where the truth is matched within tol, overall, on the thicker half and by
+// diameter class; and the recall of the edges of diameter >= min_diameter.
+void compare_radii(Comparison& c, const core::Skeleton& truth, const std::vector<Sample>& samples,
+                   const Direction& to_other, double tol, double min_diameter) {
+  std::vector<double> all, thicker;
+  std::array<std::vector<double>, 5> classes;
+  const double half = median_radius(samples);
+  double thick_length = 0, thick_near = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Sample& s = samples[i];
+    if (2 * truth.nodes[s.edge].radius >= min_diameter) {
+      thick_length += s.length;
+      if (to_other.distance[i] <= tol) thick_near += s.length;
+    }
+    if (s.length == 0 || s.radius <= 0 || !(to_other.distance[i] <= tol)) continue;
+    double e = std::abs(to_other.radius[i] - s.radius) / s.radius;
+    all.push_back(e);
+    if (s.radius >= half) thicker.push_back(e);
+    classes[diameter_class(2 * s.radius)].push_back(e);
+  }
+  c.min_diameter = min_diameter;
+  c.thick_recall = thick_length > 0 ? thick_near / thick_length : 1.0;
+  c.radius_median = median(std::move(all));
+  c.radius_median_thicker_half = median(std::move(thicker));
+  for (std::size_t k = 0; k < classes.size(); ++k) {
+    c.by_diameter[k] = {kDiameterNames[k], classes[k].size(), median(std::move(classes[k]))};
+  }
+}
+
+// Forks: all pairs within tol (or the truth fork's radius, when larger: a fork on a thick
+// axis is a region that wide), nearest first, each fork used once.
+void compare_forks(Comparison& c, const core::Skeleton& truth, const core::Skeleton& other,
+                   double tol, double min_diameter) {
+  std::vector<Fork> tf = fork_list(truth, min_diameter), of = fork_list(other, 0);
+  std::vector<Eigen::Vector3d> op(of.size());
+  for (std::size_t j = 0; j < of.size(); ++j) op[j] = of[j].position;
+  KdTree ot(op);
+  std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
+  for (std::size_t i = 0; i < tf.size(); ++i) {
+    ot.within(tf[i].position, std::max(tol, tf[i].radius), [&](std::size_t j) {
+      pairs.emplace_back((tf[i].position - of[j].position).norm(), i, j);
+    });
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<bool> tused(tf.size(), false), oused(of.size(), false);
+  for (const auto& [dist, i, j] : pairs) {
+    if (tused[i] || oused[j]) continue;
+    tused[i] = oused[j] = true;
+    ++c.matched_forks;
+    ++c.fork_confusion[static_cast<std::size_t>(tf[i].type)][static_cast<std::size_t>(of[j].type)];
+  }
+  c.truth_forks = tf.size();
+  std::size_t thick_matched = 0;
+  for (std::size_t i = 0; i < tf.size(); ++i)
+    if (tf[i].thick) ++c.thick_truth_forks, thick_matched += tused[i];
+  c.thick_fork_recall = c.thick_truth_forks == 0 ? 1.0
+                                                 : static_cast<double>(thick_matched) /
+                                                       static_cast<double>(c.thick_truth_forks);
+  c.other_forks = of.size();
+  c.fork_recall =
+      tf.empty() ? 1.0 : static_cast<double>(c.matched_forks) / static_cast<double>(tf.size());
+  c.fork_precision =
+      of.empty() ? 1.0 : static_cast<double>(c.matched_forks) / static_cast<double>(of.size());
+}
+
 }  // namespace
 
 ForkType fork_type(std::size_t children) {
@@ -291,62 +355,8 @@ Comparison compare(const core::Skeleton& truth, const core::Skeleton& other, dou
   c.chamfer = (to_other.mean + to_truth.mean) / 2;
   c.hausdorff = std::max(to_other.max, to_truth.max);
 
-  std::vector<double> all, thicker;
-  std::array<std::vector<double>, 5> classes;
-  const double half = median_radius(t.samples);
-  double thick_length = 0, thick_near = 0;
-  for (std::size_t i = 0; i < t.samples.size(); ++i) {
-    const Sample& s = t.samples[i];
-    if (2 * truth.nodes[s.edge].radius >= min_diameter) {
-      thick_length += s.length;
-      if (to_other.distance[i] <= tol) thick_near += s.length;
-    }
-    if (s.length == 0 || s.radius <= 0 || !(to_other.distance[i] <= tol)) continue;
-    double e = std::abs(to_other.radius[i] - s.radius) / s.radius;
-    all.push_back(e);
-    if (s.radius >= half) thicker.push_back(e);
-    classes[diameter_class(2 * s.radius)].push_back(e);
-  }
-  c.min_diameter = min_diameter;
-  c.thick_recall = thick_length > 0 ? thick_near / thick_length : 1.0;
-  c.radius_median = median(std::move(all));
-  c.radius_median_thicker_half = median(std::move(thicker));
-  for (std::size_t k = 0; k < classes.size(); ++k) {
-    c.by_diameter[k] = {kDiameterNames[k], classes[k].size(), median(std::move(classes[k]))};
-  }
-
-  // Forks: all pairs within tol (or the truth fork's radius, when larger: a fork on a thick
-  // axis is a region that wide), nearest first, each fork used once.
-  std::vector<Fork> tf = fork_list(truth, min_diameter), of = fork_list(other, 0);
-  std::vector<Eigen::Vector3d> op(of.size());
-  for (std::size_t j = 0; j < of.size(); ++j) op[j] = of[j].position;
-  KdTree ot(op);
-  std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
-  for (std::size_t i = 0; i < tf.size(); ++i) {
-    ot.within(tf[i].position, std::max(tol, tf[i].radius), [&](std::size_t j) {
-      pairs.emplace_back((tf[i].position - of[j].position).norm(), i, j);
-    });
-  }
-  std::sort(pairs.begin(), pairs.end());
-  std::vector<bool> tused(tf.size(), false), oused(of.size(), false);
-  for (const auto& [dist, i, j] : pairs) {
-    if (tused[i] || oused[j]) continue;
-    tused[i] = oused[j] = true;
-    ++c.matched_forks;
-    ++c.fork_confusion[static_cast<std::size_t>(tf[i].type)][static_cast<std::size_t>(of[j].type)];
-  }
-  c.truth_forks = tf.size();
-  std::size_t thick_matched = 0;
-  for (std::size_t i = 0; i < tf.size(); ++i)
-    if (tf[i].thick) ++c.thick_truth_forks, thick_matched += tused[i];
-  c.thick_fork_recall = c.thick_truth_forks == 0 ? 1.0
-                                                 : static_cast<double>(thick_matched) /
-                                                       static_cast<double>(c.thick_truth_forks);
-  c.other_forks = of.size();
-  c.fork_recall =
-      tf.empty() ? 1.0 : static_cast<double>(c.matched_forks) / static_cast<double>(tf.size());
-  c.fork_precision =
-      of.empty() ? 1.0 : static_cast<double>(c.matched_forks) / static_cast<double>(of.size());
+  compare_radii(c, truth, t.samples, to_other, tol, min_diameter);
+  compare_forks(c, truth, other, tol, min_diameter);
 
   double lt = total_length(truth), lo = total_length(other);
   c.length_ratio = lt > 0 ? lo / lt : (lo > 0 ? kInf : 1.0);
