@@ -1,0 +1,68 @@
+// The alphabet as the rewriter sees it (arities, brackets, the symbols context matching
+// skips), and the edits of a module string that need nothing else: copies, checkpoints and
+// cuts.
+#pragma once
+
+#include <cstring>
+#include <vector>
+
+#include "lsys/derive/derive.hpp"
+
+namespace lsys::derive {
+
+template <typename Sym>
+struct Alphabet {
+  std::vector<std::uint32_t> arity;
+  std::vector<char> skipped;  // by context matching
+  Sym lb = 0, rb = 0;
+};
+
+// memcpy of n elements; an empty successor or parameter list may have no buffer at all.
+template <typename T>
+inline void copy(T* to, const T* from, std::size_t n) {
+  if (n) std::memcpy(to, from, n * sizeof(T));
+}
+
+// The param offsets of checkpoints of modules [from, to), whose first has param `param`.
+template <typename Sym>
+void fill_checkpoints(ModuleString<Sym>& s, const std::vector<std::uint32_t>& arity,
+                      std::uint64_t from, std::uint64_t to, std::uint64_t param) {
+  std::uint64_t k = (from + kCheckpoint - 1) / kCheckpoint;
+  std::uint64_t m = from;
+  const Sym* sym = s.symbols.data();
+  for (; k * kCheckpoint < to; ++k) {
+    for (; m < k * kCheckpoint; ++m) param += arity[sym[m]];
+    s.checkpoints[k] = param;
+  }
+}
+
+// Erases from every `cut` to the end of its branch (the ']' stays), then fixes checkpoints.
+template <typename Sym>
+void cut_branches(ModuleString<Sym>& s, const Alphabet<Sym>& alpha, Sym cut, bool parametric) {
+  Sym* S = s.symbols.data();
+  double* P = s.params.data();
+  const std::size_t n = s.size();
+  std::size_t w = 0, pw = 0, pr = 0;
+  for (std::size_t r = 0; r < n;) {
+    if (S[r] == cut) {
+      int depth = 0;
+      for (; r < n; ++r) {
+        if (S[r] == alpha.lb) ++depth;
+        if (S[r] == alpha.rb && depth-- == 0) break;
+        pr += alpha.arity[S[r]];
+      }
+      continue;
+    }
+    std::uint32_t a = alpha.arity[S[r]];
+    S[w++] = S[r];
+    if (a) std::memmove(P + pw, P + pr, a * sizeof(double));
+    pw += a;
+    pr += a;
+    ++r;
+  }
+  s.symbols.truncate(w);
+  s.params.truncate(pw);
+  if (parametric) fill_checkpoints(s, alpha.arity, 0, w, 0);
+}
+
+}  // namespace lsys::derive
