@@ -3,6 +3,7 @@
 // for the mesh.
 //
 // Usage: render_bench [--size N] [--runs N] [--out DIR]  (DIR: also write the images as PNG)
+#include <stdexcept>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
       lsys::render::write_png(img, out + "/render_bench_points.png");
       fmt::print("write_png {}x{}: {:.3f} s\n", size, size, seconds_since(t0));
     }
-  } catch (const lsys::render::RenderError& e) {
+  } catch (const std::runtime_error& e) {  // a bad mesh (RenderError) or a PNG not written
     fmt::print(stderr, "render_bench: {}\n", e.what());
     return 1;
   }

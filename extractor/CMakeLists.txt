@@ -1,23 +1,7 @@
-add_library(lsys_extractor
-  src/reconstruct.cpp
-  src/topology.cpp
-  src/tables.cpp
-  src/emit_exact.cpp
-  src/compact_fit.cpp
-  src/emit_compact.cpp
-  src/emit_text.cpp
-  src/section.cpp
-  src/refine.cpp
-  src/stretches.cpp
-  src/voxelize.cpp
-  src/graph.cpp
-  src/denoise.cpp
-  src/ground.cpp
-  src/distances.cpp
-  src/layers.cpp
-  src/link.cpp
-  src/sections.cpp
-  src/skeletonize.cpp)
+add_library(lsys_extractor src/reconstruct.cpp src/topology.cpp src/tables.cpp src/emit_exact.cpp
+  src/compact_fit.cpp src/emit_compact.cpp src/emit_text.cpp src/section.cpp src/refine.cpp
+  src/stretches.cpp src/voxelize.cpp src/graph.cpp src/denoise.cpp src/ground.cpp src/distances.cpp
+  src/layers.cpp src/link.cpp src/sections.cpp src/skeletonize.cpp)
 add_library(lsys::extractor ALIAS lsys_extractor)
 target_include_directories(lsys_extractor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lsys_extractor PUBLIC lsys::compiler lsys::ir lsys::core Eigen3::Eigen

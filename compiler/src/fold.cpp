@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "lsys/core/error.hpp"
 #include "passes.hpp"
 
 namespace lsys::passes {
@@ -141,7 +142,7 @@ double binary(std::string_view op, double l, double r) {
   if (op == "!=") return l != r;
   if (op == "&&") return (l != 0) && (r != 0);
   if (op == "||") return (l != 0) || (r != 0);
-  throw InternalError(fmt::format("unknown operator '{}'", op));
+  throw core::InternalError(fmt::format("unknown operator '{}'", op));
 }
 
 }  // namespace lsys::passes

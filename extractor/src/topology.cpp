@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 
+#include "lsys/core/error.hpp"
 #include "lsys/extractor/tree.hpp"
 
 namespace lsys::extract {
@@ -23,16 +24,16 @@ namespace {
 
 using Children = std::vector<std::vector<std::size_t>>;
 
-// The children of every skeleton node, in index order. Throws std::invalid_argument when
+// The children of every skeleton node, in index order. Throws core::InternalError when
 // node 0 is not the root or a parent index is out of range.
 Children skeleton_children(const std::vector<core::SkeletonNode>& skeleton) {
   Children children(skeleton.size());
   for (std::size_t k = 0; k < skeleton.size(); ++k) {
     const std::ptrdiff_t p = skeleton[k].parent;
-    if (k == 0 && p != -1) throw std::invalid_argument("skeleton node 0 is not the root");
+    if (k == 0 && p != -1) throw core::InternalError("skeleton node 0 is not the root");
     if (k == 0) continue;
     if (p < 0 || static_cast<std::size_t>(p) >= skeleton.size())
-      throw std::invalid_argument(fmt::format("skeleton node {} has no valid parent ({})", k, p));
+      throw core::InternalError(fmt::format("skeleton node {} has no valid parent ({})", k, p));
     children[static_cast<std::size_t>(p)].push_back(k);
   }
   return children;
@@ -152,7 +153,7 @@ void build_topology(Tree& tree) {
     }
   }
   if (reached != tree.skeleton.size())
-    throw std::invalid_argument(
+    throw core::InternalError(
         fmt::format("{} of the {} skeleton nodes are not connected to the root",
                     tree.skeleton.size() - reached, tree.skeleton.size()));
 }

@@ -268,9 +268,9 @@ TEST_CASE("topology: a skeleton that is not one tree is refused") {
   add(t, -1, {0, 0, 0}, 0.1);
   add(t, 0, {0, 0, 1}, 0.1);
   add(t, -1, {1, 0, 0}, 0.1);  // a second root
-  CHECK_THROWS_AS(build_topology(t), std::invalid_argument);
+  CHECK_THROWS_AS(build_topology(t), lsys::core::InternalError);
   t.skeleton[2].parent = 7;
-  CHECK_THROWS_AS(build_topology(t), std::invalid_argument);
+  CHECK_THROWS_AS(build_topology(t), lsys::core::InternalError);
   Tree empty;
   build_topology(empty);
   CHECK(empty.nodes.empty());

@@ -1,6 +1,6 @@
 // Diagnostics: user errors and warnings with a position, collected so that every error of a
 // file is reported, and rendered as `file:line:col: error: message`, the source line and a
-// caret. Internal errors are a different type (InternalError) and never reach this sink.
+// caret. Internal errors are a different type (core::InternalError) and never reach this sink.
 #pragma once
 
 #include <ostream>
@@ -36,10 +36,5 @@ class Diagnostics {
 };
 
 std::string format_diagnostic(const Diagnostic& d, const SourceSet& sources);
-
-// A bug in lsys itself, not in its input (exit status 70).
-struct InternalError : std::logic_error {
-  using std::logic_error::logic_error;
-};
 
 }  // namespace lsys
