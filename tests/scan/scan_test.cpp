@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "lsys/grow/grow.hpp"
+#include "lsys/core/point_cloud.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/skeleton.hpp"
 #include "lsys/turtle/turtle.hpp"
@@ -324,6 +325,15 @@ TEST_CASE("scan: clouds are written as binary PLY and as xyz text") {
   std::getline(tin, line);
   CHECK(line == "0.25 0 1 2");
   CHECK_THROWS_AS(lsys::scan::write_cloud(c, (dir / "c.obj").string()), lsys::scan::ScanError);
+  // Both read back through the readers every command uses.
+  for (const std::string& path : {ply, xyz}) {
+    const lsys::core::PointCloud back = lsys::core::read_cloud(path);
+    REQUIRE(back.points.size() == 2);
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Vector3d p = lsys::core::to_file_frame(back, back.points[i].cast<double>());
+      CHECK((p - Vector3d(c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2])).norm() < 1e-6);
+    }
+  }
 }
 
 TEST_CASE("scan: foliage: the grammar's leaves, none, or synthetic leaves on twigs only") {
