@@ -1,28 +1,21 @@
-// lsys extract: a point cloud → skeleton, topology tables and a .lsys grammar (exact or
-// compact), with a progress bar on a terminal, a one-line summary and a JSON report. In exact
-// mode the grammar is derived again and its skeleton compared with the extracted one.
+// lsys extract: reads a point cloud, calls extract::reconstruct (skeleton, topology tables, a
+// .lsys grammar, exact or compact, and the report, with the regrowth check in exact mode) and
+// writes what the flags name, with a progress bar on a terminal and a one-line summary.
 #include "extract.hpp"
 
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lsys/derive/derive.hpp"
-#include "lsys/turtle/skeleton.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/core/files.hpp"
-#include "lsys/scan/scan.hpp"
-#include "lsys/skeleton/compare.hpp"
 #include "lsys/skeleton/skeleton.hpp"
-#include "lsys/grow/grow.hpp"
 
 namespace lsys::cli {
 namespace {
