@@ -9,7 +9,7 @@ set -uo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
 out=$1
 parts="${2:-examples demo extract}"
-data="${LSYS_DATA:-$src/../shared/data}"
+data=$(cd "${LSYS_DATA:-$src/../shared/data}" 2>/dev/null && pwd)
 mkdir -p "$out" && out=$(cd "$out" && pwd)
 lsys="$src/build/lsys"
 cd "$src"
@@ -25,7 +25,7 @@ if [[ $parts == *examples* ]]; then
   done
 fi
 [[ $parts == *demo* ]] && $lsys demo -o "$out/demo" > "$out/demo.log" 2>&1
-if [[ $parts == *extract* && -d $data ]]; then
+if [[ $parts == *extract* && -n $data ]]; then
   for c in "$data"/*.{xyz,asc,las,laz,ply,pts}; do
     [ -f "$c" ] || continue
     up=z
