@@ -9,6 +9,8 @@
 #include <tuple>
 #include <utility>
 
+#include "lsys/compiler/compile.hpp"
+#include "lsys/extractor/reconstruct.hpp"
 #include "lsys/extractor/skeletonize.hpp"
 #include "lsys/turtle/skeleton.hpp"
 #include "lsys/grow/grow.hpp"
@@ -239,6 +241,42 @@ TEST_CASE("skeletonize: a virtual scan of a small tree against its true skeleton
     CHECK(two.skeleton[i].position == one.skeleton[i].position);
     CHECK(two.skeleton[i].parent == one.skeleton[i].parent);
   }
+}
+
+TEST_CASE("reconstruct: a scanned tree's exact grammar checks clean and regrows it") {
+  const auto [c, truth] = scan_tree(R"(
+    derivation length: 2
+    axiom: !(0.12) F(1.2) A(0.8, 0.08)
+    A(l, w) --> !(w) F(l) [ &(40) A(l * 0.8, w * 0.7) ] /(137.5) [ &(40) A(l * 0.8, w * 0.7) ]
+  )");
+  lsys::extract::ReconstructOptions o;
+  o.mode = lsys::extract::Mode::Exact;
+  o.source = "scan.xyz";
+  std::vector<double> fractions;
+  o.progress = [&](const std::string&, double f) { fractions.push_back(f); };
+  const lsys::extract::Reconstruction r = lsys::extract::reconstruct(c, o);
+  // The text is the grammar's canonical form and compiles without a diagnostic.
+  const lsys::Compilation compiled = lsys::compile_source("tree.lsys", r.text);
+  CHECK(compiled.program.has_value());
+  CHECK(compiled.diagnostics.all().empty());
+  // Grown again, it lies on the measured skeleton; the report says so, and what it read.
+  CHECK(r.report["regrowth"]["recall"].get<double>() > 0.95);
+  CHECK(r.report["source"] == "scan.xyz");
+  CHECK(r.report["points"]["read"] == c.points.size());
+  CHECK(r.report["topology"]["skeleton_nodes"] == r.tree.skeleton.size());
+  CHECK(r.forks >= 3);  // three Y forks grown, as the scan sees them
+  CHECK(r.layers == r.report["topology"]["layers"].get<int>());
+  // The skeleton in the file's frame matches the truth, and progress only moves forward.
+  CHECK(lsys::skeleton::compare(truth, lsys::extract::file_skeleton(r.tree, c), 0.03).recall >
+        0.9);
+  REQUIRE(!fractions.empty());
+  CHECK(std::is_sorted(fractions.begin(), fractions.end()));
+  CHECK(fractions.back() <= 1);
+  // A cloud with no tree in it is an input error that names the source.
+  lsys::core::PointCloud few;
+  few.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  CHECK_THROWS_WITH_AS(lsys::extract::reconstruct(few, o), doctest::Contains("scan.xyz: "),
+                       lsys::core::InputError);
 }
 
 TEST_CASE("skeletonize: the ground around the tree's foot is removed") {
