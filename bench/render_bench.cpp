@@ -3,12 +3,12 @@
 // for the mesh.
 //
 // Usage: render_bench [--size N] [--runs N] [--out DIR]  (DIR: also write the images as PNG)
-#include <stdexcept>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

@@ -13,8 +13,8 @@
 #include <fmt/format.h>
 
 #include "lsys/compiler/compile.hpp"
-#include "lsys/grow/grow.hpp"
 #include "lsys/derive/derive.hpp"
+#include "lsys/grow/grow.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/turtle.hpp"

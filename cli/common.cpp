@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "lsys/turtle/turtle.hpp"
 #include "lsys/grow/grow.hpp"
+#include "lsys/turtle/turtle.hpp"
 
 namespace lsys::cli {
 

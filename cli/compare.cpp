@@ -35,13 +35,12 @@ std::function<int()> add_flags(CLI::App& app) {
                  "Also measure recall and fork recall over the truth's branches at least "
                  "this thick (\"thick\" in the JSON; default 0)")
       ->check(CLI::NonNegativeNumber);
-  add_choice<core::Radii>(
-      app, "--radii", c->radii,
-      {{"segment", core::Radii::Segment}, {"taper", core::Radii::Taper}},
-      "What a node's radius is: the edge's from its parent "
-      "(segment, as 'lsys scan --truth' writes; default) or the "
-      "branch's at the node, tapering along edges (taper, as "
-      "PypeTree's models)");
+  add_choice<core::Radii>(app, "--radii", c->radii,
+                          {{"segment", core::Radii::Segment}, {"taper", core::Radii::Taper}},
+                          "What a node's radius is: the edge's from its parent "
+                          "(segment, as 'lsys scan --truth' writes; default) or the "
+                          "branch's at the node, tapering along edges (taper, as "
+                          "PypeTree's models)");
   return [c] { return run_compare(*c); };
 }
 

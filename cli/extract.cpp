@@ -13,8 +13,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "lsys/extractor/emit.hpp"
 #include "lsys/core/files.hpp"
+#include "lsys/extractor/emit.hpp"
 #include "lsys/skeleton/skeleton.hpp"
 
 namespace lsys::cli {
@@ -78,7 +78,7 @@ std::function<int()> add_flags(CLI::App& app) {
                  "SKELETON.csv: node_id,parent_id,x,y,z,radius in the cloud's frame");
   app.add_option("--report", c->report, "REPORT.json: what was measured and written");
   add_choice<core::Up>(app, "--up", c->read.up, up_axes(),
-                          "The cloud's up axis: z (default), y or x");
+                       "The cloud's up axis: z (default), y or x");
   app.add_flag("--skip-invalid", c->read.skip_invalid,
                "Drop points with a coordinate that is not finite or more than 1e7 from "
                "the origin (and say how many) instead of stopping");

@@ -112,7 +112,7 @@ std::function<int()> add_flags(CLI::App& app) {
   app.add_option("--background", c->background, "R,G,B (0-1 or 0-255), white or black");
   app.add_option("--ssaa", c->supersample, "Supersampling factor")->check(CLI::Range(1, 4));
   add_choice<core::Up>(app, "--up", c->up, up_axes(),
-                          "A point cloud's up axis, as for extract: z (default), y or x");
+                       "A point cloud's up axis, as for extract: z (default), y or x");
   app.add_flag("--steps", c->steps, "Draw every derivation step 0..n into one contact sheet");
   app.add_flag("--same-scale", c->same_scale,
                "With --steps: frame every panel like the last step, to show growth");

@@ -19,8 +19,8 @@ struct RenderCommand {
   bool perspective = false;
   std::string background = "1,1,1";
   int supersample = 2;
-  bool steps = false;               // a contact sheet of every derivation step
-  bool same_scale = false;          // its panels framed alike
+  bool steps = false;         // a contact sheet of every derivation step
+  bool same_scale = false;    // its panels framed alike
   core::Up up = core::Up::Z;  // of the point clouds drawn
 };
 int run_render(const RenderCommand& c);

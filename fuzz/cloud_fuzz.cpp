@@ -38,8 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   static const char* const kExtensions[] = {".xyz", ".pts", ".ptx", ".ply", ".las", ".csv"};
   const unsigned selector = data[0];
-  const std::string path = "/tmp/lsys_cloud_fuzz_" + std::to_string(::getpid()) +
-                           kExtensions[selector % 6];
+  const std::string path =
+      "/tmp/lsys_cloud_fuzz_" + std::to_string(::getpid()) + kExtensions[selector % 6];
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));

@@ -19,8 +19,7 @@ namespace {
 void check_clean(const std::string& text) {
   lsys::Compilation c = lsys::compile_source("extracted.lsys", text);
   lsys::ParsedSource again = lsys::parse_source("extracted.lsys", text);
-  if (c.diagnostics.all().empty() && c.program &&
-      lsys::print(again.file, again.names) == text)
+  if (c.diagnostics.all().empty() && c.program && lsys::print(again.file, again.names) == text)
     return;
   std::ostringstream d;
   c.diagnostics.render(d, c.sources);

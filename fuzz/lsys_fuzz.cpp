@@ -5,15 +5,15 @@
 // correct outcome; anything else that escapes, or a broken formatter, is a finding.
 #include <algorithm>
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
 #include "lsys/compiler/compile.hpp"
-#include "lsys/grow/grow.hpp"
 #include "lsys/compiler/printer.hpp"
 #include "lsys/derive/derive.hpp"
+#include "lsys/grow/grow.hpp"
 #include "lsys/mesh/mesh.hpp"
 #include "lsys/turtle/turtle.hpp"
 

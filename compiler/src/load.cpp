@@ -114,8 +114,8 @@ class Loader {
       if (units_.count(ik) != 0) continue;
       Text included = read_text(*found);
       if (!included.text) {
-        diagnostics_.error(span, fmt::format("cannot read the included file '{}': {}", *found,
-                                             included.error));
+        diagnostics_.error(
+            span, fmt::format("cannot read the included file '{}': {}", *found, included.error));
         continue;
       }
       load(*found, std::move(*included.text), stack);

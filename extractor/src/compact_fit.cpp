@@ -16,8 +16,8 @@
 #include <Eigen/Geometry>
 
 #include "emit_support.hpp"
-#include "lsys/extractor/emit.hpp"
 #include "lsys/core/error.hpp"
+#include "lsys/extractor/emit.hpp"
 
 namespace lsys::extract {
 namespace {

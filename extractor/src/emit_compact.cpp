@@ -24,8 +24,8 @@
 #include <utility>
 
 #include "emit_support.hpp"
-#include "lsys/extractor/emit.hpp"
 #include "lsys/core/error.hpp"
+#include "lsys/extractor/emit.hpp"
 
 namespace lsys::extract {
 namespace {

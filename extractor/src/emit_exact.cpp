@@ -23,8 +23,8 @@
 #include <Eigen/Geometry>
 
 #include "emit_support.hpp"
-#include "lsys/extractor/emit.hpp"
 #include "lsys/core/error.hpp"
+#include "lsys/extractor/emit.hpp"
 #include "lsys/ir/turtle_alphabet.hpp"
 #include "lsys/turtle/frame.hpp"
 

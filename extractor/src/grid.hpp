@@ -7,10 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <numeric>
-#include "lsys/core/parallel.hpp"
 #include <unordered_map>
 #include <utility>
 #include <vector>
+#include "lsys/core/parallel.hpp"
 
 #include <Eigen/Core>
 
@@ -78,7 +78,7 @@ class Grid {
     Eigen::Vector3d c = ((p - min_) / cell_).array().floor();
     if ((c.array() >= (1 << kBits)).any())
       throw core::CloudError("the cloud is too large for a grid of " + std::to_string(cell_) +
-                       " (more than 2^21 cells across)");
+                             " (more than 2^21 cells across)");
     return c.cast<int>();
   }
 

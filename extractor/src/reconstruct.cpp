@@ -23,7 +23,9 @@ constexpr double kRead = 0.05, kSkeleton = 0.8, kGrammar = 0.9, kRegrow = 0.95;
 // The regrowth check's tolerance, in layer intervals: finer than a layer, coarser than noise.
 constexpr double kRegrowthTolerance = 0.1;
 
-const char* mode_name(Mode m) { return m == Mode::Exact ? "exact" : "compact"; }
+const char* mode_name(Mode m) {
+  return m == Mode::Exact ? "exact" : "compact";
+}
 
 // The header's account of where the grammar came from and how.
 Provenance provenance(const core::PointCloud& cloud, const ReconstructOptions& o,
@@ -31,11 +33,10 @@ Provenance provenance(const core::PointCloud& cloud, const ReconstructOptions& o
   Provenance p;
   p.source = std::filesystem::path(o.source).filename().string();
   p.points = cloud.points.size();
-  p.options = {fmt::format("mode {}", mode_name(o.mode)),
-               fmt::format("slicing {}",
-                           o.skeleton.slicing == Slicing::Height ? "height" : "geodesic"),
-               fmt::format("interval {:.4g}", stats.interval),
-               fmt::format("voxel {:.4g}", stats.voxel)};
+  p.options = {
+      fmt::format("mode {}", mode_name(o.mode)),
+      fmt::format("slicing {}", o.skeleton.slicing == Slicing::Height ? "height" : "geodesic"),
+      fmt::format("interval {:.4g}", stats.interval), fmt::format("voxel {:.4g}", stats.voxel)};
   if (cloud.up != core::Up::Z)
     p.options.push_back(fmt::format("up {}", cloud.up == core::Up::Y ? "y" : "x"));
   return p;
@@ -97,9 +98,8 @@ Json report(const core::PointCloud& cloud, const ReconstructOptions& o, Reconstr
       {"productions", r.grammar.productions},
       {"symbols", r.grammar.symbols},
       {"derivation_length", r.grammar.layers},
-      {"compression", nodes == 0 ? 0.0
-                                 : static_cast<double>(r.grammar.symbols) /
-                                       static_cast<double>(nodes)}};
+      {"compression",
+       nodes == 0 ? 0.0 : static_cast<double>(r.grammar.symbols) / static_cast<double>(nodes)}};
   return report;
 }
 

@@ -46,8 +46,9 @@ Tree skeletonize(const core::PointCloud& cloud, const Options& options, Stats* s
   };
   st.points = cloud.points.size();
   if (cloud.points.size() < kMinPoints)
-    throw core::CloudError(fmt::format("{} point{} too few to extract a tree from", cloud.points.size(),
-                                 cloud.points.size() == 1 ? " is" : "s are"));
+    throw core::CloudError(fmt::format("{} point{} too few to extract a tree from",
+                                       cloud.points.size(),
+                                       cloud.points.size() == 1 ? " is" : "s are"));
   const Scales scales = choose_scales(cloud, options);
   st.spacing = scales.spacing, st.interval = scales.interval, st.voxel = scales.voxel;
   progress("downsampling", 0.05);

@@ -195,8 +195,8 @@ void stretch_around(const std::vector<core::SkeletonNode>& s,
 // A thick branch's sections sit off its axis where they hold part of its ring (one side
 // shaded, or arms meeting at a fork): node `at` moves onto the cylinder's axis. NaN when it
 // stays.
-Vec onto_axis(const std::vector<Vec>& pts, const Vec& mean, const Vec& axis, const core::SkeletonNode& at,
-              double spacing) {
+Vec onto_axis(const std::vector<Vec>& pts, const Vec& mean, const Vec& axis,
+              const core::SkeletonNode& at, double spacing) {
   const Vec stay = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
   Cylinder c{mean, axis, at.radius};
   if (!refine_cylinder(pts, c, kSoftL1Spacings * spacing, kCylinderSteps) ||

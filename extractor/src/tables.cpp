@@ -16,8 +16,8 @@
 
 #include <fmt/format.h>
 
-#include "lsys/extractor/emit.hpp"
 #include "lsys/core/files.hpp"
+#include "lsys/extractor/emit.hpp"
 
 namespace lsys::extract {
 namespace {

@@ -10,19 +10,19 @@
 #include <Eigen/Geometry>
 
 #include "lsys/compiler/printer.hpp"
-#include "lsys/turtle/skeleton.hpp"
-#include "lsys/grow/grow.hpp"
 #include "lsys/extractor/emit.hpp"
 #include "lsys/extractor/tree.hpp"
+#include "lsys/grow/grow.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/skeleton/compare.hpp"
+#include "lsys/turtle/skeleton.hpp"
 #include "lsys/turtle/turtle.hpp"
 #include "support.hpp"
 
 using namespace lsys;
 using namespace lsys::extract;
-using lsys::core::SkeletonNode;
 using Eigen::Vector3d;
+using lsys::core::SkeletonNode;
 
 namespace {
 
@@ -245,8 +245,8 @@ TEST_CASE("emit: exact grammar of a tree that forks at its root") {
   const std::string text = lsys::extract::text(exact_grammar(t, kFrom));
   CHECK(has(text, "axiom: !(0.2) F(0) N(0)"));
   const ir::Program p = clean(text);
-  const skeleton::Comparison c = skeleton::compare(
-      as_skeleton(t), turtle::skeleton_of(regrow(p, p.derivation_length)), 0.005);
+  const skeleton::Comparison c =
+      skeleton::compare(as_skeleton(t), turtle::skeleton_of(regrow(p, p.derivation_length)), 0.005);
   CHECK(c.recall >= 0.99);
   CHECK(c.precision >= 0.99);
   CHECK(c.truth_forks == 1);

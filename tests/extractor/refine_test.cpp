@@ -53,8 +53,8 @@ TEST_CASE("refine: a measured radius is not capped by a thinner stretch below it
   CHECK(s[11].radius == doctest::Approx(0.1));
   // A wide section on a thinner branch (leaves fitted as a section) takes the largest radius
   // of its ten nearest ancestors.
-  s = chain({0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.2, 0.2, 0.2,
-             0.2, 0.2});
+  s = chain(
+      {0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.04, 0.2, 0.2, 0.2, 0.2, 0.2});
   lsys::extract::smooth(s, 1, 0.05);
   for (const auto& n : s) CHECK(n.radius == doctest::Approx(0.04));
   // Below `measured`, the cap holds: a twig does not thicken above a thin stretch.

@@ -12,10 +12,10 @@
 #include "lsys/compiler/compile.hpp"
 #include "lsys/extractor/reconstruct.hpp"
 #include "lsys/extractor/skeletonize.hpp"
-#include "lsys/turtle/skeleton.hpp"
 #include "lsys/grow/grow.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/skeleton/compare.hpp"
+#include "lsys/turtle/skeleton.hpp"
 #include "lsys/turtle/turtle.hpp"
 #include "stages.hpp"
 #include "support.hpp"
@@ -31,8 +31,8 @@ using lsys::extract::Tree;
 // Points on the surface of the cylinder from a to b (radius r) on a regular grid of
 // `spacing` around and along it, as a scanner's rows and columns give, with Gaussian noise of
 // `noise` along the normal.
-void add_cylinder(lsys::core::PointCloud& c, const Vector3d& a, const Vector3d& b, double r, double spacing,
-                  double noise, std::mt19937& rng) {
+void add_cylinder(lsys::core::PointCloud& c, const Vector3d& a, const Vector3d& b, double r,
+                  double spacing, double noise, std::mt19937& rng) {
   const Vector3d axis = (b - a).normalized();
   const Vector3d helper = std::abs(axis.z()) < 0.9 ? Vector3d::UnitZ() : Vector3d::UnitX();
   const Vector3d e1 = axis.cross(helper).normalized(), e2 = axis.cross(e1);
@@ -61,7 +61,9 @@ std::size_t forks_with(const Tree& t, std::size_t children) {
   return n;
 }
 
-lsys::core::Skeleton as_skeleton(const Tree& t) { return {t.skeleton}; }
+lsys::core::Skeleton as_skeleton(const Tree& t) {
+  return {t.skeleton};
+}
 
 // A polyline skeleton from a root, for comparisons: each arm a list of points after `from`.
 struct Truth {
@@ -169,9 +171,10 @@ TEST_CASE("skeletonize: a whorl of thick arms is found where the axes part") {
   truth.add(f, std::get<1>(parts.back()), 0.05);
   for (const double az : {0.0, 2.1, 4.2}) {
     const double a = 25 * std::numbers::pi / 180;
-    parts.emplace_back(fork, fork + 1.2 * Vector3d(std::sin(a) * std::cos(az),
-                                                   std::sin(a) * std::sin(az), std::cos(a)),
-                       0.05);
+    parts.emplace_back(
+        fork,
+        fork + 1.2 * Vector3d(std::sin(a) * std::cos(az), std::sin(a) * std::sin(az), std::cos(a)),
+        0.05);
     truth.add(f, std::get<1>(parts.back()), 0.05);
   }
   lsys::core::PointCloud c;
@@ -267,8 +270,7 @@ TEST_CASE("reconstruct: a scanned tree's exact grammar checks clean and regrows 
   CHECK(r.forks >= 3);  // three Y forks grown, as the scan sees them
   CHECK(r.layers == r.report["topology"]["layers"].get<int>());
   // The skeleton in the file's frame matches the truth, and progress only moves forward.
-  CHECK(lsys::skeleton::compare(truth, lsys::extract::file_skeleton(r.tree, c), 0.03).recall >
-        0.9);
+  CHECK(lsys::skeleton::compare(truth, lsys::extract::file_skeleton(r.tree, c), 0.03).recall > 0.9);
   REQUIRE(!fractions.empty());
   CHECK(std::is_sorted(fractions.begin(), fractions.end()));
   CHECK(fractions.back() <= 1);

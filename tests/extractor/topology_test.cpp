@@ -20,8 +20,8 @@
 
 namespace fs = std::filesystem;
 using namespace lsys::extract;
-using lsys::core::SkeletonNode;
 using Eigen::Vector3d;
+using lsys::core::SkeletonNode;
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "lsys/grow/grow.hpp"
 #include "lsys/core/point_cloud.hpp"
+#include "lsys/grow/grow.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/skeleton.hpp"
 #include "lsys/turtle/turtle.hpp"

@@ -1,5 +1,5 @@
-// lsys::core::Skeleton CSV reading/writing, structural helpers, and the comparison metrics. Expected
-// values are derived in the comments beside them.
+// lsys::core::Skeleton CSV reading/writing, structural helpers, and the comparison metrics.
+// Expected values are derived in the comments beside them.
 #include <unistd.h>
 
 #include <cmath>
@@ -49,7 +49,8 @@ std::string read_error(const fs::path& p, const std::string& text) {
   return "";
 }
 
-lsys::core::SkeletonNode node(std::int64_t id, std::int64_t parent, double x, double y, double z, double r) {
+lsys::core::SkeletonNode node(std::int64_t id, std::int64_t parent, double x, double y, double z,
+                              double r) {
   return lsys::core::SkeletonNode{id, parent, Eigen::Vector3d(x, y, z), r};
 }
 

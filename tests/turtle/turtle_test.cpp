@@ -2,9 +2,9 @@
 // segments, tropism, bounding boxes, and which way the ABOP plants lean.
 #include <cmath>
 
+#include "lsys/grow/grow.hpp"
 #include "lsys/turtle/frame.hpp"
 #include "lsys/turtle/turtle.hpp"
-#include "lsys/grow/grow.hpp"
 #include "support.hpp"
 
 namespace {

@@ -24,8 +24,8 @@ namespace {
 using ply::Element;
 using ply::Header;
 using ply::Property;
-using ply::Type;
 using ply::size_of;
+using ply::Type;
 
 Header parse_header(std::string_view bytes, const std::string& path) {
   try {

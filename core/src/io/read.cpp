@@ -27,8 +27,7 @@ void fail(const std::string& message) {
 
 MappedFile::MappedFile(const std::string& path) : path_(path) {
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw CloudUnreadable(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
+  if (fd < 0) throw CloudUnreadable(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
@@ -92,8 +91,9 @@ const char* Sink::add(const Eigen::Vector3d& p, const Rgb* rgb) {
   } else {
     if (!has_origin_) set_origin(nearest_metre(p));
     if ((p - cloud_.origin).lpNorm<Eigen::Infinity>() > kMaxReach)
-      why = "coordinate lies more than 1e7 from the cloud's origin (the first point, or the LAS "
-            "offset)";
+      why =
+          "coordinate lies more than 1e7 from the cloud's origin (the first point, or the LAS "
+          "offset)";
   }
   if (why == nullptr) {
     if (cloud_.points.size() >= max_points_) return too_many_.c_str();

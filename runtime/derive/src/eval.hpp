@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "lsys/derive/derive.hpp"
 #include "lsys/core/random.hpp"
+#include "lsys/derive/derive.hpp"
 
 namespace lsys::derive {
 

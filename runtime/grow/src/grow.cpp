@@ -7,7 +7,8 @@ Grown grow(const ir::Program& program, const Options& options) {
   turtle::Options t = options.turtle;
   t.derivation_step = options.derive.steps;
   Grown g;
-  g.geometry = turtle::interpret(program, derive::interpret(program, derived.string, options.derive), t);
+  g.geometry =
+      turtle::interpret(program, derive::interpret(program, derived.string, options.derive), t);
   g.stats = derived.stats;
   return g;
 }

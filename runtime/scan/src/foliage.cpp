@@ -2,9 +2,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "lsys/core/random.hpp"
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/turtle.hpp"
-#include "lsys/core/random.hpp"
 
 namespace lsys::scan {
 

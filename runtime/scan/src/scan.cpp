@@ -346,9 +346,10 @@ Cloud scan(const mesh::Mesh& m, const ScanOptions& given) {
   cloud.stats.threads = threads;
   if (error) std::rethrow_exception(error);
   if (points > o.max_points)
-    throw ScanError(fmt::format("scan: the cloud would have more than {} points (raise it with "
-                                "--max-points, or make --angular-step larger)",
-                                o.max_points));
+    throw ScanError(
+        fmt::format("scan: the cloud would have more than {} points (raise it with "
+                    "--max-points, or make --angular-step larger)",
+                    o.max_points));
 
   cloud.xyz.reserve(3 * points);
   cloud.station.reserve(points);

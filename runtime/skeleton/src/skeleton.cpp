@@ -109,8 +109,8 @@ core::Skeleton read_csv(const std::string& path) {
                 (f[1] == "parent_id" || f[1] == "parent_node_id") && f[2] == "x" && f[3] == "y" &&
                 f[4] == "z" && f[5] == "radius";
       if (!ok) {
-        fail(line_no,
-             fmt::format("bad header {} (expected node_id,parent_id,x,y,z,radius)", core::quoted(line)));
+        fail(line_no, fmt::format("bad header {} (expected node_id,parent_id,x,y,z,radius)",
+                                  core::quoted(line)));
       }
       header = true;
       continue;
@@ -132,7 +132,8 @@ core::Skeleton read_csv(const std::string& path) {
       if (v.empty() || ec != std::errc() || end != v.data() + v.size()) {
         fail(line_no, fmt::format("{} {} is not a number", name, core::quoted(v)));
       }
-      if (!std::isfinite(x)) fail(line_no, fmt::format("{} {} is not finite", name, core::quoted(v)));
+      if (!std::isfinite(x))
+        fail(line_no, fmt::format("{} {} is not finite", name, core::quoted(v)));
       return x;
     };
     core::SkeletonNode n;
@@ -197,8 +198,8 @@ std::size_t fork_degree(const core::Skeleton& s, std::size_t index) {
         fmt::format("node index {} out of range ({} nodes)", index, s.nodes.size()));
   }
   std::int64_t id = s.nodes[index].id;
-  return static_cast<std::size_t>(
-      std::count_if(s.nodes.begin(), s.nodes.end(), [&](const core::SkeletonNode& n) { return n.parent == id; }));
+  return static_cast<std::size_t>(std::count_if(
+      s.nodes.begin(), s.nodes.end(), [&](const core::SkeletonNode& n) { return n.parent == id; }));
 }
 
 double total_length(const core::Skeleton& s) {
@@ -228,8 +229,7 @@ std::vector<Sample> resample(const core::Skeleton& s, double step, core::Radii r
     auto n = static_cast<std::size_t>(pieces);
     for (std::size_t k = 0; k < n; ++k) {
       double t = (static_cast<double>(k) + 0.5) / pieces;
-      out.push_back({a.position + t * (b.position - a.position),
-                     core::edge_radius(a, b, t, radii),
+      out.push_back({a.position + t * (b.position - a.position), core::edge_radius(a, b, t, radii),
                      length / pieces, i});
     }
   }

@@ -53,7 +53,7 @@ struct PointCloud {
 
 struct ReadOptions {
   Up up = Up::Z;
-  bool skip_invalid = false;  // drop invalid points (see io::Sink::add; counted in skipped)
+  bool skip_invalid = false;     // drop invalid points (see io::Sink::add; counted in skipped)
   std::uint64_t max_points = 0;  // an error past this many points; 0: default_max_points()
   bool colours = false;  // keep the points' colours (PointCloud::rgb); 12 bytes more a point
 };

@@ -32,7 +32,7 @@ struct Reconstruction {
   Tree tree;  // the fine skeleton and its topology, in the cloud's working frame
   Stats stats;
   Grammar grammar;
-  std::string text;  // the grammar as the canonical printer writes it
+  std::string text;       // the grammar as the canonical printer writes it
   std::size_t forks = 0;  // topological nodes with two or more children
   int layers = 0;         // topological layers
   // What was read, measured and written, in the order `extract --report` writes it; the

@@ -18,17 +18,17 @@ namespace lsys::extract {
 
 // A node of Table 1: the root, a fork (2 or more children), a tip or a joint.
 struct TopoNode {
-  std::size_t skeleton = 0;  // index in Tree::skeleton
-  std::ptrdiff_t parent = -1;  // index in Tree::nodes; -1 for the root
+  std::size_t skeleton = 0;           // index in Tree::skeleton
+  std::ptrdiff_t parent = -1;         // index in Tree::nodes; -1 for the root
   std::vector<std::size_t> children;  // indices in Tree::nodes
-  int layer = 1;   // i of N_ij: 1 for the root
-  int serial = 1;  // j of N_ij: 1, 2, ... within the layer, in node order
+  int layer = 1;                      // i of N_ij: 1 for the root
+  int serial = 1;                     // j of N_ij: 1, 2, ... within the layer, in node order
 };
 
 // A branch segment of Tables 2 and 3: the skeleton path from a node to one of its children.
 struct Segment {
-  std::size_t start = 0, end = 0;  // indices in Tree::nodes
-  std::ptrdiff_t parent = -1;      // index in Tree::segments; -1 for the first
+  std::size_t start = 0, end = 0;     // indices in Tree::nodes
+  std::ptrdiff_t parent = -1;         // index in Tree::segments; -1 for the first
   std::vector<std::size_t> children;  // indices in Tree::segments
   std::vector<std::size_t> path;      // skeleton nodes from start to end, both included
   int layer = 1, serial = 1;          // i, j of L_ij (layer of the start node)

@@ -37,8 +37,8 @@ struct Comparison {
   std::optional<double> radius_median;
   std::array<DiameterClass, 5> by_diameter;
   // Forks matched one to one (greedily, nearest pairs first) within tolerance, or within the
-  // truth fork's radius where that is larger (the fork of a thick axis is a region as wide). 1 when the
-  // side measured has no forks.
+  // truth fork's radius where that is larger (the fork of a thick axis is a region as wide). 1 when
+  // the side measured has no forks.
   double fork_recall = 0;
   double fork_precision = 0;
   std::size_t truth_forks = 0;
@@ -50,8 +50,8 @@ struct Comparison {
   // median truth radius (the thicker half of the tree by length).
   std::optional<double> radius_median_thicker_half;
   // The same recall and fork recall restricted to the truth's thick branches: samples of
-  // edges whose child node has a diameter of at least min_diameter (the segment's), and forks with at least two such child
-  // edges. Equal to recall and fork_recall when min_diameter is 0.
+  // edges whose child node has a diameter of at least min_diameter (the segment's), and forks with
+  // at least two such child edges. Equal to recall and fork_recall when min_diameter is 0.
   double min_diameter = 0;
   double thick_recall = 0;
   double thick_fork_recall = 0;

@@ -59,6 +59,7 @@ struct Sample {
 // Every edge (node to parent) cut into ceil(length / step) equal pieces, one sample at the
 // middle of each piece carrying its length and the radius there; then one zero-length
 // sample at every node (so extremities are represented exactly). `step` must be > 0.
-std::vector<Sample> resample(const core::Skeleton& s, double step, core::Radii radii = core::Radii::Segment);
+std::vector<Sample> resample(const core::Skeleton& s, double step,
+                             core::Radii radii = core::Radii::Segment);
 
 }  // namespace lsys::skeleton

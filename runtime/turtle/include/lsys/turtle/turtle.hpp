@@ -25,11 +25,11 @@
 namespace lsys::turtle {
 
 struct Options {
-  double step = 1;                 // length of F, f, G, g written without a parameter
-  std::optional<double> angle;     // angle of + - & ^ \ / without one (default: the file's)
-  double width = 0.1;              // initial branch diameter
-  double width_scale = 1;          // multiplies every width ('!' and the initial one)
-  std::uint64_t max_elements = 0;  // an error past this many elements; 0: default_max_elements
+  double step = 1;                    // length of F, f, G, g written without a parameter
+  std::optional<double> angle;        // angle of + - & ^ \ / without one (default: the file's)
+  double width = 0.1;                 // initial branch diameter
+  double width_scale = 1;             // multiplies every width ('!' and the initial one)
+  std::uint64_t max_elements = 0;     // an error past this many elements; 0: default_max_elements
   std::uint32_t derivation_step = 0;  // the step the string is from, told in errors
 };
 
