@@ -21,19 +21,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Reconstructs `cloud` as `c` says and writes what it names, as `lsys extract` does.
+// `lsys extract` of `cloud` as `c` says, timed from now.
 extract::Reconstruction extract_to(const core::PointCloud& cloud, const ExtractCommand& c) {
-  const auto start = std::chrono::steady_clock::now();
-  extract::ReconstructOptions o;
-  o.mode = c.mode;
-  o.skeleton = c.options;
-  o.source = c.cloud;
-  extract::Reconstruction r = extract::reconstruct(cloud, o);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  r.report["seconds"] = seconds;
-  write_reconstruction(r, cloud, c);
-  std::cerr << summary(c.output, cloud, r, seconds);
+  extract::Reconstruction r = reconstruct_and_write(cloud, c, std::chrono::steady_clock::now());
+  std::cerr << summary(c.output, cloud, r);
   return r;
 }
 

@@ -107,6 +107,8 @@ core::PointCloud read_input_cloud(const std::string& path, const core::ReadOptio
   return cloud;
 }
 
+namespace {
+
 void write_reconstruction(const extract::Reconstruction& r, const core::PointCloud& cloud,
                           const ExtractCommand& c) {
   Outputs out;
@@ -130,15 +132,33 @@ void write_reconstruction(const extract::Reconstruction& r, const core::PointClo
   out.keep();
 }
 
+}  // namespace
+
+extract::Reconstruction reconstruct_and_write(
+    const core::PointCloud& cloud, const ExtractCommand& c,
+    std::chrono::steady_clock::time_point start,
+    const std::function<void(const std::string&, double)>& progress) {
+  extract::ReconstructOptions o;
+  o.mode = c.mode;
+  o.skeleton = c.options;
+  o.source = c.cloud;
+  o.progress = progress;
+  extract::Reconstruction r = extract::reconstruct(cloud, o);
+  r.report["seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_reconstruction(r, cloud, c);
+  return r;
+}
+
 std::string summary(const std::string& output, const core::PointCloud& cloud,
-                    const extract::Reconstruction& r, double seconds) {
+                    const extract::Reconstruction& r) {
   return fmt::format(
       "{}: {} points{} → {} cross-sections, {} forks, {} layers; {} grammar of {} productions "
       "and {} symbols in {:.2f} s\n",
       output, cloud.points.size(),
       r.stats.ground > 0 ? fmt::format(" ({} of them ground, removed)", r.stats.ground) : "",
       r.tree.skeleton.size(), r.forks, r.layers, r.report["grammar"]["mode"].get<std::string>(),
-      r.grammar.productions, r.grammar.symbols, seconds);
+      r.grammar.productions, r.grammar.symbols, r.report["seconds"].get<double>());
 }
 
 int run_extract(const ExtractCommand& c) {
@@ -154,18 +174,10 @@ int run_extract(const ExtractCommand& c) {
   Progress progress;
   progress("reading", 0);
   const core::PointCloud cloud = read_input_cloud(c.cloud, c.read);
-  extract::ReconstructOptions o;
-  o.mode = c.mode;
-  o.skeleton = c.options;
-  o.source = c.cloud;
-  o.progress = [&](const std::string& stage, double f) { progress(stage, f); };
-  extract::Reconstruction r = extract::reconstruct(cloud, o);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  r.report["seconds"] = seconds;
-  write_reconstruction(r, cloud, c);
+  const extract::Reconstruction r = reconstruct_and_write(
+      cloud, c, start, [&](const std::string& stage, double f) { progress(stage, f); });
   progress.clear();
-  std::cerr << summary(c.output, cloud, r, seconds);
+  std::cerr << summary(c.output, cloud, r);
   return kOk;
 }
 

@@ -59,13 +59,10 @@ Json regrowth(const std::string& text, const Tree& tree, double tol) {
           {"precision", k.precision}, {"hausdorff", k.hausdorff},   {"fork_recall", k.fork_recall}};
 }
 
-Json topology(const Tree& tree, int& layers) {
+Json topology(const Tree& tree, int layers) {
   Json classes = Json::object();
-  layers = 0;
-  for (const TopoNode& n : tree.nodes) {
+  for (const TopoNode& n : tree.nodes)
     classes[fork_class(n.children.size())] = classes.value(fork_class(n.children.size()), 0) + 1;
-    layers = std::max(layers, n.layer);
-  }
   return {{"skeleton_nodes", tree.skeleton.size()},
           {"nodes", tree.nodes.size()},
           {"segments", tree.segments.size()},
@@ -73,7 +70,7 @@ Json topology(const Tree& tree, int& layers) {
           {"classes", classes}};
 }
 
-Json report(const core::PointCloud& cloud, const ReconstructOptions& o, Reconstruction& r) {
+Json report(const core::PointCloud& cloud, const ReconstructOptions& o, const Reconstruction& r) {
   const Stats& stats = r.stats;
   Json report;
   report["source"] = o.source;
@@ -122,12 +119,15 @@ Reconstruction reconstruct(const core::PointCloud& cloud, const ReconstructOptio
     throw core::InputError(fmt::format("{}: {}", o.source, e.what()));  // a cloud with no tree
   }
   r.text = text(r.grammar);
+  for (const TopoNode& n : r.tree.nodes) {
+    r.forks += n.children.size() >= 2;
+    r.layers = std::max(r.layers, n.layer);
+  }
   r.report = report(cloud, o, r);
   if (o.mode == Mode::Exact) {
     progress("regrowing", kRegrow);
     r.report["regrowth"] = regrowth(r.text, r.tree, r.stats.interval * kRegrowthTolerance);
   }
-  for (const TopoNode& n : r.tree.nodes) r.forks += n.children.size() >= 2;
   return r;
 }
 
