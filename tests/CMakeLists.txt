@@ -19,6 +19,7 @@ add_executable(lsys_tests
   skeleton/skeleton_test.cpp
   scan/scan_test.cpp
   core/io_test.cpp
+  core/colour_test.cpp
   core/files_test.cpp
   extractor/topology_test.cpp
   extractor/emit_test.cpp
