@@ -18,6 +18,8 @@ add_executable(lsys_tests
   render/render_test.cpp
   skeleton/skeleton_test.cpp
   scan/scan_test.cpp
+  scan/compare_test.cpp
+  scan/fidelity_test.cpp
   core/io_test.cpp
   core/colour_test.cpp
   core/files_test.cpp
@@ -27,7 +29,7 @@ add_executable(lsys_tests
   extractor/refine_test.cpp
   extractor/section_test.cpp)
 target_link_libraries(lsys_tests PRIVATE lsys::compiler lsys::derive lsys::grammar lsys::turtle lsys::grow
-  lsys::core lsys::mesh lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor doctest::doctest fmt::fmt lsys_warnings)
+  lsys::core lsys::mesh lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor doctest::doctest fmt::fmt nlohmann_json::nlohmann_json lsys_warnings)
 # refine_test and section_test reach the extractor's internal steps.
 target_include_directories(lsys_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/extractor/src)
 target_compile_definitions(lsys_tests PRIVATE
