@@ -139,6 +139,13 @@ std::string lower_extension(const std::string& path) {
   return e;
 }
 
+bool is_cloud(const std::string& path) {
+  for (const char* e :
+       {".xyz", ".txt", ".asc", ".csv", ".ply", ".pts", ".ptx", ".las", ".laz", ".e57"})
+    if (lower_extension(path) == e) return true;
+  return false;
+}
+
 namespace {
 
 // `folder`, where `path` (given with `option`) is to be written, exists and may be written.

@@ -29,8 +29,9 @@ inline constexpr const char* kExitStatus =
     "point cloud, a limit passed), 74 a file could not be read or written, 70 an internal error.";
 
 // A subcommand of `lsys`: its name, its one-line help, and add_flags, which registers its
-// positionals and flags on the subcommand's CLI::App (in the order --help lists them) and
-// returns what runs the command once they are parsed.
+// positionals and flags on the subcommand's CLI::App (in the order --help lists them; its
+// footer already holds kExitStatus, which a longer footer keeps at its end) and returns what
+// runs the command once they are parsed.
 struct Command {
   std::string name, help;
   std::function<std::function<int()>(CLI::App&)> add_flags;
@@ -101,6 +102,10 @@ std::optional<int> compile(const std::string& file, const CompileOptions& option
 
 // A path's extension in lower case, with its dot.
 std::string lower_extension(const std::string& path);
+
+// A path named as a point cloud: an extension core::read_cloud reads, or one it refuses with
+// a message saying how to convert it (.laz, .e57).
+bool is_cloud(const std::string& path);
 
 // Refuses an output file, given with `option`, that would overwrite one of the inputs
 // (UsageError) or whose folder does not exist or is not writable (IoError), so that a command

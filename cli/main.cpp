@@ -78,8 +78,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, std::function<int()>>> subcommands;
   for (const Command& c : commands()) {
     CLI::App* sub = app.add_subcommand(c.name, c.help);
+    sub->footer(kExitStatus);  // before add_flags, which may put more above it
     subcommands.emplace_back(sub, c.add_flags(*sub));
-    sub->footer(kExitStatus);
   }
 
   if (std::optional<int> status = parse(app, argc, argv)) return *status;

@@ -19,13 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool is_cloud(const std::string& path) {
-  for (const char* e :
-       {".xyz", ".txt", ".asc", ".csv", ".ply", ".pts", ".ptx", ".las", ".laz", ".e57"})
-    if (lower_extension(path) == e) return true;
-  return false;
-}
-
 // A cloud's points to draw, relative to its origin and turned so that `up` is Z (as `extract
 // --up` turns it, so that it stands beside the grammar extracted from it), with its colours.
 void cloud_points(const std::string& path, core::Up up, std::vector<float>& xyz,
