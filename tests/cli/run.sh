@@ -142,6 +142,53 @@ PY
 printf 'node_id,parent_id,x\n' >"$tmp/bad.csv"
 expect "compare bad file" 65 "$lsys" compare "$tmp/h.csv" "$tmp/bad.csv"
 contains "compare names the line" "$tmp/err" "bad.csv:1"
+expect "compare a cloud with itself" 0 "$lsys" compare "$tmp/h.ply" "$tmp/h.ply"
+python3 - "$tmp/out" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL compare clouds json"; }
+import json, sys
+d = json.loads(open(sys.argv[1]).read())
+assert list(d) == ["height_ratio", "crown_width_ratio", "iou_3d", "silhouette_iou",
+                   "profile_correlation", "height", "crown_width", "voxel", "points"], list(d)
+assert set(d["silhouette_iou"]) == {"front", "side", "top", "mean"}, d
+ones = [d["height_ratio"], d["crown_width_ratio"], d["iou_3d"], d["profile_correlation"]]
+assert ones + list(d["silhouette_iou"].values()) == [1.0] * 8, d
+assert d["points"]["reference"] == d["points"]["other"] > 1000 and d["voxel"] > 0, d
+PY
+expect "compare clouds of two formats" 0 "$lsys" compare "$tmp/h.ply" "$tmp/h.xyz"
+expect "scan a bench tree to compare with its grammar" 0 "$lsys" scan "$src/bench/trees/honda.lsys" --foliage none --angular-step 0.1 -o "$tmp/honda.ply" --truth "$tmp/honda.csv"
+expect "compare a cloud with its grammar" 0 "$lsys" compare "$tmp/honda.ply" "$src/bench/trees/honda.lsys" --seeds 1,2 --stations 3 --threads 2
+python3 - "$tmp/out" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL compare fidelity json"; }
+import json, sys
+d = json.loads(open(sys.argv[1]).read())
+assert [s["seed"] for s in d["seeds"]] == [1, 2], d
+for r in d["seeds"] + [d["mean"]]:
+    assert r["iou_3d"] > 0.85 and r["silhouette_iou"]["mean"] > 0.9, r
+    assert abs(r["height_ratio"] - 1) < 0.02 and r["profile_correlation"] > 0.95, r
+PY
+expect "compare a cloud with a changed grammar" 0 "$lsys" compare "$tmp/honda.ply" "$src/bench/trees/honda.lsys" --seeds 1 -D l0=1.5
+python3 - "$tmp/out" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL compare changed grammar"; }
+import json, sys
+d = json.loads(open(sys.argv[1]).read())["mean"]
+assert d["height_ratio"] > 1.2 and d["iou_3d"] < 0.7, d
+PY
+expect "compare a cloud with an unknown define" 2 "$lsys" compare "$tmp/honda.ply" "$src/bench/trees/honda.lsys" -D nothere=1
+expect "compare a skeleton with a cloud" 2 "$lsys" compare "$tmp/h.csv" "$tmp/h.ply"
+contains "compare mixed inputs says what pairs" "$tmp/err" "two skeletons (.csv), two point clouds"
+expect "compare a grammar with a cloud" 2 "$lsys" compare "$src/bench/trees/honda.lsys" "$tmp/honda.ply"
+contains "compare grammar first says the order" "$tmp/err" "the cloud comes first"
+expect "compare clouds with --tol" 2 "$lsys" compare "$tmp/h.ply" "$tmp/h.ply" --tol 0.1
+contains "compare --tol says why" "$tmp/err" "--tol does not apply to point clouds"
+expect "compare skeletons with --seeds" 2 "$lsys" compare "$tmp/h.csv" "$tmp/h.csv" --seeds 1
+expect "compare clouds with --stations" 2 "$lsys" compare "$tmp/h.ply" "$tmp/h.ply" --stations 2
+printf '0 0 1\n1 0 1\n0 1 1\n' >"$tmp/flat.xyz"
+expect "compare a flat reference" 65 "$lsys" compare "$tmp/flat.xyz" "$tmp/h.ply"
+contains "compare flat names the file" "$tmp/err" "flat.xyz: the cloud has no height"
+expect "compare a flat reference with a grammar" 65 "$lsys" compare "$tmp/flat.xyz" "$src/bench/trees/honda.lsys"
+expect "compare a missing cloud" 74 "$lsys" compare "$tmp/h.ply" "$tmp/none.ply"
+expect "compare an empty seed" 2 "$lsys" compare "$tmp/honda.ply" "$src/bench/trees/honda.lsys" --seeds ""
+expect "compare a bad cloud" 65 "$lsys" compare "$tmp/h.ply" "$tmp/bad.xyz"
+printf 'axiom: A\n' >"$tmp/nothing.lsys"
+expect "compare a grammar that draws nothing" 65 "$lsys" compare "$tmp/h.ply" "$tmp/nothing.lsys"
+contains "compare names the grammar and the seed" "$tmp/err" "nothing.lsys: seed 1: "
 
 # extract
 expect "scan a tree to extract" 0 "$lsys" scan "$src/bench/trees/sympodial.lsys" -n 5 --angular-step 0.08 --noise 0.002 --tube-sides 24 -o "$tmp/t.ply" --truth "$tmp/t.csv"
@@ -202,6 +249,10 @@ expect "extract bad mode" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t2.lsys" --mod
 for cmd in "" derive check fmt mesh render scan extract compare demo; do
   expect "help $cmd" 0 "$lsys" $cmd --help
   contains "help $cmd exit statuses" "$tmp/out" "Exit status"
+done
+expect "compare help" 0 "$lsys" compare --help
+for text in "--seeds" "--stations" "--tol" "--up" "GRAMMAR.lsys" "a .csv is a skeleton here"; do
+  contains "compare help $text" "$tmp/out" "$text"
 done
 expect "derive help lists flags" 0 "$lsys" derive --help
 for flag in -n -D --seed --format --stats --threads --max-modules; do
