@@ -25,6 +25,7 @@ add_executable(lsys_tests
   core/files_test.cpp
   extractor/topology_test.cpp
   extractor/emit_test.cpp
+  extractor/compact_test.cpp
   extractor/skeletonize_test.cpp
   extractor/refine_test.cpp
   extractor/section_test.cpp)

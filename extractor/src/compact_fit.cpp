@@ -1,48 +1,47 @@
-// fit_compact(): the statistics of compact mode (the paper's Steps 7-11; emit_compact.cpp
-// writes them). At every fork the main child is the one that carries the most branch length
-// (then the straightest), and the leader follows the main children from the root to its end.
-// Fitted, each a median: the fork classes' frequencies of the leader's nodes and of the side
-// nodes by layer, the angle of the main and of the side children from the parent's end
-// direction per class, the divergence (roll) between the side branches of successive forks on
-// an axis, the segment lengths per layer (the leader's own, along its mean direction; the
-// other main children's; the side children's), the radius attenuation per layer (at most 1),
-// and a tropism toward -Z that bends the heading after each segment as the segments bend.
+// fit_compact(): compact mode's model of a tree (emit_compact.cpp writes it). The tree is cut
+// into axes (axes.hpp); the axes that carry the most branch length, at most a table's worth,
+// are its limbs, written one by one (cut where one strays from an arc), and the others are
+// summarised by order as what generates them. Each limb grows as an arc of constant
+// curvature through its measured ends, bulging as the measured axis does. Rolls and angles are
+// relative to the turtle's frame where a limb starts, which the fit follows with the turtle's own
+// frame code (follow.hpp), module by module as the grammar's derivation draws them. All statistics
+// of the other axes are medians: on a real scan's skeleton a few short, noisy axes would pull a
+// mean far from the typical value.
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <optional>
-#include <utility>
+#include <queue>
 
-#include <Eigen/Geometry>
-
+#include "axes.hpp"
 #include "emit_support.hpp"
-#include "lsys/core/error.hpp"
+#include "follow.hpp"
 #include "lsys/extractor/emit.hpp"
 
 namespace lsys::extract {
 namespace {
 
-using Frequencies = CompactStatistics::Frequencies;
-constexpr double kGolden = CompactStatistics::kGolden;
+using Limb = CompactStatistics::Limb;
 
+constexpr std::size_t kMaxLimbs = 64;  // the entries of a table
+constexpr int kBands = 8, kSectors = 8;
 constexpr int kDigits = 6;  // significant digits of fitted values
-// A segment's end direction: over its last quarter, past the bends of its start.
-constexpr double kEndRun = 0.75;
-// A direction from a vector shorter than this (the leader's reach, a segment's end) is none.
-constexpr double kNoLength = 1e-12;
-// A side child nearly along the axis (its part across shorter than this) has no roll.
-constexpr double kNoRoll = 1e-9;
+// A limb that strays more than this fraction of the tree's height from its arc may be cut
+// into limbs that continue one another.
+constexpr double kStray = 1.0 / 50;
+// Steps the derivation length is bounded by, in units of growth.
+constexpr int kMaxSteps = 1024;
+// The divergence when no two laterals follow on an axis: the golden angle (degrees).
+constexpr double kGolden = 137.5;
 
 double degrees(double radians) {
   return radians * 180 / M_PI;
 }
-
-double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return degrees(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)));
+double round(double v) {
+  return emit::significant(v, kDigits);
 }
 
-// The statistics are medians: on a real scan's skeleton a few short, noisy segments (a
-// fork's stub, a radius fitted on leaves) would pull a mean far from the typical value.
 struct Median {
   std::vector<double> values;
   void add(double v) { values.push_back(v); }
@@ -56,248 +55,374 @@ struct Median {
   }
 };
 
-// The geometry of the measured tree that the fit reads.
-class Shape {
+double height(const Tree& tree) {
+  double low = tree.skeleton.front().position.z(), high = low;
+  for (const core::SkeletonNode& n : tree.skeleton) {
+    low = std::min(low, n.position.z());
+    high = std::max(high, n.position.z());
+  }
+  return high - low;
+}
+
+// The median distance between a skeleton node and its parent: the layer interval, which is
+// what the tree was measured in.
+double unit_of(const Tree& tree) {
+  Median m;
+  for (const core::SkeletonNode& n : tree.skeleton)
+    if (n.parent >= 0)
+      m.add((n.position - tree.skeleton[static_cast<std::size_t>(n.parent)].position).norm());
+  return round(std::max(m.value(1), 1e-6));
+}
+
+// The limbs, chosen a table row at a time by what each row adds: a new limb (an axis whose
+// parent is a limb, the stem first) adds its length; cutting a limb where it strays the most
+// from its arc adds the length of it that strays more than `tolerance`. Returns the axes
+// chosen and where each is cut.
+struct Choice {
+  std::vector<bool> chosen;
+  std::vector<std::vector<std::size_t>> cuts;
+};
+
+Choice pick_limbs(const std::vector<Axis>& axes, double tolerance) {
+  Choice c{std::vector<bool>(axes.size(), false),
+           std::vector<std::vector<std::size_t>>(axes.size())};
+  struct Option {
+    double gain;
+    std::size_t axis, from, to;  // a new limb: from == to == 0; a cut: the part's points
+    bool operator<(const Option& o) const { return gain < o.gain; }
+  };
+  std::priority_queue<Option> options;
+  auto add = [&](std::size_t k) {
+    c.chosen[k] = true;
+    for (std::size_t ch : axes[k].children) options.push({axes[ch].length(), ch, 0, 0});
+  };
+  auto part = [&](std::size_t k, std::size_t from, std::size_t to) {
+    const Stray s = stray(axes[k], from, to, tolerance);
+    if (s.length > 0) options.push({s.length, k, from, to});
+  };
+  add(0);
+  part(0, 0, axes[0].points.size() - 1);
+  for (std::size_t rows = 1; rows < kMaxLimbs && !options.empty();) {
+    const Option o = options.top();
+    options.pop();
+    if (o.to == 0) {
+      add(o.axis);
+      part(o.axis, 0, axes[o.axis].points.size() - 1);
+    } else {
+      const std::size_t at = stray(axes[o.axis], o.from, o.to, tolerance).at;
+      std::vector<std::size_t>& cuts = c.cuts[o.axis];
+      cuts.insert(std::upper_bound(cuts.begin(), cuts.end(), at), at);
+      part(o.axis, o.from, at);
+      part(o.axis, at, o.to);
+    }
+    ++rows;
+  }
+  return c;
+}
+
+// The limbs laid out parents first, the limbs on one parent together by `position`.
+std::vector<std::size_t> layout_of(const std::vector<Axis>& axes, const std::vector<bool>& chosen,
+                                   const std::vector<double>& position) {
+  std::vector<std::size_t> layout{0};
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    const std::size_t first = layout.size();
+    for (std::size_t c : axes[layout[i]].children)
+      if (chosen[c]) layout.push_back(c);
+    std::stable_sort(layout.begin() + static_cast<std::ptrdiff_t>(first), layout.end(),
+                     [&](std::size_t x, std::size_t y) { return position[x] < position[y]; });
+  }
+  return layout;
+}
+
+// Follows the turtle through the limbs as the grammar's derivation draws them, and fits each
+// limb's roll, angle and bend from the frame the turtle has where it starts.
+class Limbs {
  public:
-  explicit Shape(const Tree& tree) : tree_(tree), main_(tree.nodes.size(), 0) {
-    std::vector<double> carried(tree.nodes.size(), 0);
-    for (std::size_t k = tree.nodes.size(); k-- > 1;) {
-      carried[k] += tree.segments[k - 1].length;
-      carried[static_cast<std::size_t>(tree.nodes[k].parent)] += carried[k];
+  Limbs(const std::vector<Axis>& axes, const std::vector<bool>& chosen, double unit)
+      : axes_(axes), unit_(unit) {
+    std::vector<double> position(axes.size(), 0);
+    for (std::size_t k = 0; k < axes.size(); ++k) position[k] = axes[k].position;
+    // Where a limb starts on the regrown parent is where the parent's arc passes nearest to
+    // the measured start, which can order the limbs on a parent otherwise: a first run finds
+    // those positions, the second follows the turtle through the limbs in their order.
+    for (int run = 0; run < 2; ++run) {
+      layout_ = layout_of(axes, chosen, position);
+      follow();
+      for (std::size_t j = 0; j < layout_.size(); ++j) position[layout_[j]] = limbs_[j].position;
     }
-    for (std::size_t k = 0; k < tree.nodes.size(); ++k) main_[k] = pick_main(k, carried);
-    leader_.assign(tree.nodes.size(), false);
-    Eigen::Vector3d reach = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0;; k = main_[k]) {
-      leader_[k] = true;
-      if (k > 0) reach += tree.segments[k - 1].length * chord(k);
-      if (tree.nodes[k].children.empty()) break;
+  }
+  std::vector<Limb> limbs() && { return std::move(limbs_); }
+
+ private:
+  void follow() {
+    limbs_.assign(layout_.size(), Limb{});
+    std::vector<std::size_t> index(axes_.size(), layout_.size());
+    for (std::size_t j = 0; j < layout_.size(); ++j) index[layout_[j]] = j;
+    for (std::size_t j = 0; j < layout_.size(); ++j) {
+      const Axis& a = axes_[layout_[j]];
+      Limb& l = limbs_[j];
+      l.order = a.order;
+      l.width = round(2 * a.radius.front());
+      l.first = layout_.size();
+      for (std::size_t c : a.children)
+        if (index[c] < layout_.size()) {
+          l.first = std::min(l.first, index[c]);
+          limbs_[index[c]].parent = static_cast<int>(j);
+        }
     }
-    leader_direction_ =
-        reach.norm() > kNoLength ? Eigen::Vector3d(reach.normalized()) : Eigen::Vector3d::UnitZ();
+    Turtle t;
+    start(0, t);
   }
 
-  // The direction the parent segment ends in at node k (+Z at the root): its last quarter.
-  Eigen::Vector3d axis(std::size_t k) const {
-    if (k == 0) return Eigen::Vector3d::UnitZ();
-    const Segment& s = tree_.segments[k - 1];
-    std::size_t m = 0;
-    for (double run = 0; m + 2 < s.path.size() && run < kEndRun * s.length; ++m)
-      run += (position(s.path[m + 1]) - position(s.path[m])).norm();
-    Eigen::Vector3d d = position(s.path.back()) - position(s.path[m]);
-    return d.norm() > kNoLength ? Eigen::Vector3d(d.normalized()) : chord(k);
+  // Limb j from turtle t at its start: /(Roll) &(Angle) /(Twist), then its growth. Its arc
+  // (fit_arc) turns by 4 atan(2 sagitta / chord) from a start direction half that turn from
+  // the chord toward the arc's side, bending away from that side.
+  void start(std::size_t j, Turtle t) {
+    const Axis& a = axes_[layout_[j]];
+    Limb& l = limbs_[j];
+    const Eigen::Vector3d chord = a.points.back() - a.points.front();
+    const double length = chord.norm();
+    const ArcFit arc = fit_arc(a, 0, a.points.size() - 1);
+    const double half = length > 0 ? 2 * std::atan(2 * arc.sagitta / length) : 0;
+    const Eigen::Vector3d along = length > 0 ? Eigen::Vector3d(chord / length) : t.frame.heading;
+    const Eigen::Vector3d aim = std::cos(half) * along + std::sin(half) * arc.side;
+    const Eigen::Vector3d bend = std::sin(half) * along - std::cos(half) * arc.side;
+    l.roll = roll_toward(t, aim);
+    t.roll_right(l.roll);
+    l.angle = round(degrees(std::acos(std::clamp(aim.dot(t.frame.heading), -1.0, 1.0))));
+    t.pitch_down(l.angle);
+    l.twist = half > 1e-9 ? roll_toward(t, bend) : 0;
+    t.roll_right(l.twist);
+    l.length = round(std::max(half > 1e-9 ? length * half / std::sin(half) : length, unit_ * 1e-3));
+    l.bend = round(degrees(2 * half) / l.length);
+    // The limbs on it where its arc passes nearest to where they start, in their order.
+    double before = 0;
+    for (std::size_t c = l.first; c < limbs_.size() && limbs_[c].parent == static_cast<int>(j); ++c)
+      before = limbs_[c].position =
+          std::max(before, nearest(t, l, axes_[layout_[c]].points.front()));
+    grow(j, t);
   }
-  // The chord direction of the segment that ends at node c.
-  Eigen::Vector3d chord(std::size_t c) const { return tree_.segments[c - 1].frame.col(0); }
-  std::size_t main_child(std::size_t k) const { return main_[k]; }
-  bool leader(std::size_t k) const { return leader_[k]; }
-  const Eigen::Vector3d& leader_direction() const { return leader_direction_; }
-  // The first child of k that is not its main child.
-  std::size_t first_side(std::size_t k) const {
-    for (std::size_t c : tree_.nodes[k].children)
-      if (c != main_[k]) return c;
-    return main_[k];
+
+  // Limb j's growth as the derivation draws it: pieces of unit_ from its start, each split at
+  // the limbs on it, each part !(w) &(Bend x / 2) F(x) &(Bend x / 2), a limb in brackets
+  // after its part.
+  void grow(std::size_t j, Turtle t) {
+    const Limb l = limbs_[j];
+    std::size_t c = l.first;
+    for (double s = 0; s < l.length;) {
+      const double e = std::min(s + unit_, l.length);
+      for (;
+           c < limbs_.size() && limbs_[c].parent == static_cast<int>(j) && limbs_[c].position <= e;
+           ++c) {
+        part(t, l, limbs_[c].position - s);
+        s = limbs_[c].position;
+        Turtle inner = t;
+        inner.orthonormalize();
+        start(c, inner);
+        t.orthonormalize();
+      }
+      part(t, l, e - s);
+      s = e;
+    }
+  }
+
+  // The roll '/' that brings direction d under the turtle's heading, in the plane of H and -U
+  // (0 when d is along H).
+  static double roll_toward(const Turtle& t, const Eigen::Vector3d& d) {
+    const double x = -d.dot(t.frame.left), y = -d.dot(t.frame.up);
+    return std::hypot(x, y) > 1e-9 * d.norm() ? round(degrees(std::atan2(x, y))) : 0;
+  }
+
+  // The arc length of limb l, from turtle t at its start, where it passes nearest to p.
+  double nearest(Turtle t, const Limb& l, const Eigen::Vector3d& p) const {
+    constexpr int kSamples = 8;  // a unit
+    double best = 0, distance = (t.position - p).norm();
+    for (double s = 0; s < l.length;) {
+      const double e = std::min(s + unit_, l.length);
+      for (int i = 1; i <= kSamples; ++i) {
+        const double x = (e - s) * i / kSamples;
+        const double d = (t.position + t.frame.heading * x - p).norm();
+        if (d < distance) distance = d, best = s + x;
+      }
+      part(t, l, e - s);
+      s = e;
+    }
+    return round(std::min(best, l.length));
+  }
+
+  void part(Turtle& t, const Limb& l, double x) const {
+    t.orthonormalize();  // !(w)
+    t.pitch_down(l.bend * x / 2);
+    t.forward(x);
+    t.pitch_down(l.bend * x / 2);
+  }
+
+  const std::vector<Axis>& axes_;
+  double unit_;
+  std::vector<std::size_t> layout_;
+  std::vector<Limb> limbs_;
+};
+
+double radius_at(const Axis& a, double s) {
+  const auto i =
+      static_cast<std::size_t>(std::lower_bound(a.arc.begin(), a.arc.end(), s) - a.arc.begin());
+  return a.radius[std::min(i, a.radius.size() - 1)];
+}
+
+// The statistics by order of the axes that are not limbs and at least a unit long.
+// The roll of direction d about heading h from the side of h that faces down (degrees), as
+// the turtle's '/' turns it after '$' (which makes its left vector horizontal); 0 when h is
+// vertical, where no side faces down.
+double roll_from_down(const Eigen::Vector3d& h, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(h);
+  if (left.norm() < 1e-9) return 0;
+  const Eigen::Vector3d l = left.normalized(), u = h.cross(l);
+  return degrees(std::atan2(-d.dot(l), -d.dot(u)));
+}
+
+double elevation(const Eigen::Vector3d& d) {
+  return degrees(std::asin(std::clamp(d.z(), -1.0, 1.0)));
+}
+
+// The statistics by order of the axes that are not limbs and at least a unit long: how often
+// an axis's unit sprouts one (by the parent's order), and of the laterals by their own order
+// their angle from the parent, roll from its down side, divergence from the lateral before,
+// length, width over the parent's and fall per unit of length (the drop of their elevation).
+CompactStatistics::Orders fit_orders(const std::vector<Axis>& axes, const std::vector<bool>& limb,
+                                     int orders, double unit) {
+  const auto n = static_cast<std::size_t>(orders);
+  std::vector<Median> angle(n), phase(n), length(n), attenuation(n), bend(n), divergence(n);
+  std::vector<double> laterals(n, 0), units(n, 0);
+  for (const Axis& a : axes) {
+    const auto o = static_cast<std::size_t>(std::min(a.order, orders - 1));
+    units[o] += a.length() / unit;
+    std::optional<Eigen::Vector3d> previous;
+    for (std::size_t ci : a.children) {
+      const Axis& c = axes[ci];
+      if (limb[ci] || c.length() < unit) continue;
+      const Eigen::Vector3d h = direction(a, c.position - unit, c.position + unit);
+      const double l = c.length();
+      const Eigen::Vector3d start = direction(c, 0, std::min(2 * unit, l / 2));
+      const Eigen::Vector3d end = direction(c, l - std::max(unit, l / 4), l);
+      Eigen::Vector3d across = start - start.dot(h) * h;
+      if (across.norm() > 1e-9) {
+        across.normalize();
+        if (previous)
+          divergence[o].add(
+              std::abs(degrees(std::atan2(h.dot(previous->cross(across)), previous->dot(across)))));
+        previous = across;
+      }
+      laterals[o] += 1;
+      const auto oc = static_cast<std::size_t>(std::min(c.order, orders - 1));
+      angle[oc].add(degrees(std::acos(std::clamp(start.dot(h), -1.0, 1.0))));
+      phase[oc].add(std::abs(roll_from_down(h, start)));
+      bend[oc].add((elevation(start) - elevation(end)) / l);
+      length[oc].add(l);
+      attenuation[oc].add(
+          std::min(1.0, c.radius.front() / std::max(radius_at(a, c.position), 1e-12)));
+    }
+  }
+  CompactStatistics::Orders f;
+  for (std::size_t o = 0; o < n; ++o) {
+    const bool last = o + 1 == n;
+    f.lateral.push_back(
+        last || units[o] <= 0 ? 0 : emit::fixed(std::min(1.0, laterals[o] / units[o]), kDigits));
+    f.divergence.push_back(round(divergence[o].value(o ? f.divergence[o - 1] : kGolden)));
+    f.phase.push_back(round(phase[o].value(o ? f.phase[o - 1] : 90)));
+    f.angle.push_back(round(angle[o].value(o ? f.angle[o - 1] : 45)));
+    f.length.push_back(round(length[o].value(o ? f.length[o - 1] : unit)));
+    f.attenuation.push_back(round(attenuation[o].value(o ? f.attenuation[o - 1] : 0.7)));
+    f.bend.push_back(round(bend[o].value(o ? f.bend[o - 1] : 0)));
+  }
+  return f;
+}
+
+CompactStatistics::Envelope fit_envelope(const Tree& tree, double unit) {
+  CompactStatistics::Envelope e;
+  e.bands = kBands;
+  e.sectors = kSectors;
+  const Eigen::Vector3d root = tree.skeleton.front().position;
+  for (const core::SkeletonNode& n : tree.skeleton)
+    e.top = std::max(e.top, n.position.z() - root.z());
+  e.top = round(e.top + unit / 2);
+  std::vector<double> r(static_cast<std::size_t>(kBands * kSectors), 0);
+  for (const core::SkeletonNode& n : tree.skeleton) {
+    const Eigen::Vector3d p = n.position - root;
+    const int band =
+        std::clamp(static_cast<int>(std::floor(p.z() / (e.top / kBands))), 0, kBands - 1);
+    const int sector = std::clamp(
+        static_cast<int>(std::floor((std::atan2(p.y(), p.x()) / M_PI + 1) * kSectors / 2)), 0,
+        kSectors - 1);
+    double& cell = r[static_cast<std::size_t>(band * kSectors + sector)];
+    cell = std::max(cell, std::hypot(p.x(), p.y()) + unit / 2);
+  }
+  for (double v : r) e.radius.push_back(round(v));
+  return e;
+}
+
+// The steps from an axis's birth until it and everything generated on it have grown: an axis
+// of order o and n units grows a unit a step and may sprout a lateral at each unit.
+class Ages {
+ public:
+  Ages(const CompactStatistics::Orders& f, double unit) : f_(f) {
+    for (double l : f.length) units_.push_back(static_cast<int>(std::ceil(l / unit)));
+  }
+  int of(std::size_t o, int n) {
+    n = std::clamp(n, 0, kMaxSteps);
+    if (const auto it = memo_.find({o, n}); it != memo_.end()) return it->second;
+    int age = n;
+    if (o + 1 < f_.lateral.size() && f_.lateral[o] > 0)
+      for (int p = 0; p < n; ++p) age = std::max(age, p + 1 + of(o + 1, units_[o + 1]));
+    return memo_[{o, n}] = std::min(age, kMaxSteps);
   }
 
  private:
-  const Eigen::Vector3d& position(std::size_t skeleton) const {
-    return tree_.skeleton[skeleton].position;
-  }
-  std::size_t pick_main(std::size_t k, const std::vector<double>& carried) const {
-    std::size_t best = 0;
-    double best_angle = 0;
-    for (std::size_t c : tree_.nodes[k].children) {
-      const double a = angle(chord(c), axis(k));
-      if (best == 0 || carried[c] > carried[best] ||
-          (carried[c] == carried[best] && a < best_angle)) {
-        best = c;
-        best_angle = a;
-      }
-    }
-    return best;
-  }
-
-  const Tree& tree_;
-  std::vector<std::size_t> main_;
-  std::vector<bool> leader_;
-  Eigen::Vector3d leader_direction_;
+  const CompactStatistics::Orders& f_;
+  std::vector<int> units_;  // the lengths of laterals by order, in units
+  std::map<std::pair<std::size_t, int>, int> memo_;
 };
 
-void fit_classes(const Tree& tree, const Shape& shape, CompactStatistics& f) {
-  f.side_by_layer.resize(static_cast<std::size_t>(f.layers - 1));
-  for (std::size_t n = 1; n < tree.nodes.size(); ++n) {
-    const TopoNode& node = tree.nodes[n];
-    if (node.layer == f.layers) continue;
-    if (shape.leader(n)) {
-      if (node.children.empty()) continue;  // the leader's end
-      ++f.leader[node.children.size()];
-    } else {
-      ++f.side[node.children.size()];
-      ++f.side_by_layer[static_cast<std::size_t>(node.layer - 1)][node.children.size()];
+int fit_age(const CompactStatistics& f) {
+  Ages ages(f.orders, f.unit);
+  std::vector<int> born(f.limbs.size(), 0);
+  int age = 0;
+  for (std::size_t j = 0; j < f.limbs.size(); ++j) {
+    const Limb& l = f.limbs[j];
+    if (l.parent >= 0) {
+      const double piece = std::max(0.0, std::ceil(l.position / f.unit) - 1);
+      born[j] = born[static_cast<std::size_t>(l.parent)] + static_cast<int>(piece) + 1;
     }
+    age = std::max(age, born[j] + ages.of(static_cast<std::size_t>(l.order),
+                                          static_cast<int>(std::ceil(l.length / f.unit))));
   }
-}
-
-void fit_angles(const Tree& tree, const Shape& shape, CompactStatistics& f) {
-  std::map<std::size_t, Median> main, side;
-  for (std::size_t k = 1; k < tree.nodes.size(); ++k) {
-    const std::size_t n = tree.nodes[k].children.size();
-    for (std::size_t c : tree.nodes[k].children)
-      (c == shape.main_child(k) ? main : side)[n].add(angle(shape.chord(c), shape.axis(k)));
-  }
-  for (const auto& [n, m] : main) f.main_angle[n] = emit::significant(m.value(0), kDigits);
-  for (const auto& [n, m] : side) f.side_angle[n] = emit::significant(m.value(0), kDigits);
-  Median root_side;
-  for (std::size_t c : tree.nodes[0].children)
-    if (c != shape.main_child(0)) root_side.add(angle(shape.chord(c), Eigen::Vector3d::UnitZ()));
-  f.root_side = emit::significant(root_side.value(0), kDigits);
-}
-
-// The median |roll| about the axis between the first side child of a fork and the first side
-// child of the fork before it, where that fork's main child leads to this one: on the leader,
-// and on the other axes (a tree's trunk and its laterals often differ: spiral and planar).
-// Either, when it has no such pair of forks, takes the other's value.
-void fit_divergence(const Tree& tree, const Shape& shape, CompactStatistics& f) {
-  Median leader, side;
-  for (std::size_t n = 1; n < tree.nodes.size(); ++n) {
-    const auto p = static_cast<std::size_t>(tree.nodes[n].parent);
-    if (tree.nodes[n].children.size() < 2 || tree.nodes[p].children.size() < 2 ||
-        shape.main_child(p) != n)
-      continue;
-    const Eigen::Vector3d axis = shape.chord(n);
-    Eigen::Vector3d a = shape.chord(shape.first_side(p)), b = shape.chord(shape.first_side(n));
-    a -= a.dot(axis) * axis;
-    b -= b.dot(axis) * axis;
-    if (a.norm() > kNoRoll && b.norm() > kNoRoll)
-      (shape.leader(n) ? leader : side)
-          .add(std::abs(degrees(std::atan2(axis.dot(a.cross(b)), a.dot(b)))));
-  }
-  f.leader_divergence = emit::significant(leader.value(side.value(kGolden)), kDigits);
-  f.divergence = emit::significant(side.value(leader.value(kGolden)), kDigits);
-}
-
-// By segment layer (entry i - 1 for layer i), what `value` gives for the leader's segment
-// and the medians for the other main and for the side child segments (nothing: the segment
-// does not count); a layer without any takes the median of all of its kind (the leader: of
-// the main segments), `fallback` when there are none.
-struct ByLayer {
-  std::vector<double> leader, main, side;
-};
-
-template <class V>
-ByLayer by_layer(const Tree& tree, const Shape& shape, int layers, double fallback, V value) {
-  const auto n = static_cast<std::size_t>(layers - 1);
-  std::vector<Median> leader(n), main(n), side(n);
-  Median all_leader, all_main, all_side;
-  for (const Segment& s : tree.segments) {
-    const std::optional<double> v = value(s);
-    if (!v) continue;
-    const auto layer = static_cast<std::size_t>(s.layer - 1);
-    if (shape.main_child(s.start) != s.end) {
-      side[layer].add(*v), all_side.add(*v);
-    } else if (shape.leader(s.end)) {
-      leader[layer].add(*v), all_leader.add(*v);
-    } else {
-      main[layer].add(*v), all_main.add(*v);
-    }
-  }
-  ByLayer out;
-  const double any_main = all_main.value(all_leader.value(fallback));
-  for (std::size_t i = 0; i < n; ++i) {
-    out.leader.push_back(leader[i].value(main[i].value(any_main)));
-    out.main.push_back(main[i].value(any_main));
-    out.side.push_back(side[i].value(all_side.value(fallback)));
-  }
-  return out;
-}
-
-// The leader grows straight, along the direction from its first node to its last (the
-// measured leader's mean direction, weighted by length), at Lean from the vertical; each of
-// its segments is as long as the measured one reaches along that direction, so that it ends
-// where the measured leader ends. On a real scan the leader wanders in the crown: the bends
-// of its nodes compensate one another, while the same bends at every node of a grown leader,
-// in directions that turn by the divergence, would compound into a lean.
-double along_leader(const Shape& shape, const Segment& s, std::size_t c) {
-  return std::max(0.0, s.length * shape.chord(c).dot(shape.leader_direction()));
-}
-
-// LengthMain[i - 1] / LengthSide[i - 1]: the median length of the main / side child
-// segments of layer i. Lengths by layer, not ratios to the parent's: on a real scan's
-// skeleton a fork's stub makes a short parent and a ratio above 1, and ratios compound over
-// the layers.
-void fit_lengths(const Tree& tree, const Shape& shape, CompactStatistics& f) {
-  const ByLayer l = by_layer(tree, shape, f.layers, 0,
-                             [](const Segment& s) { return std::optional<double>(s.length); });
-  auto digits = [](const std::vector<double>& v) {
-    std::vector<double> out;
-    for (double x : v) out.push_back(emit::significant(x, kDigits));
-    return out;
-  };
-  f.length_leader = digits(l.leader);
-  for (std::size_t c = 1; c < tree.nodes.size(); ++c) {
-    const Segment& s = tree.segments[c - 1];
-    if (shape.leader(c))
-      f.length_leader[static_cast<std::size_t>(s.layer - 1)] =
-          emit::significant(along_leader(shape, s, c), kDigits);
-  }
-  f.length_main = digits(l.main);
-  f.length_side = digits(l.side);
-}
-
-// AttMain[i - 1] / AttSide[i - 1]: the median attenuation of the main / side child segments
-// of layer i (1 for layer 1, the first segments), at most 1: a branch is no thicker than what
-// carries it, and a product of factors above 1 over many layers would swell the tree.
-void fit_attenuation(const Tree& tree, const Shape& shape, CompactStatistics& f) {
-  const ByLayer a = by_layer(tree, shape, f.layers, 1, [](const Segment& s) {
-    return s.start == 0 ? std::nullopt : std::optional<double>(s.attenuation);
-  });
-  for (std::size_t i = 0; i < a.main.size(); ++i) {
-    f.att_leader.push_back(i ? emit::significant(std::min(1.0, a.leader[i]), kDigits) : 1);
-    f.att_main.push_back(i ? emit::significant(std::min(1.0, a.main[i]), kDigits) : 1);
-    f.att_side.push_back(i ? emit::significant(std::min(1.0, a.side[i]), kDigits) : 1);
-  }
-}
-
-// Tropism toward T = -Z: the turtle turns the heading H by e |H x T| after each F; a
-// segment turns from its chord to its end direction. e by least squares over the segments.
-void fit_bend(const Tree& tree, const Shape& shape, CompactStatistics& f) {
-  const Eigen::Vector3d down(0, 0, -1);
-  double wt = 0, ww = 0;
-  for (std::size_t c = 1; c < tree.nodes.size(); ++c) {
-    const Eigen::Vector3d h = shape.chord(c);
-    const double w = h.cross(down).norm();
-    const double turn = (angle(h, down) - angle(shape.axis(c), down)) * M_PI / 180;
-    wt += w * turn;
-    ww += w * w;
-  }
-  f.bend = emit::significant(ww > 0 ? wt / ww : 0, kDigits);
+  return std::min(age, kMaxSteps);
 }
 
 }  // namespace
 
 CompactStatistics fit_compact(const Tree& tree) {
-  if (tree.segments.empty()) throw core::InputError("the tree has no branch to write a grammar of");
-  const Shape shape(tree);
+  const std::vector<Axis> axes = axes_of(tree);
   CompactStatistics f;
-  f.layers = emit::layers(tree);
-  for (std::size_t k = 0; shape.leader(k); k = shape.main_child(k)) {
-    f.leader_layers = tree.nodes[k].layer;
-    if (tree.nodes[k].children.empty()) break;
-  }
-  f.root_children = tree.nodes[0].children.size();
-  const std::size_t trunk = shape.main_child(0);
-  f.length0 = emit::significant(along_leader(shape, tree.segments[trunk - 1], trunk), kDigits);
-  f.lean = emit::significant(angle(shape.leader_direction(), Eigen::Vector3d::UnitZ()), kDigits);
-  f.width0 = emit::significant(2 * tree.segments[trunk - 1].radius, kDigits);
-  fit_classes(tree, shape, f);
-  fit_angles(tree, shape, f);
-  fit_divergence(tree, shape, f);
-  fit_lengths(tree, shape, f);
-  fit_attenuation(tree, shape, f);
-  fit_bend(tree, shape, f);
+  f.unit = unit_of(tree);
+  Median tips;
+  for (const Axis& a : axes) tips.add(2 * a.radius.back());
+  f.tip_width = round(tips.value(0));
+  const Choice choice = pick_limbs(axes, height(tree) * kStray);
+  const std::vector<Axis> pieces = split_axes(axes, choice.cuts);
+  std::vector<bool> chosen(pieces.size(), false);
+  for (std::size_t k = 0; k < pieces.size(); ++k) chosen[k] = choice.chosen[pieces[k].origin];
+  f.limbs = Limbs(pieces, chosen, f.unit).limbs();
+  const std::vector<bool>& limb = choice.chosen;
+  int orders = 2;
+  for (const Axis& a : axes) orders = std::max(orders, a.order + 1);
+  for (const Limb& l : f.limbs) orders = std::max(orders, l.order + 2);
+  f.orders = fit_orders(axes, limb, std::min<int>(orders, static_cast<int>(kMaxLimbs)), f.unit);
+  f.envelope = fit_envelope(tree, f.unit);
+  f.age = fit_age(f);
   f.branches = tree.segments.size();
   f.nodes = tree.nodes.size();
   f.skeleton_nodes = tree.skeleton.size();
+  f.layers = emit::layers(tree);
   return f;
 }
 

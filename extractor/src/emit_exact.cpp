@@ -23,10 +23,9 @@
 #include <Eigen/Geometry>
 
 #include "emit_support.hpp"
+#include "follow.hpp"
 #include "lsys/core/error.hpp"
 #include "lsys/extractor/emit.hpp"
-#include "lsys/ir/turtle_alphabet.hpp"
-#include "lsys/turtle/frame.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -38,27 +37,6 @@ using emit::num;
 using emit::var;
 
 constexpr int kDecimals = 6;
-
-// The turtle's position and frame, moved by lsys::turtle's own frame code.
-struct Turtle {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  geom::Frame frame;
-
-  // What the turtle does after every turtle module.
-  void orthonormalize() { turtle::orthonormalize(frame); }
-  void turn(double degrees) {  // +(a)
-    turtle::turn(frame, ir::TurtleAction::TurnLeft, degrees);
-    orthonormalize();
-  }
-  void pitch_down(double degrees) {  // &(a)
-    turtle::turn(frame, ir::TurtleAction::PitchDown, degrees);
-    orthonormalize();
-  }
-  void forward(double length) {  // F(l)
-    position += frame.heading * length;
-    orthonormalize();
-  }
-};
 
 // The per-piece tables, indexed by piece.
 struct Pieces {

@@ -35,33 +35,57 @@ struct Grammar {
 // position is in the header. Throws core::InputError when the tree has no segment.
 Grammar exact_grammar(const Tree& tree, const Provenance& from);
 
-// Compact mode's statistics of a tree (see fit_compact): its fork classes and how often they
-// occur, medians of its angles, lengths and attenuations, each rounded to the digits written.
+// Compact mode's model of a tree (see fit_compact): its main limbs one by one, and what
+// generates the finer branches, by branching order, each rounded to the digits written.
 struct CompactStatistics {
-  // A fork class (its number of children) and how often it occurs.
-  using Frequencies = std::map<std::size_t, std::size_t>;
-  // The divergence when no two forks follow on an axis: the golden angle (degrees).
-  static constexpr double kGolden = 137.5;
+  // A limb: the stem (limb 0) or one of the largest branches, grown as an arc of constant
+  // curvature. Limbs on one parent are consecutive, by position.
+  struct Limb {
+    int parent = -1;        // -1 for the stem
+    int order = 0;          // its parent's plus one
+    double position = 0;    // arc length on the parent where it starts
+    double roll = 0;        // about the parent's heading there (degrees)
+    double angle = 0;       // then down from it (degrees)
+    double twist = 0;       // then about its own heading, to the side it bends to
+    double length = 0;      // along the arc
+    double width = 0;       // diameter at its base
+    double bend = 0;        // turn per unit of length (degrees)
+    std::size_t first = 0;  // its first limb (the number of limbs when none)
+  };
+  // What grows the branches that are not limbs, by order: a growth unit of an axis of order
+  // o sprouts one lateral of order o + 1 with chance lateral[o], rolled by divergence[o]
+  // from the one before; a lateral of order o leaves rolled phase[o] from its parent's down
+  // side and angle[o] from its heading, length[o] long, attenuation[o] times its parent's
+  // width, its elevation falling by bend[o] per unit of length (degrees).
+  struct Orders {
+    std::vector<double> lateral, divergence, phase, angle, length, attenuation, bend;
+  };
+  // The crown's envelope: the largest horizontal distance from the root's vertical of the
+  // tree's skeleton, by height band (of top / bands) and azimuth sector (of 360° / sectors
+  // from -180°), radius[band * sectors + sector]; branches that grow out of it stop.
+  struct Envelope {
+    int bands = 0, sectors = 0;
+    double top = 0;
+    std::vector<double> radius;
+  };
 
-  int layers = 0, leader_layers = 0;  // leader_layers: the layer of the leader's last node
-  std::size_t root_children = 0;
-  double length0 = 0, width0 = 0, lean = 0, root_side = 0;
-  double leader_divergence = kGolden, divergence = kGolden, bend = 0;
-  std::map<std::size_t, double> main_angle, side_angle;         // by number of children
-  Frequencies leader, side;                                     // over the layers before the last
-  std::vector<Frequencies> side_by_layer;                       // by layer, from 1
-  std::vector<double> length_leader, length_main, length_side;  // by segment layer, from 1
-  std::vector<double> att_leader, att_main, att_side;           // by segment layer, from 1
-  // The measured tree's figures for the header (the paper's Table 4): its segments, its
-  // topological nodes and its skeleton nodes.
+  double unit = 0;       // the length an axis grows in a derivation step
+  double tip_width = 0;  // the diameter limbs taper to
+  int age = 0;           // the derivation length: the steps that grow the whole tree
+  std::vector<Limb> limbs;
+  Orders orders;
+  Envelope envelope;
+  // The measured tree's figures for the header (the paper's Table 4): its segments, layers,
+  // topological nodes and skeleton nodes.
   std::size_t branches = 0, nodes = 0, skeleton_nodes = 0;
+  int layers = 0;
 };
 
 // Fits compact mode's statistics to the tree. Throws core::InputError when the tree has no segment.
 CompactStatistics fit_compact(const Tree& tree);
 
-// Compact mode: a few parametric productions per fork class (Y, K, n-ary) with the fitted
-// statistics, that grow a tree of the same architecture.
+// Compact mode: the limbs in tables and a few productions that grow them and generate the
+// finer branches inside the crown's envelope, a tree of the same shape and architecture.
 Grammar compact_grammar(const CompactStatistics& statistics, const Provenance& from);
 
 // Both: compact_grammar(fit_compact(tree), from).
