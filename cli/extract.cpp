@@ -1,5 +1,5 @@
 // lsys extract: reads a point cloud, calls extract::reconstruct (skeleton, topology tables, a
-// .lsys grammar, exact or compact, and the report, with the regrowth check in exact mode) and
+// .lsys grammar, exact or compact, and the report, with the regrowth check) and
 // writes what the flags name, with a progress bar on a terminal and a one-line summary.
 #include "extract.hpp"
 

@@ -5,4 +5,4 @@ add_library(lsys_extractor src/reconstruct.cpp src/topology.cpp src/tables.cpp s
 add_library(lsys::extractor ALIAS lsys_extractor)
 target_include_directories(lsys_extractor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lsys_extractor PUBLIC lsys::compiler lsys::ir lsys::core Eigen3::Eigen
-  nlohmann_json::nlohmann_json PRIVATE lsys::grow lsys::turtle lsys::skeleton fmt::fmt lsys_warnings)
+  nlohmann_json::nlohmann_json PRIVATE lsys::grow lsys::turtle lsys::skeleton lsys::scan fmt::fmt lsys_warnings)

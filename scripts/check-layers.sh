@@ -4,7 +4,8 @@
 #   grammar/   core
 #   compiler/  grammar, core (and its own IR, compiler/ir)
 #   runtime/   the compiler's IR (lsys/ir) and core, never the compiler's parser or AST
-#   extractor/ the compiler, core, and runtime's derive, turtle, grow and skeleton (never render)
+#   extractor/ the compiler, core, and runtime's derive, turtle, grow, skeleton and scan (never
+#              render)
 #   libraries  never the CLI (cli/) or the web front end (web/)
 # Usage: check-layers.sh [ROOT] (default: this checkout). Prints every offending include as
 # FILE:LINE: FOLDER must not include HEADER, and exits 1 if there is one.
@@ -19,7 +20,7 @@ allowed() {
     grammar) echo 'core/ grammar/' ;;
     compiler) echo 'core/ grammar/ compiler/ ir/' ;;
     runtime) echo 'core/ ir/ derive/ turtle/ grow/ mesh/ export/ render/ scan/ skeleton/ runtime/' ;;
-    extractor) echo 'core/ grammar/ compiler/ ir/ derive/ turtle/ grow/ skeleton/ extractor/' ;;
+    extractor) echo 'core/ grammar/ compiler/ ir/ derive/ turtle/ grow/ skeleton/ scan/ extractor/' ;;
   esac
 }
 

@@ -9,6 +9,7 @@
 #include "lsys/compiler/compile.hpp"
 #include "lsys/core/error.hpp"
 #include "lsys/grow/grow.hpp"
+#include "lsys/scan/fidelity.hpp"
 #include "lsys/skeleton/compare.hpp"
 #include "lsys/turtle/skeleton.hpp"
 
@@ -22,6 +23,8 @@ using Json = nlohmann::ordered_json;
 constexpr double kRead = 0.05, kSkeleton = 0.8, kGrammar = 0.9, kRegrow = 0.95;
 // The regrowth check's tolerance, in layer intervals: finer than a layer, coarser than noise.
 constexpr double kRegrowthTolerance = 0.1;
+// The virtual scanner's stations around a regrown tree.
+constexpr int kStations = 3;
 
 const char* mode_name(Mode m) {
   return m == Mode::Exact ? "exact" : "compact";
@@ -42,14 +45,34 @@ Provenance provenance(const core::PointCloud& cloud, const ReconstructOptions& o
   return p;
 }
 
+ir::Program compiled(const std::string& text) {
+  Compilation c = compile_source("regrown.lsys", text);
+  if (!c.program) throw core::InternalError("the written grammar does not compile");
+  return std::move(*c.program);
+}
+
+// The grammar grown with seeds 1 to 3, scanned from kStations stations around it and
+// compared with the tree's points (scan::fidelity): per seed and the mean.
+Json fidelity(const ir::Program& p, const core::PointCloud& cloud, const Tree& tree,
+              unsigned threads) {
+  core::PointCloud reference;
+  reference.origin = cloud.origin;
+  reference.points.reserve(tree.points.size());
+  for (std::uint32_t i : tree.points) reference.points.push_back(cloud.points[i]);
+  scan::FidelityOptions o;
+  o.stations = kStations;
+  o.threads = threads;
+  Json f = Json::parse(scan::to_json(scan::fidelity(p, reference, o, "the tree's points")));
+  return {{"stations", kStations}, {"seeds", f["seeds"]}, {"mean", f["mean"]}};
+}
+
 // Grows the exact grammar and compares the turtle's skeleton with the extracted one (moved
 // so that its root is at the origin, where the grammar grows from).
-Json regrowth(const std::string& text, const Tree& tree, double tol) {
-  Compilation c = compile_source("regrown.lsys", text);
-  if (!c.program) throw core::InternalError("the exact grammar does not compile");
+Json regrowth(const ir::Program& program, const Tree& tree, double tol) {
+  const ir::Program& p = program;
   grow::Options o;
-  o.derive.steps = c.program->derivation_length;
-  const grow::Grown r = grow::grow(*c.program, o);
+  o.derive.steps = p.derivation_length;
+  const grow::Grown r = grow::grow(p, o);
   const core::Skeleton grown = turtle::skeleton_of(r.geometry);
   core::Skeleton measured{tree.skeleton};
   const Eigen::Vector3d root = tree.skeleton.front().position;
@@ -124,10 +147,13 @@ Reconstruction reconstruct(const core::PointCloud& cloud, const ReconstructOptio
     r.layers = std::max(r.layers, n.layer);
   }
   r.report = report(cloud, o, r);
-  if (o.mode == Mode::Exact) {
-    progress("regrowing", kRegrow);
-    r.report["regrowth"] = regrowth(r.text, r.tree, r.stats.interval * kRegrowthTolerance);
-  }
+  progress("regrowing", kRegrow);
+  const ir::Program grammar = compiled(r.text);
+  Json grown = o.mode == Mode::Exact
+                   ? regrowth(grammar, r.tree, r.stats.interval * kRegrowthTolerance)
+                   : Json::object();
+  grown["fidelity"] = fidelity(grammar, cloud, r.tree, o.skeleton.threads);
+  r.report["regrowth"] = std::move(grown);
   return r;
 }
 

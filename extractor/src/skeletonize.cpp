@@ -78,8 +78,9 @@ Tree skeletonize(const core::PointCloud& cloud, const Options& options, Stats* s
       fit_sections(slices, points(slices), graph, r.bridges, scales.spacing, threads);
   st.sections = fine.sections, st.closed = fine.closed;
   progress("pruning", 0.9);
-  st.pruned = refine_skeleton(fine.tree.skeleton, ground, r.zmin, scales, cloud,
-                              kept_points(vox, removed), threads);
+  fine.tree.points = kept_points(vox, removed);
+  st.pruned =
+      refine_skeleton(fine.tree.skeleton, ground, r.zmin, scales, cloud, fine.tree.points, threads);
   progress("done", 1.0);
   return std::move(fine.tree);
 }

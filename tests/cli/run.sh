@@ -213,6 +213,11 @@ import json, sys
 d = json.loads(open(sys.argv[1]).read())
 assert d["grammar"]["mode"] == "compact" and d["grammar"]["productions"] > 0, d
 assert d["topology"]["segments"] > 3 and d["points"]["read"] > 1000, d
+f = d["regrowth"]["fidelity"]
+assert f["stations"] == 3 and [s["seed"] for s in f["seeds"]] == [1, 2, 3], f
+m = f["mean"]
+assert 0.9 < m["height_ratio"] < 1.1 and 0.8 < m["crown_width_ratio"] < 1.2, m
+assert m["iou_3d"] > 0.3 and m["silhouette_iou"]["mean"] > 0.6 and m["profile_correlation"] > 0.8, m
 PY
 expect "extract exact" 0 "$lsys" extract "$tmp/t.ply" -o "$tmp/te.lsys" --mode exact --report "$tmp/te.json" --slicing height
 expect "extracted exact grammar checks clean" 0 "$lsys" check "$tmp/te.lsys"
@@ -222,6 +227,7 @@ python3 - "$tmp/te.json" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); e
 import json, sys
 d = json.loads(open(sys.argv[1]).read())["regrowth"]
 assert d["recall"] >= 0.99 and d["precision"] >= 0.99, d
+assert d["fidelity"]["mean"]["iou_3d"] > 0.6, d["fidelity"]["mean"]
 PY
 awk 'NR == 1 || NR % 2 == 0 { print $1, $3, -$2 }' "$tmp/h.xyz" >"$tmp/yup.xyz"
 expect "extract --up y" 0 "$lsys" extract "$tmp/yup.xyz" --up y -o "$tmp/y.lsys" --skeleton "$tmp/y.csv"

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct Tree {
   std::vector<std::size_t> joints;
   std::vector<TopoNode> nodes;
   std::vector<Segment> segments;
+  // The cloud's points the skeleton was measured from (indices in core::PointCloud::points):
+  // neither noise nor ground.
+  std::vector<std::uint32_t> points;
 };
 
 // The name of node or segment (i, j): "N" or "L", then i and j joined by '.', e.g. "N2.1".
