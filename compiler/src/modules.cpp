@@ -37,11 +37,20 @@ class ModuleCheck {
 
   void use(const std::string& name, std::size_t count, Span span) {
     auto arity = static_cast<std::uint32_t>(count);
-    // The turtle's modules take any parameters, but the structural ones none.
-    if (const ir::TurtleSymbol* t = ir::find_turtle_symbol(name); t && t->structural) {
+    // The turtle's modules take any parameters, but the structural ones none and the queries
+    // three.
+    const ir::TurtleSymbol* t = ir::find_turtle_symbol(name);
+    if (t && t->structural) {
       if (arity != 0)
         ctx_.diagnostics.error(span,
                                fmt::format("'{}' takes no parameters, found {}", name, arity));
+      return;
+    }
+    if (t && ir::is_query(t->action)) {
+      if (arity != ir::kQueryArity)
+        ctx_.diagnostics.error(
+            span, fmt::format("query module '{}' takes {} parameters (x, y, z), found {}", name,
+                              ir::kQueryArity, arity));
       return;
     }
     if (ir::is_turtle_name(name)) return;

@@ -76,9 +76,9 @@ double binary(std::string_view op, double lhs, double rhs);
 // settings: needs the statements; fixes name, defines, tables, axiom, lengths, seed, angle,
 // depths, tropism, ignore/consider; collects the productions with their sections.
 void settings(Context& ctx);
-// modules: needs the settings; guarantees one arity per user module name, brackets balanced
-// in the axiom and every successor, a predecessor that may be rewritten, no '[' in a left
-// context.
+// modules: needs the settings; guarantees one arity per user module name, three parameters
+// for every query module, brackets balanced in the axiom and every successor, a predecessor
+// that may be rewritten, no '[' in a left context.
 void modules(Context& ctx);
 // names: needs the modules; guarantees that every name of a condition, successor and
 // probability is a formal, a define, a table or a function, with the right argument count,

@@ -160,6 +160,10 @@ TEST_CASE("diagnostics: syntax errors of productions and statements") {
       // symbol_list_required
       {"ignore: 3", 1, 9, 1, "expected module names, found '3'"},
       {"consider:", 1, 10, 0, "expected module names, found the end of the statement"},
+      // query_letter: '?' starts a query module, ?P ?H ?L or ?U.
+      {"axiom: A ?X(1, 2, 3)", 1, 11, 1,
+       "expected P, H, L or U after '?' (a query module), found 'X'"},
+      {"A > ?(x) --> B", 1, 6, 1, "expected P, H, L or U after '?' (a query module), found '('"},
       // declared_module_required
       {"module Ab, 3", 1, 12, 1, "expected a module name, found '3'"},
       // string_close
@@ -306,6 +310,13 @@ TEST_CASE("diagnostics: module declarations and arity") {
        "module 'Ab' is declared twice (first at line 1)"},
       {"axiom: F[(1)]", 1, 9, 1, "'[' takes no parameters, found 1"},
       {"axiom: F\nA --> %(1, 2)", 2, 7, 1, "'%' takes no parameters, found 2"},
+      // Query modules take three parameters, wherever they are written.
+      {"axiom: F ?P(1, 2)", 1, 10, 2, "query module '?P' takes 3 parameters (x, y, z), found 2"},
+      {"axiom: F\nA --> B ?H", 2, 9, 2, "query module '?H' takes 3 parameters (x, y, z), found 0"},
+      {"axiom: A\nA > ?L(x, y, z, w) --> B", 2, 5, 2,
+       "query module '?L' takes 3 parameters (x, y, z), found 4"},
+      {"axiom: A\n?U(x) --> B", 2, 1, 2, "query module '?U' takes 3 parameters (x, y, z), found 1"},
+      {"module ?P(x, y, z)\naxiom: F", 1, 8, 1, "expected a module name, found '?'"},
       // Arity mismatches: against a declaration, against the first use (singular, plural).
       {"module Apex(l)\naxiom: Apex", 2, 8, 4,
        "module 'Apex' has 1 parameter (declared at line 1), found 0"},

@@ -143,6 +143,9 @@ const char* const kTricky[] = {
     "axiom: F(1e-3) F(.5) F(2E+2) F(1e21) F(123456789) F(0.1) F(1e-7)\n",
     "axiom: F\nF --> F[+F]F[-F]F\n",
     "axiom:\n",
+    // query modules in the axiom, contexts, predecessors, successors and interpretation rules
+    "ignore: ?H\naxiom: A ?P(0,0,0)  # asks\nA > ?P(x, y, z) : z < 3 --> F(1) [ ?H(0, 0, 0) ] A "
+    "?P(0,0,0)\n?P(x,y,z) -->\ninterpretation:\nA --> ?U(0, 0, 0) F(0.5)\n",
 };
 
 void check_idempotent(const std::string& source, const std::string& path = "test.lsys") {
@@ -244,6 +247,11 @@ TEST_CASE("printer: the canonical text of small inputs") {
       {"module AB\naxiom: B A B+AB", "module AB\naxiom: B A B+AB\n"},
       {"module AB\naxiom: B B+AB", "module AB\naxiom: BB+AB\n"},
       {"axiom: @O F @O @O", "axiom: @O F@O @O\n"},
+      // Query modules always have parameters, so their sequences are spaced; without them
+      // (ignore:) they need no space, "?PF" reading back as ?P F.
+      {"axiom:A?P(0,0,0)F", "axiom: A ?P(0, 0, 0) F\n"},
+      {"A>?P(x,y,z):z<3-->F(1)A?P(0,0,0)", "A > ?P(x, y, z) : z < 3 --> F(1) A ?P(0, 0, 0)\n"},
+      {"ignore: ?P F ?U", "ignore: ?PF?U\n"},
       // "A B" must stay apart when AB is a declared module: "AB" would read as one module.
       {"module AB\naxiom: A B", "module AB\naxiom: A B\n"},
       {"module AB\naxiom: A C", "module AB\naxiom: AC\n"},

@@ -79,3 +79,22 @@ TEST_CASE("grammar: turtle_symbol spells exactly the non-letter symbols of the t
   CHECK(starts_with<pegtl::seq<g::at_name, pegtl::eof>>(std::string(1, lsys::ir::kTurtlePrefix) +
                                                         "Ab"));
 }
+
+TEST_CASE("grammar: query_name spells exactly the query modules of the turtle alphabet") {
+  // '?' and every character after it: a query name of the grammar is a query of the table.
+  for (int c = 1; c < 256; ++c) {
+    const std::string two = std::string("?") + static_cast<char>(c);
+    const lsys::ir::TurtleSymbol* t = lsys::ir::find_turtle_symbol(two);
+    INFO(c);
+    CHECK(starts_with<pegtl::seq<g::query_name, pegtl::eof>>(two) ==
+          (t != nullptr && lsys::ir::is_query(t->action)));
+  }
+  std::size_t queries = 0;
+  for (const lsys::ir::TurtleSymbol& t : lsys::ir::kTurtleAlphabet)
+    queries += lsys::ir::is_query(t.action) ? 1 : 0;
+  CHECK(queries == 4);
+  // A query is one module, so "?PF" is ?P then F.
+  CHECK(starts_with<pegtl::seq<g::module, g::module, pegtl::eof>>("?P(1, 2, 3)F"));
+  CHECK(fails_at<g::query_letter>("axiom: ?X(1, 2, 3)"));
+  CHECK(fails_at<g::query_letter>("A > ? --> B"));
+}

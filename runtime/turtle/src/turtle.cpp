@@ -45,8 +45,9 @@ class Turtle {
 
   void module(ir::SymbolId sym, const double* args, std::size_t position) {
     const ir::TurtleSymbol* symbol = alphabet_[sym];
-    // Not a turtle module, or '%', which the rewriter acts on and the turtle passes over.
-    if (symbol == nullptr || symbol->action == A::Cut) return;
+    // Not a turtle module; '%', which the rewriter acts on and the turtle passes over; or a
+    // query, whose parameters are the turtle's answer, not an order to it.
+    if (symbol == nullptr || symbol->action == A::Cut || ir::is_query(symbol->action)) return;
     const std::uint32_t n = p_.symbols[sym].arity;
     for (std::uint32_t k = 0; k < n; ++k)
       if (!std::isfinite(args[k]))
@@ -92,7 +93,11 @@ class Turtle {
       case A::Sphere:
         add(geometry_.spheres, geom::Sphere{state_.position, arg(state_.width) / 2, state_.colour});
         break;
-      case A::Cut: break;
+      case A::Cut:
+      case A::QueryPosition:
+      case A::QueryHeading:
+      case A::QueryLeft:
+      case A::QueryUp: break;
     }
     if (!state_.position.allFinite() || !std::isfinite(state_.width))
       throw TurtleError(fmt::format(

@@ -23,6 +23,7 @@ template <> inline constexpr auto error_message<sum_required> = "expected an ope
 template <> inline constexpr auto error_message<relation_required> = "expected an operand after the equality operator";
 template <> inline constexpr auto error_message<equality_required> = "expected an operand after '&&'";
 template <> inline constexpr auto error_message<conjunction_required> = "expected an operand after '||'";
+template <> inline constexpr auto error_message<query_letter> = "expected P, H, L or U after '?' (a query module)";
 template <> inline constexpr auto error_message<formal_required> = "expected a parameter name";
 template <> inline constexpr auto error_message<pattern_required> = "expected a module";
 template <> inline constexpr auto error_message<arrow_required> = "expected '-->'";

@@ -81,8 +81,13 @@ struct arrow : sor<string<'-', '-', '>'>, string<'-', '>'>, utf8::one<U'\u2192'>
 struct turtle_symbol : one<'+', '-', '&', '^', '\\', '/', '|', '$', '[', ']', '!', ';', '\'', '{',
                            '}', '.', '~', '%'> {};
 struct at_name : seq<one<'@'>, plus<alpha>> {};
+// query_name <- '?' ('P' | 'H' | 'L' | 'U')       (the query modules ?P ?H ?L ?U)
+// A '?' never ends a module sequence or a pattern, so one not followed by a query letter is
+// an error there.
+struct query_letter : one<'P', 'H', 'L', 'U'> {};
+struct query_name : seq<one<'?'>, query_letter> {};
 struct module_name : sor<at_name, name> {};
-struct symbol : sor<seq<not_at<arrow>, turtle_symbol>, module_name> {};
+struct symbol : sor<seq<not_at<arrow>, turtle_symbol>, query_name, module_name> {};
 
 // module <- symbol ('(' (expr (',' expr)*)? ')')?      (no space before '(')
 struct module_arguments : seq<one<'('>, ws, arguments, ws, close_paren> {};

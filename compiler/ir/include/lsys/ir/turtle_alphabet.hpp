@@ -1,8 +1,9 @@
-// The turtle alphabet, once: every module the turtle interprets or the rewriter treats
-// specially, with what it does. The compiler's checks and lowering, the turtle and the
-// extractor read this table. The grammar (which includes nothing of ours) spells the
-// one-character symbols as its PEGTL rule `turtle_symbol`; tests/grammar proves that the rule
-// accepts exactly the non-letter symbols of this table.
+// The turtle alphabet, once: every module the turtle interprets, answers (the query modules
+// of environmentally-sensitive L-systems) or the rewriter treats specially, with what it does.
+// The compiler's checks and lowering, the turtle and the extractor read this table. The
+// grammar (which includes nothing of ours) spells the one-character symbols as its PEGTL rule
+// `turtle_symbol` and the query names as `query_name`; tests/grammar proves that the rules
+// accept exactly the non-letter symbols of this table.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +33,10 @@ enum class TurtleAction : std::uint8_t {
   Leaf,            // ~: the predefined leaf
   Sphere,          // @O
   Cut,             // %: the rewriter drops the rest of the branch; the turtle never sees it
+  QueryPosition,   // ?P: answered with the turtle's position before each step
+  QueryHeading,    // ?H: with its heading
+  QueryLeft,       // ?L: with its left vector
+  QueryUp,         // ?U: with its up vector
 };
 
 struct TurtleSymbol {
@@ -65,7 +70,19 @@ inline constexpr TurtleSymbol kTurtleAlphabet[] = {
     {"~", TurtleAction::Leaf, false},
     {"@O", TurtleAction::Sphere, false},
     {"%", TurtleAction::Cut, true},
+    {"?P", TurtleAction::QueryPosition, false},
+    {"?H", TurtleAction::QueryHeading, false},
+    {"?L", TurtleAction::QueryLeft, false},
+    {"?U", TurtleAction::QueryUp, false},
 };
+
+// A query module's parameters are the x, y and z of the vector that answers it.
+inline constexpr std::uint32_t kQueryArity = 3;
+
+constexpr bool is_query(TurtleAction action) {
+  return action == TurtleAction::QueryPosition || action == TurtleAction::QueryHeading ||
+         action == TurtleAction::QueryLeft || action == TurtleAction::QueryUp;
+}
 
 // Names that start with '@' belong to the turtle (cpfg's @O, @o, @c, ...), whether it draws
 // them or not: they cannot be declared and take any number of parameters.
