@@ -1,6 +1,9 @@
 // Derivation features: parametric, conditional, first match, identity, tables, cut,
-// decomposition, interpretation, limits, thread identity.
+// decomposition, interpretation (and where it takes each module), the environment's hook,
+// limits, thread identity.
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "support.hpp"
 
@@ -107,6 +110,40 @@ TEST_CASE("interpretation rules apply to the derived string, not to the derivati
   lsys::derive::write_text(interpreted, p, lsys::derive::interpret(p, r.string, o));
   CHECK(plain.str() == "ABB\n");
   CHECK(interpreted.str() == "AFGFG\n");
+}
+
+TEST_CASE("interpret follows modules: where each one's interpretation starts") {
+  // A reads as F F (two modules), B as '[ ]' Y once '%' has cut X, C as G: the marks of A,
+  // B, C and the end go to 0, 2, 5 and 6. The third pass rewrites nothing and keeps them.
+  lsys::ir::Program p = compile_ok(
+      "axiom: A B C\ninterpretation:\nmaximum depth: 3\nA --> D D\nD --> F\nB --> [ % X ] Y\n"
+      "C --> G\n");
+  lsys::derive::Options o;
+  lsys::derive::Result r = lsys::derive::derive(p, o);
+  std::vector<std::uint64_t> marks = {0, 1, 2, 3};
+  std::ostringstream text;
+  lsys::derive::write_text(text, p, lsys::derive::interpret(p, r.string, o, marks));
+  CHECK(text.str() == "FF[]YG\n");
+  CHECK(marks == std::vector<std::uint64_t>{0, 2, 5, 6});
+}
+
+TEST_CASE("the environment sees each string after decomposition, and the next step reads it") {
+  // The environment sets A's parameter to 10 times the steps made: step k reads 10 (k - 1)
+  // and writes A(10 (k - 1) + 1) B, whose B decomposes to C before the environment sees it.
+  lsys::ir::Program p = compile_ok("axiom: A(0)\nA(x) --> A(x + 1) B\ndecomposition:\nB --> C\n");
+  lsys::derive::Options o;
+  o.steps = 3;
+  std::vector<std::string> seen;
+  o.environment = [&](lsys::derive::String& s, std::uint32_t made) {
+    std::ostringstream text;
+    lsys::derive::write_text(text, p, s);
+    seen.push_back(text.str());
+    s.as<std::uint8_t>()->params[0] = 10.0 * made;
+  };
+  std::ostringstream last;
+  lsys::derive::write_text(last, p, lsys::derive::derive(p, o).string);
+  CHECK(seen == std::vector<std::string>{"A(0)\n", "A(1)C\n", "A(11)CC\n", "A(21)CCC\n"});
+  CHECK(last.str() == "A(30)CCC\n");
 }
 
 TEST_CASE("the module limit stops a derivation with an error naming the step") {

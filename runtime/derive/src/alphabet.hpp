@@ -37,13 +37,19 @@ void fill_checkpoints(ModuleString<Sym>& s, const std::vector<std::uint32_t>& ar
 }
 
 // Erases from every `cut` to the end of its branch (the ']' stays), then fixes checkpoints.
+// Each entry of `marks`, when given, a module index (ascending), becomes the number of
+// modules kept before it.
 template <typename Sym>
-void cut_branches(ModuleString<Sym>& s, const Alphabet<Sym>& alpha, Sym cut, bool parametric) {
+void cut_branches(ModuleString<Sym>& s, const Alphabet<Sym>& alpha, Sym cut, bool parametric,
+                  std::vector<std::uint64_t>* marks) {
   Sym* S = s.symbols.data();
   double* P = s.params.data();
   const std::size_t n = s.size();
+  std::uint64_t* mark = marks ? marks->data() : nullptr;
+  std::uint64_t* const mark_end = marks ? mark + marks->size() : nullptr;
   std::size_t w = 0, pw = 0, pr = 0;
   for (std::size_t r = 0; r < n;) {
+    for (; mark != mark_end && *mark <= r; ++mark) *mark = w;
     if (S[r] == cut) {
       int depth = 0;
       for (; r < n; ++r) {
@@ -60,6 +66,7 @@ void cut_branches(ModuleString<Sym>& s, const Alphabet<Sym>& alpha, Sym cut, boo
     pr += a;
     ++r;
   }
+  for (; mark != mark_end; ++mark) *mark = w;
   s.symbols.truncate(w);
   s.params.truncate(pw);
   if (parametric) fill_checkpoints(s, alpha.arity, 0, w, 0);

@@ -37,18 +37,39 @@ StepLimits limits(const Options& o) {
                     core::physical_memory() / 4 * 3, thread_count(o)};
 }
 
-// Applies a rule set repeatedly, at most `depth` times, while some module is rewritten.
+// Applies a rule set repeatedly, at most `depth` times, while some module is rewritten;
+// `marks` (see Rewriter::step) follow the modules through every rewriting kept.
 template <typename Sym>
 ModuleString<Sym> rewrite_to_depth(const Rewriter<Sym>& rw, ModuleString<Sym> s, std::uint32_t step,
                                    std::uint32_t depth, std::uint64_t seed, const StepLimits& lim,
-                                   std::uint64_t& peak) {
+                                   std::uint64_t& peak,
+                                   std::vector<std::uint64_t>* marks = nullptr) {
+  std::vector<std::uint64_t> before;
   for (std::uint32_t d = 0; d < depth; ++d) {
     std::uint64_t applied = 0;
-    ModuleString<Sym> next = rw.step(s, step, seed ^ (0x5bd1e995ULL * (d + 1)), lim, applied, peak);
-    if (applied == 0) break;
+    if (marks) before = *marks;
+    ModuleString<Sym> next =
+        rw.step(s, step, seed ^ (0x5bd1e995ULL * (d + 1)), lim, applied, peak, marks);
+    if (applied == 0) {
+      if (marks) *marks = std::move(before);
+      break;
+    }
     s = std::move(next);
   }
   return s;
+}
+
+// Hands the string to the environment (Options::environment), which may change its
+// parameters in place.
+template <typename Sym>
+void answer_environment(const Options& o, ModuleString<Sym>& s, std::uint32_t steps_made) {
+  const std::size_t size = s.size();
+  String shared(std::move(s));
+  o.environment(shared, steps_made);
+  ModuleString<Sym>* back = shared.as<Sym>();
+  if (back == nullptr || back->size() != size)
+    throw core::InternalError("the environment changed the modules of the string");
+  s = std::move(*back);
 }
 
 template <typename Sym>
@@ -63,12 +84,14 @@ Result run(const ir::Program& p, const Options& o) {
   if (s.size() > lim.max_modules)
     throw DerivationError(
         fmt::format("the axiom has {} modules, over the limit of {}", s.size(), lim.max_modules));
+  if (o.environment) answer_environment(o, s, 0);
   for (std::uint32_t step = 1; step <= o.steps; ++step) {
     std::uint64_t applied = 0;
     s = productions.step(s, step, o.seed, lim, applied, r.stats.peak_bytes);
     if (decomposition.has_rules())
       s = rewrite_to_depth(decomposition, std::move(s), step, p.decomposition.maximum_depth, o.seed,
                            lim, r.stats.peak_bytes);
+    if (o.environment) answer_environment(o, s, step);
     if (o.progress) o.progress(step, s.size());
   }
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -95,6 +118,19 @@ bool narrow(const ir::Program& p) {
   return p.symbols.size() <= 256;
 }
 
+String interpret_marked(const ir::Program& p, const String& string, const Options& o,
+                        std::vector<std::uint64_t>* marks) {
+  auto go = [&](const auto& s) {
+    using Sym = typename std::decay_t<decltype(s)>::value_type;
+    Rewriter<Sym> rw(p, p.interpretation);
+    std::uint64_t peak = 0;
+    return String(rewrite_to_depth(rw, copy(s), o.steps + 1, p.interpretation.maximum_depth, o.seed,
+                                   limits(o), peak, marks));
+  };
+  if (const auto* s = string.as<std::uint8_t>()) return go(*s);
+  return go(*string.as<std::uint16_t>());
+}
+
 }  // namespace
 
 std::uint64_t default_max_modules() {
@@ -109,15 +145,12 @@ Result derive(const ir::Program& p, const Options& o) {
 }
 
 String interpret(const ir::Program& p, const String& string, const Options& o) {
-  auto go = [&](const auto& s) {
-    using Sym = typename std::decay_t<decltype(s)>::value_type;
-    Rewriter<Sym> rw(p, p.interpretation);
-    std::uint64_t peak = 0;
-    return String(rewrite_to_depth(rw, copy(s), o.steps + 1, p.interpretation.maximum_depth, o.seed,
-                                   limits(o), peak));
-  };
-  if (const auto* s = string.as<std::uint8_t>()) return go(*s);
-  return go(*string.as<std::uint16_t>());
+  return interpret_marked(p, string, o, nullptr);
+}
+
+String interpret(const ir::Program& p, const String& string, const Options& o,
+                 std::vector<std::uint64_t>& modules) {
+  return interpret_marked(p, string, o, &modules);
 }
 
 std::size_t String::size() const {

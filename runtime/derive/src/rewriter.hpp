@@ -46,10 +46,13 @@ class Rewriter {
 
   bool has_rules() const { return !set_.rules.empty(); }
 
-  // Rewrites `in` once. `applied` receives the number of modules that a rule rewrote.
+  // Rewrites `in` once. `applied` receives the number of modules that a rule rewrote. Each
+  // entry of `marks`, when given, an index into `in` (ascending), becomes the index of the
+  // output where that module's successor starts.
   ModuleString<Sym> step(const ModuleString<Sym>& in, std::uint32_t step, std::uint64_t seed,
                          const StepLimits& limits, std::uint64_t& applied,
-                         std::uint64_t& peak_bytes) const {
+                         std::uint64_t& peak_bytes,
+                         std::vector<std::uint64_t>* marks = nullptr) const {
     const Chunks chunks = chunks_of(in.size(), limits.threads);
     std::vector<Counts> counts(chunks.count);
     for_each_chunk(limits, chunks, step, [&](std::size_t c) {
@@ -75,7 +78,13 @@ class Rewriter {
       if (parametric_)
         fill_checkpoints(out, alpha_.arity, o.modules[c], o.modules[c + 1], o.params[c]);
     });
-    if (may_cut_) cut_branches(out, alpha_, static_cast<Sym>(p_.cut), parametric_);
+    // The size pass again, on one thread, counting the output before each mark: the marks
+    // are few and wanted rarely (the query modules of a grammar with interpretation rules),
+    // so the passes above keep no per-module sizes for them.
+    if (marks)
+      size_chunk<true>(in, 0, in.size(), 0, step, seed, marks->data(),
+                       marks->data() + marks->size());
+    if (may_cut_) cut_branches(out, alpha_, static_cast<Sym>(p_.cut), parametric_, marks);
     return out;
   }
 
@@ -194,13 +203,19 @@ class Rewriter {
     return -1;
   }
 
-  // The size pass over modules [begin, end), whose first has param `po`.
+  // The size pass over modules [begin, end), whose first has param `po`. With kMarks, each
+  // of [mark, mark_end) (ascending module indices) becomes the count of modules written
+  // before that module.
+  template <bool kMarks = false>
   Counts size_chunk(const ModuleString<Sym>& in, std::size_t begin, std::size_t end,
-                    std::uint64_t po, std::uint32_t step, std::uint64_t seed) const {
+                    std::uint64_t po, std::uint32_t step, std::uint64_t seed,
+                    std::uint64_t* mark = nullptr, std::uint64_t* mark_end = nullptr) const {
     Counts out;
     const Sym* S = in.symbols.data();
     std::vector<double> formals(max_formals_ + 1);
     for (std::size_t i = begin; i < end; ++i) {
+      if constexpr (kMarks)
+        for (; mark != mark_end && *mark <= i; ++mark) *mark = out.modules;
       Sym s = S[i];
       if (kind_[s] == Kind::Identity || kind_[s] == Kind::Fixed) {
         out.modules += size_modules_[s];
@@ -221,6 +236,8 @@ class Rewriter {
       }
       po += alpha_.arity[s];
     }
+    if constexpr (kMarks)
+      for (; mark != mark_end; ++mark) *mark = out.modules;
     return out;
   }
 

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "lsys/ir/program.hpp"
 
@@ -72,6 +73,10 @@ class String {
   const ModuleString<Sym>* as() const {
     return std::get_if<ModuleString<Sym>>(&s_);
   }
+  template <typename Sym>
+  ModuleString<Sym>* as() {
+    return std::get_if<ModuleString<Sym>>(&s_);
+  }
 
  private:
   std::variant<ModuleString<std::uint8_t>, ModuleString<std::uint16_t>> s_;
@@ -84,6 +89,12 @@ struct Options {
   std::uint64_t max_modules = 0;  // 0: sized to the machine's memory
   // Called after each step with the step number and the string's size.
   std::function<void(std::uint32_t, std::uint64_t)> progress;
+  // When set, called with the string and the number of steps made so far, once the axiom is
+  // set up and after every step (its decomposition included): the environment of an
+  // environmentally-sensitive L-system writes its answers into the query modules there, before
+  // the next step reads them. It may change parameters, never modules. runtime/grow sets it,
+  // since the answers come from the turtle, which sits above the engine.
+  std::function<void(String&, std::uint32_t)> environment;
 };
 
 struct Stats {
@@ -109,6 +120,12 @@ std::uint64_t default_max_modules();
 Result derive(const ir::Program& program, const Options& options);
 // Applies the interpretation rules (up to their maximum depth) to a derived string.
 String interpret(const ir::Program& program, const String& string, const Options& options);
+// The same, and where modules went: each entry of `modules`, an index into `string` (in
+// ascending order), becomes the index of the interpreted string where that module's
+// interpretation starts, so that what lies before it there is the interpretation of what lay
+// before the module.
+String interpret(const ir::Program& program, const String& string, const Options& options,
+                 std::vector<std::uint64_t>& modules);
 
 void write_text(std::ostream& out, const ir::Program& program, const String& string);
 void write_json(std::ostream& out, const ir::Program& program, const String& string);
