@@ -15,6 +15,7 @@
 
 #include "lsys/compiler/compile.hpp"
 #include "lsys/derive/derive.hpp"
+#include "lsys/grow/grow.hpp"
 
 namespace {
 
@@ -45,11 +46,11 @@ Measure measure(const lsys::ir::Program& p, std::uint32_t steps, unsigned thread
   best.seconds = 1e30;
   double spent = 0;
   for (int run = 0; run < 3 || (spent < 0.5 && run < 10000); ++run) {
-    lsys::derive::Options o;
-    o.steps = steps;
-    o.seed = p.seed;
-    o.threads = threads;
-    lsys::derive::Result r = lsys::derive::derive(p, o);
+    lsys::grow::Options o;
+    o.derive.steps = steps;
+    o.derive.seed = p.seed;
+    o.derive.threads = threads;
+    lsys::derive::Result r = lsys::grow::derive(p, o);
     spent += r.stats.seconds;
     if (r.stats.seconds < best.seconds)
       best = {r.stats.modules, r.stats.seconds, r.stats.peak_bytes};

@@ -1,10 +1,12 @@
-// lsys derive: a .lsys file → the derived string, as text or JSON, or its statistics.
+// lsys derive: a .lsys file → the derived string (its query modules answered), as text or
+// JSON, or its statistics.
 #include <iostream>
 #include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "lsys/grow/grow.hpp"
 
 namespace lsys::cli {
 namespace {
@@ -21,8 +23,10 @@ int run_derive(const DeriveCommand& c) {
   Compilation comp;
   if (auto status = compile(c.file, c.derive.compile_options(), comp)) return *status;
   const ir::Program& p = *comp.program;
-  derive::Options o = c.derive.derive_options(p);
-  derive::Result r = derive::derive(p, o);
+  grow::Options g;
+  g.derive = c.derive.derive_options(p);
+  const derive::Options& o = g.derive;
+  derive::Result r = grow::derive(p, g);
   if (c.stats) {
     std::cout << fmt::format(
         "{{\"modules\":{},\"steps\":{},\"seconds\":{:.6f},\"peak_bytes\":{}}}\n", r.stats.modules,

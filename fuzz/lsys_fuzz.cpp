@@ -32,7 +32,7 @@ void run(const lsys::ir::Program& program) {
   o.derive.threads = 1;
   o.derive.max_modules = 5000;
   std::ostringstream text;
-  lsys::derive::write_json(text, program, lsys::derive::derive(program, o.derive).string);
+  lsys::derive::write_json(text, program, lsys::grow::derive(program, o).string);
   o.turtle.max_elements = 5000;
   lsys::mesh::Options m;
   m.max_triangles = 100000;

@@ -12,6 +12,7 @@ add_executable(lsys_tests
   derive/stochastic_test.cpp
   examples_test.cpp
   turtle/turtle_test.cpp
+  turtle/query_test.cpp
   mesh/mesh_test.cpp
   export/export_test.cpp
   export/export_malformed_test.cpp

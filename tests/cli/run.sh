@@ -63,6 +63,22 @@ contains "missing file message" "$tmp/err" "cannot read"
 expect "max modules" 65 "$lsys" derive "$src/examples/fig1-24a.lsys" -n 12 --max-modules 100000
 contains "max modules message" "$tmp/err" "derivation step"
 
+# Query modules: the final string is printed with its answers. The query stands at z = 0.5,
+# then 1.5 and 2.5 after one and two steps; the third step reads 2.5 and stops growing.
+cat >"$tmp/q.lsys" <<'LSYS'
+derivation length: 5
+axiom: F(0.5) A ?P(0, 0, 0)
+A > ?P(x, y, z) : z < 2 --> F(1) A ?P(0, 0, 0)
+LSYS
+expect "derive queries" 0 "$lsys" derive "$tmp/q.lsys"
+same "derive queries output" "$(cat "$tmp/out")" "F(0.5) F(1) F(1) A ?P(0, 0, 2.5) ?P(0, 0, 2.5) ?P(0, 0, 2.5)"
+expect "derive queries json" 0 "$lsys" derive "$tmp/q.lsys" -n 1 --format json
+same "derive queries json output" "$(cat "$tmp/out")" '[["F",0.5],["F",1],["A"],["?P",0,0,1.5],["?P",0,0,1.5]]'
+expect "fmt --check queries" 0 "$lsys" fmt --check "$tmp/q.lsys"
+printf 'axiom: A ?P(1, 2)\n' >"$tmp/q2.lsys"
+expect "query arity" 65 "$lsys" check "$tmp/q2.lsys"
+contains "query arity message" "$tmp/err" "q2.lsys:1:10: error: query module '?P' takes 3 parameters (x, y, z), found 2"
+
 printf 'axiom: F(\nF --> G(x)\nA(a, a) --> B\n' >"$tmp/bad.lsys"
 expect "check bad" 65 "$lsys" check "$tmp/bad.lsys"
 contains "check reports file:line:col" "$tmp/err" "bad.lsys:1:"
