@@ -159,6 +159,19 @@ TEST_CASE("query: a production that reads the position prunes (synthetic topiary
         4);
 }
 
+TEST_CASE("query: the topiary example stays inside its sphere and stops growing") {
+  lsys::Compilation c = lsys::compile_file(std::string(LSYS_SOURCE_DIR) + "/examples/topiary.lsys");
+  REQUIRE(c.program);
+  const lsys::ir::Program& p = *c.program;
+  // A shoot grows while its tip is inside the sphere (radius 3 around (0, 0, 4)), so no point
+  // lies further out than one step of 0.3; once every tip is out, nothing changes.
+  lsys::geom::Geometry g = lsys::grow::grow(p, options_for(p, 30)).geometry;
+  REQUIRE(g.segments.size() > 1000);
+  for (const lsys::geom::Segment& s : g.segments) CHECK((s.end - Vec3(0, 0, 4)).norm() < 3.3);
+  CHECK(lsys::grow::derive(p, options_for(p, 40)).stats.modules ==
+        lsys::grow::derive(p, options_for(p, 60)).stats.modules);
+}
+
 TEST_CASE("query: decomposition runs before the answers of each step") {
   // B decomposes into F(2) in the same step, so the query after it already stands at z = 2.
   const char* src = "axiom: B ?P(0, 0, 0)\nB --> B\ndecomposition:\nB --> F(2)\n";
