@@ -667,7 +667,10 @@ TEST_CASE("diagnostics: a long line is shown as a window around the column") {
 }
 
 TEST_CASE("diagnostics: a NUL byte is one error, and control bytes are shown as '?'") {
-  const std::string text("axiom: F\nF --> \x01" "F\x00\x02\n", 20);
+  const std::string text(
+      "axiom: F\nF --> \x01"
+      "F\x00\x02\n",
+      20);
   Compilation c = lsys::compile_source("binary.lsys", text);
   REQUIRE(c.diagnostics.all().size() == 1);
   const Diagnostic& d = c.diagnostics.all().front();
