@@ -337,6 +337,41 @@ CompactStatistics::Orders fit_orders(const std::vector<Axis>& axes, const std::v
   return f;
 }
 
+// The length a lateral of order o is expected to carry, itself and what it sprouts, when a
+// unit of an axis of order o sprouts one with chance scale * lateral[o] (at most 1).
+double carried(const CompactStatistics::Orders& f, double unit, double scale, std::size_t o) {
+  if (o >= f.length.size()) return 0;
+  const double chance = std::min(1.0, scale * f.lateral[o]);
+  return f.length[o] * (1 + chance / unit * carried(f, unit, scale, o + 1));
+}
+
+// The length the limbs are expected to sprout.
+double sprouted(const CompactStatistics& f, double scale) {
+  double total = 0;
+  for (const Limb& l : f.limbs) {
+    const auto o = static_cast<std::size_t>(l.order);
+    total += l.length / f.unit * std::min(1.0, scale * f.orders.lateral[o]) *
+             carried(f.orders, f.unit, scale, o + 1);
+  }
+  return total;
+}
+
+// Scales the chances of a lateral (each at most 1) so that the limbs are expected to sprout
+// as much length as the measured axes that are not limbs have: the statistics count the
+// laterals at least a unit long, but the wood of the shorter ones and the laterals that the
+// skeleton merged into a fork fill the crown too.
+void calibrate(CompactStatistics& f, double measured) {
+  constexpr double kMaxScale = 8;
+  if (sprouted(f, 1) <= 0 || measured <= 0) return;
+  double low = 0, high = kMaxScale;
+  if (sprouted(f, high) <= measured) low = high;
+  for (int i = 0; i < 40 && high - low > 1e-6; ++i) {
+    const double mid = (low + high) / 2;
+    (sprouted(f, mid) < measured ? low : high) = mid;
+  }
+  for (double& p : f.orders.lateral) p = emit::fixed(std::min(1.0, low * p), kDigits);
+}
+
 CompactStatistics::Envelope fit_envelope(const Tree& tree, double unit) {
   CompactStatistics::Envelope e;
   e.bands = kBands;
@@ -417,6 +452,10 @@ CompactStatistics fit_compact(const Tree& tree) {
   for (const Axis& a : axes) orders = std::max(orders, a.order + 1);
   for (const Limb& l : f.limbs) orders = std::max(orders, l.order + 2);
   f.orders = fit_orders(axes, limb, std::min<int>(orders, static_cast<int>(kMaxLimbs)), f.unit);
+  double generated = 0;
+  for (std::size_t k = 0; k < axes.size(); ++k)
+    if (!limb[k]) generated += axes[k].length();
+  calibrate(f, generated);
   f.envelope = fit_envelope(tree, f.unit);
   f.age = fit_age(f);
   f.branches = tree.segments.size();

@@ -25,31 +25,26 @@ namespace {
 using emit::define;
 using emit::table;
 
-// The limb's diameter at s: from its base's to the tips' along its length.
-#define LIMB_WIDTH "(Width[k] - (Width[k] - TipWidth)*s/Length[k])"
-
-constexpr const char* kProductions =
-    R"(
+// A limb's diameter at s goes from its base's to the tips' along its length:
+// (Width[k] - (Width[k] - TipWidth)*s/Length[k]).
+constexpr const char* kProductions = R"(
 # limb k grows a unit; with chance Lateral[o] a generated branch leaves at its start
-S(k, o, j, s, c) : s < Length[k] --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ B(o + 1, 0, LateralLength[o + 1], )" LIMB_WIDTH
-    R"(*LateralWidth[o + 1], 0) ] G(k, o, j, s, min(s + Unit, Length[k]), c + 1) : Lateral[o]
+S(k, o, j, s, c) : s < Length[k] --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ ?P(0, 0, 0) B(o + 1, 0, LateralLength[o + 1], (Width[k] - (Width[k] - TipWidth)*s/Length[k])*LateralWidth[o + 1], 0) ] G(k, o, j, s, min(s + Unit, Length[k]), c + 1) : Lateral[o]
 S(k, o, j, s, c) : s < Length[k] --> G(k, o, j, s, min(s + Unit, Length[k]), c) : 1 - Lateral[o]
 
+# a generated branch stops where it leaves the crown's envelope
+?P(x, y, z) < B(o, s, l, w, c) : z > Top || sqrt(x*x + y*y) > Envelope[clamp(floor(z/Top*Bands), 0, Bands - 1)*Sectors + clamp(floor((atan2(y, x)/pi + 1)*Sectors/2), 0, Sectors - 1)] -->
 # a generated branch grows a unit; with chance Lateral[o] a branch of the next order leaves
-B(o, s, l, w, c) : s < l --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ B(o + 1, 0, LateralLength[o + 1], w*LateralWidth[o + 1], 0) ] !(w) F(min(Unit, l - s)) &(LateralBend[o]*min(Unit, l - s)) B(o, s + Unit, l, w, c + 1) : Lateral[o]
-B(o, s, l, w, c) : s < l --> !(w) F(min(Unit, l - s)) &(LateralBend[o]*min(Unit, l - s)) B(o, s + Unit, l, w, c) : 1 - Lateral[o]
+B(o, s, l, w, c) : s < l --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ ?P(0, 0, 0) B(o + 1, 0, LateralLength[o + 1], w*LateralWidth[o + 1], 0) ] !(w) F(min(Unit, l - s)) &(LateralBend[o]*min(Unit, l - s)) ?P(0, 0, 0) B(o, s + Unit, l, w, c + 1) : Lateral[o]
+B(o, s, l, w, c) : s < l --> !(w) F(min(Unit, l - s)) &(LateralBend[o]*min(Unit, l - s)) ?P(0, 0, 0) B(o, s + Unit, l, w, c) : 1 - Lateral[o]
 
 decomposition:
 maximum depth: Depth
 # limb j starts on limb k at Position[j], within the piece being drawn
-G(k, o, j, s, e, c) : j < Limbs && Parent[j] == k && Position[j] <= e --> !)" LIMB_WIDTH
-    R"( &(Bend[k]*(Position[j] - s)/2) F(Position[j] - s) &(Bend[k]*(Position[j] - s)/2) [ /(Roll[j]) &(Angle[j]) /(Twist[j]) S(j, Order[j], First[j], 0, 0) ] G(k, o, j + 1, Position[j], e, c)
+G(k, o, j, s, e, c) : j < Limbs && Parent[j] == k && Position[j] <= e --> !(Width[k] - (Width[k] - TipWidth)*s/Length[k]) &(Bend[k]*(Position[j] - s)/2) F(Position[j] - s) &(Bend[k]*(Position[j] - s)/2) [ /(Roll[j]) &(Angle[j]) /(Twist[j]) S(j, Order[j], First[j], 0, 0) ] G(k, o, j + 1, Position[j], e, c)
 # the rest of the piece; a part turns half its bend before and half after, so that it is the chord of its arc
-G(k, o, j, s, e, c) --> !)" LIMB_WIDTH
-    R"( &(Bend[k]*(e - s)/2) F(e - s) &(Bend[k]*(e - s)/2) S(k, o, j, e, c)
+G(k, o, j, s, e, c) --> !(Width[k] - (Width[k] - TipWidth)*s/Length[k]) &(Bend[k]*(e - s)/2) F(e - s) &(Bend[k]*(e - s)/2) S(k, o, j, e, c)
 )";
-
-#undef LIMB_WIDTH
 
 std::vector<ast::Statement> parsed(const std::string& text) {
   ParsedSource p = parse_source("compact.lsys", text);

@@ -240,6 +240,17 @@ TEST_CASE("compact: editing a table or a define changes the tree as it says") {
     CHECK(turned.x < 1e-6);
     CHECK(turned.y == doctest::Approx(1.2).epsilon(0.01));
   }
+  SUBCASE("a smaller envelope narrows the crown") {
+    // The limbs cut to a tenth, the generated laterals (order 1) rolled into the plane of
+    // the measured ones: the crown is theirs, up to the envelope (about 1.25 toward +-X).
+    std::string crown = edit_table(text, "Length", [](int j, double v) { return j ? v / 10 : v; });
+    crown = edit_table(crown, "Phase", [](int o, double v) { return o == 1 ? 90 : v; });
+    const Extent wide = grown(crown);
+    const Extent narrow = grown(edit_table(crown, "Envelope", [](int, double v) { return v / 5; }));
+    CHECK(wide.x > 0.35);
+    CHECK(narrow.x < 1.3 / 5 + 0.1);  // a unit past the envelope at most
+    CHECK(narrow.height == doctest::Approx(wide.height));
+  }
   SUBCASE("fewer steps grow a younger tree") {
     CompileOptions o;
     // A step grows the stem a unit of 0.1.
