@@ -271,12 +271,13 @@ double radius_at(const Axis& a, double s) {
 
 // The statistics by order of the axes that are not limbs and at least a unit long.
 // The roll of direction d about heading h from the side of h that faces down (degrees), as
-// the turtle's '/' turns it after '$' (which makes its left vector horizontal); 0 when h is
-// vertical, where no side faces down.
+// the turtle's '/' turns it after '$' (which makes its left vector horizontal). Where h is
+// vertical '$' leaves the frame as it is; there it is the turtle's first frame's, L = -X and
+// U = -Y, which a vertical stem keeps.
 double roll_from_down(const Eigen::Vector3d& h, const Eigen::Vector3d& d) {
   const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(h);
-  if (left.norm() < 1e-9) return 0;
-  const Eigen::Vector3d l = left.normalized(), u = h.cross(l);
+  const Eigen::Vector3d l = left.norm() < 1e-9 ? Eigen::Vector3d(-1, 0, 0) : left.normalized();
+  const Eigen::Vector3d u = left.norm() < 1e-9 ? Eigen::Vector3d(0, -1, 0) : h.cross(l);
   return degrees(std::atan2(-d.dot(l), -d.dot(u)));
 }
 

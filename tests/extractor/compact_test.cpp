@@ -190,6 +190,7 @@ TEST_CASE("compact: the axes that carry the most are the limbs, a table's worth"
   CHECK(s.orders.angle[1] == doctest::Approx(90));
   CHECK(s.orders.bend[1] == doctest::Approx(0).epsilon(1e-9));
   CHECK(s.orders.divergence[0] == doctest::Approx(180));
+  CHECK(s.orders.phase[1] == doctest::Approx(90));  // toward +-X from the stem's -U, +Y
   CHECK(s.orders.lateral[0] == doctest::Approx(37.0 / 120));
   clean(lsys::extract::text(compact_grammar(s, kFrom)));
 }
@@ -241,10 +242,10 @@ TEST_CASE("compact: editing a table or a define changes the tree as it says") {
     CHECK(turned.y == doctest::Approx(1.2).epsilon(0.01));
   }
   SUBCASE("a smaller envelope narrows the crown") {
-    // The limbs cut to a tenth, the generated laterals (order 1) rolled into the plane of
-    // the measured ones: the crown is theirs, up to the envelope (about 1.25 toward +-X).
-    std::string crown = edit_table(text, "Length", [](int j, double v) { return j ? v / 10 : v; });
-    crown = edit_table(crown, "Phase", [](int o, double v) { return o == 1 ? 90 : v; });
+    // The limbs cut to a tenth: the crown is the generated laterals', up to the envelope
+    // (about 1.25 toward +-X).
+    const std::string crown =
+        edit_table(text, "Length", [](int j, double v) { return j ? v / 10 : v; });
     const Extent wide = grown(crown);
     const Extent narrow = grown(edit_table(crown, "Envelope", [](int, double v) { return v / 5; }));
     CHECK(wide.x > 0.35);
