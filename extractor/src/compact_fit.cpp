@@ -163,6 +163,7 @@ class Limbs {
       Limb& l = limbs_[j];
       l.order = a.order;
       l.width = round(2 * a.radius.front());
+      l.end_width = round(2 * a.radius.back());
       l.first = layout_.size();
       for (std::size_t c : a.children)
         if (index[c] < layout_.size()) {
@@ -440,9 +441,6 @@ CompactStatistics fit_compact(const Tree& tree) {
   const std::vector<Axis> axes = axes_of(tree);
   CompactStatistics f;
   f.unit = unit_of(tree);
-  Median tips;
-  for (const Axis& a : axes) tips.add(2 * a.radius.back());
-  f.tip_width = round(tips.value(0));
   const Choice choice = pick_limbs(axes, height(tree) * kStray);
   const std::vector<Axis> pieces = split_axes(axes, choice.cuts);
   std::vector<bool> chosen(pieces.size(), false);

@@ -25,11 +25,11 @@ namespace {
 using emit::define;
 using emit::table;
 
-// A limb's diameter at s goes from its base's to the tips' along its length:
-// (Width[k] - (Width[k] - TipWidth)*s/Length[k]).
+// A limb's diameter at s goes from its base's to its end's along its length:
+// (Width[k] + (EndWidth[k] - Width[k])*s/Length[k]).
 constexpr const char* kProductions = R"(
 # limb k grows a unit; with chance Lateral[o] a generated branch leaves at its start
-S(k, o, j, s, c) : s < Length[k] --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ ?P(0, 0, 0) B(o + 1, 0, LateralLength[o + 1], (Width[k] - (Width[k] - TipWidth)*s/Length[k])*LateralWidth[o + 1], 0) ] G(k, o, j, s, min(s + Unit, Length[k]), c + 1) : Lateral[o]
+S(k, o, j, s, c) : s < Length[k] --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ ?P(0, 0, 0) B(o + 1, 0, LateralLength[o + 1], (Width[k] + (EndWidth[k] - Width[k])*s/Length[k])*LateralWidth[o + 1], 0) ] G(k, o, j, s, min(s + Unit, Length[k]), c + 1) : Lateral[o]
 S(k, o, j, s, c) : s < Length[k] --> G(k, o, j, s, min(s + Unit, Length[k]), c) : 1 - Lateral[o]
 
 # a generated branch stops where it leaves the crown's envelope
@@ -41,9 +41,9 @@ B(o, s, l, w, c) : s < l --> !(w) F(min(Unit, l - s)) &(LateralBend[o]*min(Unit,
 decomposition:
 maximum depth: Depth
 # limb j starts on limb k at Position[j], within the piece being drawn
-G(k, o, j, s, e, c) : j < Limbs && Parent[j] == k && Position[j] <= e --> !(Width[k] - (Width[k] - TipWidth)*s/Length[k]) &(Bend[k]*(Position[j] - s)/2) F(Position[j] - s) &(Bend[k]*(Position[j] - s)/2) [ /(Roll[j]) &(Angle[j]) /(Twist[j]) S(j, Order[j], First[j], 0, 0) ] G(k, o, j + 1, Position[j], e, c)
+G(k, o, j, s, e, c) : j < Limbs && Parent[j] == k && Position[j] <= e --> !(Width[k] + (EndWidth[k] - Width[k])*s/Length[k]) &(Bend[k]*(Position[j] - s)/2) F(Position[j] - s) &(Bend[k]*(Position[j] - s)/2) [ /(Roll[j]) &(Angle[j]) /(Twist[j]) S(j, Order[j], First[j], 0, 0) ] G(k, o, j + 1, Position[j], e, c)
 # the rest of the piece; a part turns half its bend before and half after, so that it is the chord of its arc
-G(k, o, j, s, e, c) --> !(Width[k] - (Width[k] - TipWidth)*s/Length[k]) &(Bend[k]*(e - s)/2) F(e - s) &(Bend[k]*(e - s)/2) S(k, o, j, e, c)
+G(k, o, j, s, e, c) --> !(Width[k] + (EndWidth[k] - Width[k])*s/Length[k]) &(Bend[k]*(e - s)/2) F(e - s) &(Bend[k]*(e - s)/2) S(k, o, j, e, c)
 )";
 
 std::vector<ast::Statement> parsed(const std::string& text) {
@@ -76,7 +76,8 @@ std::vector<ast::Statement> limb_tables(const CompactStatistics& f) {
       table("Length", column(l, [](const Limb& x) { return x.length; }),
             "its length along the arc it grows as"),
       table("Width", column(l, [](const Limb& x) { return x.width; }),
-            "its diameter at its base; it tapers to TipWidth"),
+            "its diameter at its base, tapering to EndWidth[j] at its end"),
+      table("EndWidth", column(l, [](const Limb& x) { return x.end_width; }), "(the same units)"),
       table("Bend", column(l, [](const Limb& x) { return x.bend; }),
             "it turns Bend[j] degrees per unit of length: an arc"),
       table("Order", column(l, [](const Limb& x) { return double(x.order); }),
@@ -132,7 +133,6 @@ Grammar compact_grammar(const CompactStatistics& f, const Provenance& from) {
   append(st,
          {define("Age", f.age, "derivation steps: fewer grow a younger tree"),
           define("Unit", f.unit, "what an axis grows in a step"),
-          define("TipWidth", f.tip_width, "the diameter limbs taper to"),
           define("Limbs", static_cast<double>(f.limbs.size()), "the limbs in the tables"),
           define("Depth", depth(f), "decomposition passes: the most limbs on one unit, plus one")});
   append(st, limb_tables(f));

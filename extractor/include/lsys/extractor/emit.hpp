@@ -49,6 +49,7 @@ struct CompactStatistics {
     double twist = 0;       // then about its own heading, to the side it bends to
     double length = 0;      // along the arc
     double width = 0;       // diameter at its base
+    double end_width = 0;   // and at its end
     double bend = 0;        // turn per unit of length (degrees)
     std::size_t first = 0;  // its first limb (the number of limbs when none)
   };
@@ -69,9 +70,8 @@ struct CompactStatistics {
     std::vector<double> radius;
   };
 
-  double unit = 0;       // the length an axis grows in a derivation step
-  double tip_width = 0;  // the diameter limbs taper to
-  int age = 0;           // the derivation length: the steps that grow the whole tree
+  double unit = 0;  // the length an axis grows in a derivation step
+  int age = 0;      // the derivation length: the steps that grow the whole tree
   std::vector<Limb> limbs;
   Orders orders;
   Envelope envelope;
