@@ -50,17 +50,17 @@ def measures(name, mode):
     m = json.load(open(os.path.join(out, f"{name}-{mode}-fidelity.json")))["regrowth"]["fidelity"]["mean"]
     return {**m, "silhouette": m["silhouette_iou"]["mean"]}
 head = f"{'height':>7} {'width':>6} {'iou 3d':>7} {'silh':>6} {'prof':>6}"
-print(f"{'':<16} {'compact':^36}   {'exact':^36}")
-print(f"{'tree':<16} {head}   {head}")
+print(f"{'':<26} {'compact':^36}   {'exact':^36}")
+print(f"{'tree':<26} {head}   {head}")
 rows = {mode: [] for mode in ("compact", "exact")}
 for n in names:
-    line = f"{n:<16}"
+    line = f"{n:<26}"
     for mode in rows:
         m = measures(n, mode)
         rows[mode].append(m)
         line += " " + " ".join(f"{m[k]:{6 if k in ('crown_width_ratio', 'silhouette', 'profile_correlation') else 7}.3f}" for k in keys) + "  "
     print(line)
-line = f"{'mean':<16}"
+line = f"{'mean':<26}"
 for mode, ms in rows.items():
     line += " " + " ".join(f"{sum(m[k] for m in ms) / len(ms):{6 if k in ('crown_width_ratio', 'silhouette', 'profile_correlation') else 7}.3f}" for k in keys) + "  "
 print(line)

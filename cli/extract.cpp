@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -152,13 +153,25 @@ extract::Reconstruction reconstruct_and_write(
 
 std::string summary(const std::string& output, const core::PointCloud& cloud,
                     const extract::Reconstruction& r) {
+  const auto& fidelity = r.report["regrowth"]["fidelity"];
+  auto value = [](const nlohmann::ordered_json& v) {  // null: not a number (a ratio of 0 / 0)
+    return v.is_number() ? v.get<double>() : std::nan("");
+  };
+  const std::string regrown =
+      fidelity.contains("mean")
+          ? fmt::format("height {:.2f}, crown width {:.2f}, 3-D IoU {:.2f}, silhouette IoU {:.2f}",
+                        value(fidelity["mean"]["height_ratio"]),
+                        value(fidelity["mean"]["crown_width_ratio"]),
+                        value(fidelity["mean"]["iou_3d"]),
+                        value(fidelity["mean"]["silhouette_iou"]["mean"]))
+          : "not measured: " + fidelity["error"].get<std::string>();
   return fmt::format(
       "{}: {} points{} → {} cross-sections, {} forks, {} layers; {} grammar of {} productions "
-      "and {} symbols in {:.2f} s\n",
+      "and {} symbols in {:.2f} s\n  regrown and scanned against the cloud: {}\n",
       output, cloud.points.size(),
       r.stats.ground > 0 ? fmt::format(" ({} of them ground, removed)", r.stats.ground) : "",
       r.tree.skeleton.size(), r.forks, r.layers, r.report["grammar"]["mode"].get<std::string>(),
-      r.grammar.productions, r.grammar.symbols, r.report["seconds"].get<double>());
+      r.grammar.productions, r.grammar.symbols, r.report["seconds"].get<double>(), regrown);
 }
 
 int run_extract(const ExtractCommand& c) {

@@ -152,7 +152,11 @@ Reconstruction reconstruct(const core::PointCloud& cloud, const ReconstructOptio
   Json grown = o.mode == Mode::Exact
                    ? regrowth(grammar, r.tree, r.stats.interval * kRegrowthTolerance)
                    : Json::object();
-  grown["fidelity"] = fidelity(grammar, cloud, r.tree, o.skeleton.threads);
+  try {
+    grown["fidelity"] = fidelity(grammar, cloud, r.tree, o.skeleton.threads);
+  } catch (const core::InputError& e) {  // e.g. a tree too small to scan: the grammar stands
+    grown["fidelity"] = {{"error", e.what()}};
+  }
   r.report["regrowth"] = std::move(grown);
   return r;
 }
