@@ -264,12 +264,6 @@ class Limbs {
   std::vector<Limb> limbs_;
 };
 
-double radius_at(const Axis& a, double s) {
-  const auto i =
-      static_cast<std::size_t>(std::lower_bound(a.arc.begin(), a.arc.end(), s) - a.arc.begin());
-  return a.radius[std::min(i, a.radius.size() - 1)];
-}
-
 // The statistics by order of the axes that are not limbs and at least a unit long.
 // The roll of direction d about heading h from the side of h that faces down (degrees), as
 // the turtle's '/' turns it after '$' (which makes its left vector horizontal). Where h is
@@ -289,11 +283,12 @@ double elevation(const Eigen::Vector3d& d) {
 // The statistics by order of the axes that are not limbs and at least a unit long: how often
 // an axis's unit sprouts one (by the parent's order), and of the laterals by their own order
 // their angle from the parent, roll from its down side, divergence from the lateral before,
-// length, width over the parent's and fall per unit of length (the drop of their elevation).
+// length, diameter over length (at most the parent's) and fall per unit of length (the drop
+// of their elevation).
 CompactStatistics::Orders fit_orders(const std::vector<Axis>& axes, const std::vector<bool>& limb,
                                      int orders, double unit) {
   const auto n = static_cast<std::size_t>(orders);
-  std::vector<Median> angle(n), phase(n), length(n), attenuation(n), bend(n), divergence(n);
+  std::vector<Median> angle(n), phase(n), length(n), slenderness(n), bend(n), divergence(n);
   std::vector<double> laterals(n, 0), units(n, 0);
   for (const Axis& a : axes) {
     const auto o = static_cast<std::size_t>(std::min(a.order, orders - 1));
@@ -320,8 +315,7 @@ CompactStatistics::Orders fit_orders(const std::vector<Axis>& axes, const std::v
       phase[oc].add(std::abs(roll_from_down(h, start)));
       bend[oc].add((elevation(start) - elevation(end)) / l);
       length[oc].add(l);
-      attenuation[oc].add(
-          std::min(1.0, c.radius.front() / std::max(radius_at(a, c.position), 1e-12)));
+      slenderness[oc].add(2 * c.radius.front() / l);
     }
   }
   CompactStatistics::Orders f;
@@ -333,7 +327,7 @@ CompactStatistics::Orders fit_orders(const std::vector<Axis>& axes, const std::v
     f.phase.push_back(round(phase[o].value(o ? f.phase[o - 1] : 90)));
     f.angle.push_back(round(angle[o].value(o ? f.angle[o - 1] : 45)));
     f.length.push_back(round(length[o].value(o ? f.length[o - 1] : unit)));
-    f.attenuation.push_back(round(attenuation[o].value(o ? f.attenuation[o - 1] : 0.7)));
+    f.slenderness.push_back(round(slenderness[o].value(o ? f.slenderness[o - 1] : 0.05)));
     f.bend.push_back(round(bend[o].value(o ? f.bend[o - 1] : 0)));
   }
   return f;

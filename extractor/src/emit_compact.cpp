@@ -29,13 +29,13 @@ using emit::table;
 // (Width[k] + (EndWidth[k] - Width[k])*s/Length[k]).
 constexpr const char* kProductions = R"(
 # limb k grows a unit; with chance Lateral[o] a generated branch leaves at its start
-S(k, o, j, s, c) : s < Length[k] --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ ?P(0, 0, 0) B(o + 1, 0, LateralLength[o + 1], (Width[k] + (EndWidth[k] - Width[k])*s/Length[k])*LateralWidth[o + 1], 0) ] G(k, o, j, s, min(s + Unit, Length[k]), c + 1) : Lateral[o]
+S(k, o, j, s, c) : s < Length[k] --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ ?P(0, 0, 0) B(o + 1, 0, LateralLength[o + 1], min((Width[k] + (EndWidth[k] - Width[k])*s/Length[k]), LateralLength[o + 1]*LateralWidth[o + 1]), 0) ] G(k, o, j, s, min(s + Unit, Length[k]), c + 1) : Lateral[o]
 S(k, o, j, s, c) : s < Length[k] --> G(k, o, j, s, min(s + Unit, Length[k]), c) : 1 - Lateral[o]
 
 # a generated branch stops where it leaves the crown's envelope
 ?P(x, y, z) < B(o, s, l, w, c) : z > Top || sqrt(x*x + y*y) > Envelope[clamp(floor(z/Top*Bands), 0, Bands - 1)*Sectors + clamp(floor((atan2(y, x)/pi + 1)*Sectors/2), 0, Sectors - 1)] -->
 # a generated branch grows a unit; with chance Lateral[o] a branch of the next order leaves
-B(o, s, l, w, c) : s < l --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ ?P(0, 0, 0) B(o + 1, 0, LateralLength[o + 1], w*LateralWidth[o + 1], 0) ] !(w) F(min(Unit, l - s)) &(LateralBend[o]*min(Unit, l - s)) ?P(0, 0, 0) B(o, s + Unit, l, w, c + 1) : Lateral[o]
+B(o, s, l, w, c) : s < l --> [ $ /(Phase[o + 1] + Divergence[o]*c) &(LateralAngle[o + 1]) $ ?P(0, 0, 0) B(o + 1, 0, LateralLength[o + 1], min(w, LateralLength[o + 1]*LateralWidth[o + 1]), 0) ] !(w) F(min(Unit, l - s)) &(LateralBend[o]*min(Unit, l - s)) ?P(0, 0, 0) B(o, s + Unit, l, w, c + 1) : Lateral[o]
 B(o, s, l, w, c) : s < l --> !(w) F(min(Unit, l - s)) &(LateralBend[o]*min(Unit, l - s)) ?P(0, 0, 0) B(o, s + Unit, l, w, c) : 1 - Lateral[o]
 
 decomposition:
@@ -98,7 +98,7 @@ std::vector<ast::Statement> order_tables(const CompactStatistics::Orders& o) {
             "the divergence)"),
       table("LateralAngle", o.angle, "then leaves its parent's heading by LateralAngle[o] degrees"),
       table("LateralLength", o.length, "its length"),
-      table("LateralWidth", o.attenuation, "its diameter over its parent's"),
+      table("LateralWidth", o.slenderness, "its diameter over its length (at most its parent's)"),
       table("LateralBend", o.bend,
             "its elevation falls LateralBend[o] degrees per unit of length (less: it rises)")};
 }

@@ -56,10 +56,11 @@ struct CompactStatistics {
   // What grows the branches that are not limbs, by order: a growth unit of an axis of order
   // o sprouts one lateral of order o + 1 with chance lateral[o], rolled by divergence[o]
   // from the one before; a lateral of order o leaves rolled phase[o] from its parent's down
-  // side and angle[o] from its heading, length[o] long, attenuation[o] times its parent's
-  // width, its elevation falling by bend[o] per unit of length (degrees).
+  // side and angle[o] from its heading, length[o] long and slenderness[o] times as thick
+  // (but no thicker than its parent), its elevation falling by bend[o] per unit of length
+  // (degrees).
   struct Orders {
-    std::vector<double> lateral, divergence, phase, angle, length, attenuation, bend;
+    std::vector<double> lateral, divergence, phase, angle, length, slenderness, bend;
   };
   // The crown's envelope: the largest horizontal distance from the root's vertical of the
   // tree's skeleton, by height band (of top / bands) and azimuth sector (of 360° / sectors
