@@ -9,8 +9,6 @@
 // mean far from the typical value.
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <numeric>
 #include <optional>
 #include <queue>
 
@@ -31,7 +29,7 @@ constexpr int kDigits = 6;  // significant digits of fitted values
 // into limbs that continue one another.
 constexpr double kStray = 1.0 / 50;
 // Steps the derivation length is bounded by, in units of growth.
-constexpr int kMaxSteps = 1024;
+constexpr int kMaxSteps = 100000;
 // The divergence when no two laterals follow on an axis: the golden angle (degrees).
 constexpr double kGolden = 137.5;
 
@@ -392,41 +390,26 @@ CompactStatistics::Envelope fit_envelope(const Tree& tree, double unit) {
 }
 
 // The steps from an axis's birth until it and everything generated on it have grown: an axis
-// of order o and n units grows a unit a step and may sprout a lateral at each unit.
-class Ages {
- public:
-  Ages(const CompactStatistics::Orders& f, double unit) : f_(f) {
-    for (double l : f.length) units_.push_back(static_cast<int>(std::ceil(l / unit)));
-  }
-  int of(std::size_t o, int n) {
-    n = std::clamp(n, 0, kMaxSteps);
-    if (const auto it = memo_.find({o, n}); it != memo_.end()) return it->second;
-    int age = n;
-    if (o + 1 < f_.lateral.size() && f_.lateral[o] > 0)
-      for (int p = 0; p < n; ++p) age = std::max(age, p + 1 + of(o + 1, units_[o + 1]));
-    return memo_[{o, n}] = std::min(age, kMaxSteps);
-  }
-
- private:
-  const CompactStatistics::Orders& f_;
-  std::vector<int> units_;  // the lengths of laterals by order, in units
-  std::map<std::pair<std::size_t, int>, int> memo_;
-};
+// of order o and n units grows a unit a step, and may sprout a lateral at each unit, the last
+// one in step n; a lateral of order o + 1 has a fixed length.
+long age_of(const CompactStatistics& f, std::size_t o, double units) {
+  const auto n = static_cast<long>(std::ceil(std::min(units, double(kMaxSteps))));
+  if (n == 0 || o + 1 >= f.orders.lateral.size() || f.orders.lateral[o] <= 0) return n;
+  return n + age_of(f, o + 1, f.orders.length[o + 1] / f.unit);
+}
 
 int fit_age(const CompactStatistics& f) {
-  Ages ages(f.orders, f.unit);
-  std::vector<int> born(f.limbs.size(), 0);
-  int age = 0;
+  std::vector<long> born(f.limbs.size(), 0);
+  long age = 0;
   for (std::size_t j = 0; j < f.limbs.size(); ++j) {
     const Limb& l = f.limbs[j];
     if (l.parent >= 0) {
       const double piece = std::max(0.0, std::ceil(l.position / f.unit) - 1);
-      born[j] = born[static_cast<std::size_t>(l.parent)] + static_cast<int>(piece) + 1;
+      born[j] = born[static_cast<std::size_t>(l.parent)] + static_cast<long>(piece) + 1;
     }
-    age = std::max(age, born[j] + ages.of(static_cast<std::size_t>(l.order),
-                                          static_cast<int>(std::ceil(l.length / f.unit))));
+    age = std::max(age, born[j] + age_of(f, static_cast<std::size_t>(l.order), l.length / f.unit));
   }
-  return std::min(age, kMaxSteps);
+  return static_cast<int>(std::min<long>(age, kMaxSteps));
 }
 
 }  // namespace

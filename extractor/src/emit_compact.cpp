@@ -13,6 +13,7 @@
 // Derivation step n grows every axis by a unit, so the tree's age is its derivation length.
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "emit_support.hpp"
 #include "lsys/compiler/compile.hpp"
