@@ -3,7 +3,7 @@
 // diagnostic, is a fixed point of the printer, and a person's edits to it change the tree as
 // the edit says.
 #include <cmath>
-#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -79,14 +79,15 @@ Extent grown(const std::string& text, CompileOptions o = {}) {
 // The grammar's table `name` with every entry passed through `f`.
 template <class F>
 std::string edit_table(const std::string& text, const std::string& name, F f) {
-  const std::regex line("\ndefine " + name + " = \\[([^\\]]*)\\]");
-  std::smatch m;
-  REQUIRE(std::regex_search(text, m, line));
+  const std::string head = "\ndefine " + name + " = [";
+  const std::size_t start = text.find(head);
+  REQUIRE(start != std::string::npos);
+  const std::size_t from = start + head.size(), to = text.find(']', from);
   std::string values, entry;
-  std::stringstream in(m[1].str());
+  std::stringstream in(text.substr(from, to - from));
   for (int i = 0; std::getline(in, entry, ','); ++i)
     values += (i ? ", " : "") + fmt::format("{}", f(i, std::stod(entry)));
-  return m.prefix().str() + "\ndefine " + name + " = [" + values + "]" + m.suffix().str();
+  return text.substr(0, from) + values + text.substr(to);
 }
 
 }  // namespace
