@@ -78,6 +78,13 @@ std::function<int()> add_flags(CLI::App& app) {
   app.add_option("--skeleton", c->skeleton,
                  "SKELETON.csv: node_id,parent_id,x,y,z,radius in the cloud's frame");
   app.add_option("--report", c->report, "REPORT.json: what was measured and written");
+  app.add_option("--measurements", c->measurements,
+                 "FILE.csv: the tree's DBH, height, crown base and projection area, volume and "
+                 "branches by order, as a header and one row");
+  app.add_option("--qsm", c->qsm,
+                 "FILE.csv: the skeleton as a cylinder model in TreeQSM's text layout "
+                 "(radius,length,start_x..z,axis_x..z,parent,extension,branch,branch_order,"
+                 "position_in_branch)");
   add_choice<core::Up>(app, "--up", c->read.up, up_axes(),
                        "The cloud's up axis: z (default), y or x");
   app.add_flag("--skip-invalid", c->read.skip_invalid,
@@ -130,6 +137,15 @@ void write_reconstruction(const extract::Reconstruction& r, const core::PointClo
     });
   if (!c.report.empty())
     out.write(c.report, [&] { core::write_file_atomically(c.report, r.report.dump(2) + "\n"); });
+  if (!c.measurements.empty())
+    out.write(c.measurements,
+              [&] { extract::write_measurements_csv(r.measurements, c.cloud, c.measurements); });
+  if (!c.qsm.empty())
+    out.write(c.qsm, [&] {
+      extract::write_qsm_csv(extract::cylinders(r.tree), c.qsm, [&](const Eigen::Vector3d& p) {
+        return core::to_file_frame(cloud, p);
+      });
+    });
   out.keep();
 }
 
@@ -180,6 +196,8 @@ int run_extract(const ExtractCommand& c) {
   check_output("-o", c.output, {c.cloud});
   check_output("--skeleton", c.skeleton, {c.cloud});
   check_output("--report", c.report, {c.cloud});
+  check_output("--measurements", c.measurements, {c.cloud});
+  check_output("--qsm", c.qsm, {c.cloud});
   check_output_folder("--tables", c.tables);
   if (!c.skeleton.empty() && lower_extension(c.skeleton) != ".csv")
     throw UsageError(fmt::format("--skeleton {}: the skeleton is a .csv file", c.skeleton));

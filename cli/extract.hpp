@@ -14,7 +14,7 @@
 namespace lsys::cli {
 
 struct ExtractCommand {
-  std::string cloud, output, tables, skeleton, report;
+  std::string cloud, output, tables, skeleton, report, measurements, qsm;
   extract::Mode mode = extract::Mode::Compact;
   core::ReadOptions read;
   extract::Options options;

@@ -27,6 +27,7 @@ add_executable(lsys_tests
   extractor/topology_test.cpp
   extractor/emit_test.cpp
   extractor/compact_test.cpp
+  extractor/measure_test.cpp
   extractor/skeletonize_test.cpp
   extractor/refine_test.cpp
   extractor/section_test.cpp)

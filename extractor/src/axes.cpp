@@ -50,6 +50,7 @@ Axis piece(const Axis& a, std::size_t i, std::size_t j) {
     out.points.push_back(a.points[k]);
     out.arc.push_back(a.arc[k] - a.arc[i]);
     out.radius.push_back(a.radius[k]);
+    out.nodes.push_back(a.nodes[k]);
   }
   return out;
 }
@@ -93,6 +94,7 @@ std::vector<Axis> axes_of(const Tree& tree) {
         a.arc.push_back(a.points.empty() ? 0 : a.arc.back() + (p - a.points.back()).norm());
         a.points.push_back(p);
         a.radius.push_back(tree.skeleton[s].radius);
+        a.nodes.push_back(s);
       }
       if (tree.nodes[c].children.empty()) break;
       const std::size_t m = main_child(tree, carried, c);

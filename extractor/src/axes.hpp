@@ -20,6 +20,7 @@ struct Axis {
   std::vector<Eigen::Vector3d> points;  // its skeleton nodes, relative to the root
   std::vector<double> arc;              // arc length at each point, from 0
   std::vector<double> radius;           // radius at each point (its incoming segment's)
+  std::vector<std::size_t> nodes;       // the skeleton node of each point
   double carried = 0;                   // its length and its descendants'
   std::vector<std::size_t> children;    // axes that start on it, by position
   std::size_t origin = 0;               // split_axes: the axis it is a piece of

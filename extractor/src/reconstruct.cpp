@@ -146,7 +146,9 @@ Reconstruction reconstruct(const core::PointCloud& cloud, const ReconstructOptio
     r.forks += n.children.size() >= 2;
     r.layers = std::max(r.layers, n.layer);
   }
+  r.measurements = measure(r.tree, cloud);
   r.report = report(cloud, o, r);
+  r.report["tree"] = to_json(r.measurements);
   progress("regrowing", kRegrow);
   const ir::Program grammar = compiled(r.text);
   Json grown = o.mode == Mode::Exact

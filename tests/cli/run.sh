@@ -208,7 +208,11 @@ contains "compare names the grammar and the seed" "$tmp/err" "nothing.lsys: seed
 
 # extract
 expect "scan a tree to extract" 0 "$lsys" scan "$src/bench/trees/sympodial.lsys" -n 5 --angular-step 0.08 --noise 0.002 --tube-sides 24 -o "$tmp/t.ply" --truth "$tmp/t.csv"
-expect "extract compact" 0 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.lsys" --skeleton "$tmp/tx.csv" --tables "$tmp/tables" --report "$tmp/t.json"
+expect "extract compact" 0 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.lsys" --skeleton "$tmp/tx.csv" --tables "$tmp/tables" --report "$tmp/t.json" --measurements "$tmp/tm.csv" --qsm "$tmp/tq.csv"
+same "measurements header" "$(head -1 "$tmp/tm.csv")" "source,dbh,dbh_residual,height,crown_base,crown_projection_area,volume_total,volume_trunk,volume_branches,branch_count_by_order,length_by_order"
+same "measurements: one row" "$(wc -l <"$tmp/tm.csv")" "2"
+same "qsm header" "$(head -1 "$tmp/tq.csv")" "radius,length,start_x,start_y,start_z,axis_x,axis_y,axis_z,parent,extension,branch,branch_order,position_in_branch"
+same "qsm: a cylinder per skeleton edge" "$(($(wc -l <"$tmp/tq.csv") - 1))" "$(($(wc -l <"$tmp/tx.csv") - 2))"
 contains "extract summary" "$tmp/err" "forks"
 expect "extracted compact grammar checks clean" 0 "$lsys" check "$tmp/t.lsys"
 same "extracted compact grammar has no diagnostics" "$(cat "$tmp/out" "$tmp/err")" ""
@@ -234,6 +238,9 @@ assert f["stations"] == 3 and [s["seed"] for s in f["seeds"]] == [1, 2, 3], f
 m = f["mean"]
 assert 0.9 < m["height_ratio"] < 1.1 and 0.8 < m["crown_width_ratio"] < 1.2, m
 assert m["iou_3d"] > 0.3 and m["silhouette_iou"]["mean"] > 0.6 and m["profile_correlation"] > 0.8, m
+t = d["tree"]
+assert 0 < t["volume"]["trunk"] < t["volume"]["total"] and t["height"]["value"] > 0, t
+assert all("method" in v for v in t.values()), t
 PY
 expect "extract exact" 0 "$lsys" extract "$tmp/t.ply" -o "$tmp/te.lsys" --mode exact --report "$tmp/te.json" --slicing height
 expect "extracted exact grammar checks clean" 0 "$lsys" check "$tmp/te.lsys"

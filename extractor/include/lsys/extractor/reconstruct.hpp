@@ -14,6 +14,7 @@
 #include "lsys/core/point_cloud.hpp"
 #include "lsys/core/skeleton.hpp"
 #include "lsys/extractor/emit.hpp"
+#include "lsys/extractor/measure.hpp"
 #include "lsys/extractor/skeletonize.hpp"
 #include "lsys/extractor/tree.hpp"
 
@@ -32,9 +33,10 @@ struct Reconstruction {
   Tree tree;  // the fine skeleton and its topology, in the cloud's working frame
   Stats stats;
   Grammar grammar;
-  std::string text;       // the grammar as the canonical printer writes it
-  std::size_t forks = 0;  // topological nodes with two or more children
-  int layers = 0;         // topological layers
+  std::string text;           // the grammar as the canonical printer writes it
+  Measurements measurements;  // the report's "tree"
+  std::size_t forks = 0;      // topological nodes with two or more children
+  int layers = 0;             // topological layers
   // What was read, measured and written, in the order `extract --report` writes it; the
   // caller adds "seconds".
   nlohmann::ordered_json report;
