@@ -19,6 +19,7 @@ using Json = nlohmann::ordered_json;
 constexpr double kSlice = 0.05;            // half the thickness of the DBH slice
 constexpr double kCrownShare = 0.02;       // the crown starts at a branch carrying this share
 constexpr std::size_t kCirclePoints = 10;  // fewer points in the slice give no DBH
+constexpr double kNearStem = 1.5;          // times the slice's median distance from the stem
 constexpr int kTrims = 5;                  // rounds of the circle's trimming
 constexpr double kExact = 1e-3;  // off the circle by less than this share of its radius: on it
 
@@ -88,6 +89,16 @@ void measure_dbh(const Tree& tree, const core::PointCloud& cloud, const Axis& st
         (p - centre).head<2>().norm() <= reach)
       slice.push_back(p.head<2>());
   }
+  if (slice.size() < kCirclePoints) return;
+  // Most of the slice is the stem's surface: points beyond 1.5 times their median distance
+  // from the skeleton's stem are a branch's or a leaf's.
+  std::vector<double> distance;
+  for (const Eigen::Vector2d& p : slice) distance.push_back((p - centre.head<2>()).norm());
+  const auto mid = distance.begin() + static_cast<std::ptrdiff_t>(distance.size() / 2);
+  std::nth_element(distance.begin(), mid, distance.end());
+  const double near = kNearStem * *mid;
+  std::erase_if(slice,
+                [&](const Eigen::Vector2d& p) { return (p - centre.head<2>()).norm() > near; });
   m.dbh_points = slice.size();
   if (slice.size() < kCirclePoints) return;
   // Trimmed: points of a branch or a leaf beside the stem are dropped, a few times, when they

@@ -3,7 +3,6 @@
 // points, with one limb from z = 2 to (0.5, 0, 2.25) of radius 0.05.
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
