@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "emit_support.hpp"
 #include "lsys/compiler/compile.hpp"
@@ -115,13 +116,12 @@ std::vector<ast::Statement> envelope(const CompactStatistics::Envelope& e) {
 
 // The decomposition passes a step needs: one per limb that starts in one piece, and one more.
 int depth(const CompactStatistics& f) {
+  std::map<std::pair<int, long>, int> per_piece;  // limbs by parent and piece of it
   int most = 0;
-  for (std::size_t k = 0; k < f.limbs.size(); ++k) {
-    std::map<long, int> per_piece;
-    for (const CompactStatistics::Limb& l : f.limbs)
-      if (l.parent == static_cast<int>(k))
-        most = std::max(most, ++per_piece[static_cast<long>(std::ceil(l.position / f.unit))]);
-  }
+  for (const CompactStatistics::Limb& l : f.limbs)
+    if (l.parent >= 0)
+      most = std::max(most,
+                      ++per_piece[{l.parent, static_cast<long>(std::ceil(l.position / f.unit))}]);
   return most + 1;
 }
 

@@ -10,6 +10,7 @@
 
 #include "axes.hpp"
 #include "lsys/core/files.hpp"
+#include "section.hpp"
 
 namespace lsys::extract {
 namespace {
@@ -94,9 +95,7 @@ void measure_dbh(const Tree& tree, const core::PointCloud& cloud, const Axis& st
   // from the skeleton's stem are a branch's or a leaf's.
   std::vector<double> distance;
   for (const Eigen::Vector2d& p : slice) distance.push_back((p - centre.head<2>()).norm());
-  const auto mid = distance.begin() + static_cast<std::ptrdiff_t>(distance.size() / 2);
-  std::nth_element(distance.begin(), mid, distance.end());
-  const double near = kNearStem * *mid;
+  const double near = kNearStem * median(distance);
   std::erase_if(slice,
                 [&](const Eigen::Vector2d& p) { return (p - centre.head<2>()).norm() > near; });
   m.dbh_points = slice.size();
@@ -121,6 +120,33 @@ void measure_dbh(const Tree& tree, const core::PointCloud& cloud, const Axis& st
   m.dbh = 2 * c.radius;
   m.dbh_residual = rms;
   m.dbh_points = slice.size();
+}
+
+// One cylinder a skeleton edge, axis by axis (the stem first), each along its axis.
+std::vector<QsmCylinder> cylinders_of(const Tree& tree, const std::vector<Axis>& axes) {
+  std::vector<QsmCylinder> out;
+  std::vector<std::size_t> ending(tree.skeleton.size(), 0);  // the cylinder ending at a node
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    const Axis& a = axes[k];
+    for (std::size_t i = 1; i < a.nodes.size(); ++i) {
+      const core::SkeletonNode &from = tree.skeleton[a.nodes[i - 1]],
+                               &to = tree.skeleton[a.nodes[i]];
+      QsmCylinder c;
+      const Eigen::Vector3d d = to.position - from.position;
+      c.radius = to.radius;
+      c.length = d.norm();
+      c.start = from.position;
+      if (c.length > 0) c.axis = d / c.length;
+      c.parent = ending[a.nodes[i - 1]];
+      c.branch = k + 1;
+      c.branch_order = a.order;
+      c.position_in_branch = i;
+      out.push_back(c);
+      ending[a.nodes[i]] = out.size();
+      if (i > 1) out[out.size() - 2].extension = out.size();
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -150,7 +176,7 @@ Measurements measure(const Tree& tree, const core::PointCloud& cloud) {
     if (p.z() - foot.z() >= m.crown_base.value_or(0)) crown.push_back(p.head<2>());
   }
   m.crown_projection_area = hull_area(std::move(crown));
-  for (const QsmCylinder& c : cylinders(tree)) {
+  for (const QsmCylinder& c : cylinders_of(tree, axes)) {
     const double v = M_PI * c.radius * c.radius * c.length;
     (c.branch == 1 ? m.volume_trunk : m.volume_branches) += v;
   }
@@ -159,30 +185,7 @@ Measurements measure(const Tree& tree, const core::PointCloud& cloud) {
 }
 
 std::vector<QsmCylinder> cylinders(const Tree& tree) {
-  std::vector<QsmCylinder> out;
-  std::vector<std::size_t> ending(tree.skeleton.size(), 0);  // the cylinder ending at a node
-  const std::vector<Axis> axes = axes_of(tree);
-  for (std::size_t k = 0; k < axes.size(); ++k) {
-    const Axis& a = axes[k];
-    for (std::size_t i = 1; i < a.nodes.size(); ++i) {
-      const core::SkeletonNode &from = tree.skeleton[a.nodes[i - 1]],
-                               &to = tree.skeleton[a.nodes[i]];
-      QsmCylinder c;
-      const Eigen::Vector3d d = to.position - from.position;
-      c.radius = to.radius;
-      c.length = d.norm();
-      c.start = from.position;
-      if (c.length > 0) c.axis = d / c.length;
-      c.parent = ending[a.nodes[i - 1]];
-      c.branch = k + 1;
-      c.branch_order = a.order;
-      c.position_in_branch = i;
-      out.push_back(c);
-      ending[a.nodes[i]] = out.size();
-      if (i > 1) out[out.size() - 2].extension = out.size();
-    }
-  }
-  return out;
+  return cylinders_of(tree, axes_of(tree));
 }
 
 Json to_json(const Measurements& m) {

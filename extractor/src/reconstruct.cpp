@@ -68,8 +68,7 @@ Json fidelity(const ir::Program& p, const core::PointCloud& cloud, const Tree& t
 
 // Grows the exact grammar and compares the turtle's skeleton with the extracted one (moved
 // so that its root is at the origin, where the grammar grows from).
-Json regrowth(const ir::Program& program, const Tree& tree, double tol) {
-  const ir::Program& p = program;
+Json regrowth(const ir::Program& p, const Tree& tree, double tol) {
   grow::Options o;
   o.derive.steps = p.derivation_length;
   const grow::Grown r = grow::grow(p, o);

@@ -69,6 +69,15 @@ Extent extent(const geom::Geometry& g) {
   return e;
 }
 
+// The end of a segment drawn farthest along coordinate `axis` (0: x, 2: z), the origin if
+// none is beyond it.
+Eigen::Vector3d farthest(const geom::Geometry& g, int axis) {
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  for (const geom::Segment& s : g.segments)
+    if (s.end[axis] > best[axis]) best = s.end;
+  return best;
+}
+
 Extent grown(const std::string& text, CompileOptions o = {}) {
   Compilation c = compile_source("edited.lsys", text, o);
   INFO(diagnostics_text(c));
@@ -121,13 +130,8 @@ TEST_CASE("compact: a stem and a limb, worked out by hand") {
   CHECK(p.derivation_length == 4);
 
   const geom::Geometry grown = regrow(p, p.derivation_length);
-  Eigen::Vector3d top = Eigen::Vector3d::Zero(), tip = top;
-  for (const geom::Segment& s : grown.segments) {
-    if (s.end.z() > top.z()) top = s.end;
-    if (s.end.x() > tip.x()) tip = s.end;
-  }
-  CHECK((top - Eigen::Vector3d(0, 0, 4)).norm() < 1e-5);
-  CHECK((tip - Eigen::Vector3d(1, 0, 3)).norm() < 1e-5);
+  CHECK((farthest(grown, 2) - Eigen::Vector3d(0, 0, 4)).norm() < 1e-5);
+  CHECK((farthest(grown, 0) - Eigen::Vector3d(1, 0, 3)).norm() < 1e-5);
   // Two steps: half the stem, and the limb not yet started.
   const Extent young = extent(regrow(p, 2));
   CHECK(young.height == doctest::Approx(2));
@@ -166,11 +170,8 @@ TEST_CASE("compact: a limb that curves regrows as the arc it was measured on") {
   CHECK(s.limbs[1].bend == doctest::Approx(60 / (2 * M_PI / 3)).epsilon(0.02));
   CHECK(std::abs(s.limbs[1].twist) == doctest::Approx(180).epsilon(0.01));
   const ir::Program p = clean(lsys::extract::text(compact_grammar(s, kFrom)));
-  Eigen::Vector3d tip = Eigen::Vector3d::Zero();
-  for (const geom::Segment& seg : regrow(p, p.derivation_length).segments)
-    if (seg.end.x() > tip.x()) tip = seg.end;
-  const Eigen::Vector3d end = t.skeleton[c].position;
-  CHECK((tip - end).norm() < 0.02);
+  const Eigen::Vector3d tip = farthest(regrow(p, p.derivation_length), 0);
+  CHECK((tip - t.skeleton[c].position).norm() < 0.02);
 }
 
 TEST_CASE("compact: the axes that carry the most are the limbs, a table's worth") {
@@ -213,10 +214,7 @@ TEST_CASE("compact: a kinked stem becomes limbs that continue one another") {
   CHECK(s.limbs[0].length == doctest::Approx(3));
   CHECK(s.limbs[1].angle == doctest::Approx(60));
   const ir::Program p = clean(lsys::extract::text(compact_grammar(s, kFrom)));
-  Eigen::Vector3d top = Eigen::Vector3d::Zero();
-  for (const geom::Segment& seg : regrow(p, p.derivation_length).segments)
-    if (seg.end.x() > top.x()) top = seg.end;
-  CHECK((top - t.skeleton[k].position).norm() < 1e-4);
+  CHECK((farthest(regrow(p, p.derivation_length), 0) - t.skeleton[k].position).norm() < 1e-4);
 }
 
 TEST_CASE("compact: editing a table or a define changes the tree as it says") {
