@@ -6,6 +6,7 @@ add_executable(lsys_tests
   grammar/grammar_test.cpp
   grammar/tables_test.cpp
   compiler/diagnostics_test.cpp
+  compiler/source_diagnostics_test.cpp
   compiler/printer_test.cpp
   derive/derive_test.cpp
   derive/context_test.cpp
