@@ -31,10 +31,11 @@ add_executable(lsys_tests
   extractor/measure_test.cpp
   extractor/skeletonize_test.cpp
   extractor/refine_test.cpp
+  extractor/taper_test.cpp
   extractor/section_test.cpp)
 target_link_libraries(lsys_tests PRIVATE lsys::compiler lsys::derive lsys::grammar lsys::turtle lsys::grow
   lsys::core lsys::mesh lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor doctest::doctest fmt::fmt nlohmann_json::nlohmann_json lsys_warnings)
-# refine_test and section_test reach the extractor's internal steps.
+# refine_test, section_test and taper_test reach the extractor's internal steps.
 target_include_directories(lsys_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/extractor/src)
 target_compile_definitions(lsys_tests PRIVATE
   LSYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -110,6 +110,19 @@ Json report(const core::PointCloud& cloud, const ReconstructOptions& o, const Re
   report["sections"] = {{"fitted", stats.sections},
                         {"closed_contours", stats.closed},
                         {"pruned_twigs", stats.pruned}};
+  const Taper& t = stats.taper;
+  report["radii"] = {
+      {"model", t.fitted ? "r = a * sqrt(L), L the length of skeleton a node carries" : "none"},
+      {"a", t.a},
+      {"fitted_nodes", t.fitted_nodes},
+      {"scatter", stats.scatter},
+      {"resolved", t.resolved},
+      {"bounded_nodes", t.bounded},
+      {"method",
+       "the pipe model (a branch's area in proportion to the length it carries), its a fitted "
+       "to the sections of at least 4 point spacings; a section thinner than what the cloud "
+       "resolves (twice the points' scatter about the thick branches) takes at most the "
+       "model's radius; none thicker than its parent"}};
   report["topology"] = topology(r.tree, r.layers);
   const std::size_t nodes = r.tree.skeleton.size();
   report["grammar"] = {

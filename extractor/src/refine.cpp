@@ -289,33 +289,32 @@ constexpr double kMinTwigLayers = 0.8;
 // layers away (a fork's arms merged over a layer or two below it).
 constexpr std::size_t kForkSpan = 4;
 constexpr double kForkShiftLayers = 2;
-// Smoothing: three binomial passes, radii measured from 4 spacings (a section with points
-// enough that noise does not inflate it).
+// Smoothing: three binomial passes.
 constexpr int kSmoothIterations = 3;
-constexpr double kMeasuredSpacings = 4;
 // Tips straightened along the line through the 4 nodes before them.
 constexpr std::size_t kTipSpan = 4;
 // Stretches refitted over 2.5 layers (a few sections either side of a node).
 constexpr double kStretchLayers = 2.5;
 
-std::size_t refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground, double zmin,
-                            const Scales& scales, const core::PointCloud& cloud,
-                            const std::vector<std::uint32_t>& kept, unsigned threads) {
+Refined refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground, double zmin,
+                        const Scales& scales, const core::PointCloud& cloud,
+                        const std::vector<std::uint32_t>& kept, unsigned threads) {
   // The root goes down its axis to the lowest point of the stem.
   if (s.size() > 1) {
     const auto kids = child_lists(s);
     const Vec a = (s[kids[0].empty() ? 0 : kids[0].front()].position - s[0].position).normalized();
     if (a.z() > kMinRootRise) s[0].position -= a * ((above(ground, s[0].position) - zmin) / a.z());
   }
-  const std::size_t pruned = prune_twigs(s, kMinTwigLayers * scales.interval);
+  Refined out;
+  out.pruned = prune_twigs(s, kMinTwigLayers * scales.interval);
   place_forks(s, kForkSpan, kForkShiftLayers * scales.interval);
   smooth(s, kSmoothIterations, kMeasuredSpacings * scales.spacing);
   straighten_tips(s, kTipSpan);
-  refit_stretches(
+  out.scatter = refit_stretches(
       s, cloud.points, kept,
       {kMeasuredSpacings * scales.spacing, scales.spacing, kStretchLayers * scales.interval},
       threads);
-  return pruned;
+  return out;
 }
 
 }  // namespace lsys::extract

@@ -48,15 +48,17 @@ void straighten_tips(std::vector<core::SkeletonNode>& s, std::size_t span);
 //   points moves onto the cylinder's axis, when the cylinder's radius is within a factor 2
 //   of the node's and the move is at most the node's radius.
 // The radii then take running medians along the chains again, each no thicker than the
-// largest of its ten nearest ancestors.
+// largest of its ten nearest ancestors. Returns the scan's noise: the median over the thick
+// nodes of their points' robust scatter about their cylinders (0 when no thick node fitted).
 struct StretchFit {
   double measured = 0, spacing = 0, window = 0;
   double turn = 25 * std::numbers::pi / 180;  // radians
   std::size_t min_points = 10;
 };
-void refit_stretches(std::vector<core::SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
-                     const std::vector<std::uint32_t>& points, const StretchFit& o,
-                     unsigned threads);
+double refit_stretches(std::vector<core::SkeletonNode>& s,
+                       const std::vector<Eigen::Vector3f>& cloud,
+                       const std::vector<std::uint32_t>& points, const StretchFit& o,
+                       unsigned threads);
 
 // The children of every node.
 std::vector<std::vector<std::size_t>> child_lists(const std::vector<core::SkeletonNode>& s);

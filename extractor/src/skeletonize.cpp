@@ -4,8 +4,8 @@
 // stems' axes, or height) → layers → clusters per layer (cross-sections) → a tree over the
 // clusters, with gaps that cut a thick branch bridged → fitted sections, with arcs of one stem
 // joined and the sections of arms merged above their fork split among them → pruning of
-// spurious twigs, fork placement, smoothing and straightened tips. The stages are in
-// stages.hpp, one a file.
+// spurious twigs, fork placement, smoothing and straightened tips → radii bounded by the
+// tree's own pipe model. The stages are in stages.hpp, one a file.
 #include "lsys/extractor/skeletonize.hpp"
 
 #include <algorithm>
@@ -24,6 +24,11 @@ constexpr std::size_t kMinPoints = 10;
 // The graph's reach for sparse voxels (thin twigs, far from the scanner): 1.5 layers, so that
 // a twig's points a layer apart are joined.
 constexpr double kSparseReachLayers = 1.5;
+
+// A radius the cloud resolves: twice the points' scatter about the thick branches' surface.
+// Thinner, the section's width is the noise's (a twig of any radius below it fits about as
+// wide).
+constexpr double kResolvedScatters = 2;
 
 // Layers, their clusters and the clusters' tree, from the distances of `r`.
 Slices slice(const Voxels& vox, const Graph& graph, const Reach& r, const Plane& ground,
@@ -79,8 +84,12 @@ Tree skeletonize(const core::PointCloud& cloud, const Options& options, Stats* s
   st.sections = fine.sections, st.closed = fine.closed;
   progress("pruning", 0.9);
   fine.tree.points = kept_points(vox, removed);
-  st.pruned =
+  const Refined refined =
       refine_skeleton(fine.tree.skeleton, ground, r.zmin, scales, cloud, fine.tree.points, threads);
+  st.pruned = refined.pruned;
+  st.scatter = refined.scatter;
+  st.taper = correct_radii(fine.tree.skeleton, kMeasuredSpacings * scales.spacing,
+                           kResolvedScatters * refined.scatter);
   progress("done", 1.0);
   return std::move(fine.tree);
 }

@@ -18,6 +18,7 @@
 //   fit_sections       sections.cpp   clusters → the fine skeleton at their fitted sections
 //   refine_skeleton    refine.cpp     the fine skeleton pruned, its forks placed, smoothed,
 //                                     stretches refitted (stretches.cpp)
+//   correct_radii      taper.cpp      radii bounded by the tree's fitted pipe model
 #pragma once
 
 #include <cstddef>
@@ -195,9 +196,23 @@ std::vector<std::uint32_t> kept_points(const Voxels& vox, const std::vector<char
 
 // The fine skeleton refined: the root taken down its axis to the stem's lowest point
 // (`zmin` above `ground`), spurious twigs pruned, forks placed, smoothed, tips straightened
-// and stretches refitted to the `kept` points of `cloud`. Returns the twigs pruned.
-std::size_t refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground, double zmin,
-                            const Scales& scales, const core::PointCloud& cloud,
-                            const std::vector<std::uint32_t>& kept, unsigned threads);
+// and stretches refitted to the `kept` points of `cloud`: the twigs pruned and the scan's
+// noise about the thick branches (refit_stretches).
+struct Refined {
+  std::size_t pruned = 0;
+  double scatter = 0;
+};
+Refined refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground, double zmin,
+                        const Scales& scales, const core::PointCloud& cloud,
+                        const std::vector<std::uint32_t>& kept, unsigned threads);
+
+// Radii measured from 4 spacings: a section with points enough that noise does not inflate
+// it.
+inline constexpr double kMeasuredSpacings = 4;
+
+// Every radius bounded by the tree's own radius model, fitted to the nodes of radius at least
+// `measured`; the nodes thinner than `resolved` are the ones the cloud cannot resolve
+// (taper.cpp).
+Taper correct_radii(std::vector<core::SkeletonNode>& s, double measured, double resolved);
 
 }  // namespace lsys::extract

@@ -192,18 +192,35 @@ void stretch_around(const std::vector<core::SkeletonNode>& s,
   }
 }
 
+// The robust scatter (1.4826 median absolute deviations) of the points' distances from the
+// cylinder's surface, reordering `off`.
+double scatter_about(const std::vector<Vec>& pts, const Cylinder& c, std::vector<double>& off) {
+  off.clear();
+  for (const Vec& p : pts) off.push_back(c.distance(p) - c.radius);
+  const double mid = median(off);
+  for (double& f : off) f = std::abs(f - mid);
+  return kMadToDeviation * median(off);
+}
+
 // A thick branch's sections sit off its axis where they hold part of its ring (one side
-// shaded, or arms meeting at a fork): node `at` moves onto the cylinder's axis. NaN when it
-// stays.
-Vec onto_axis(const std::vector<Vec>& pts, const Vec& mean, const Vec& axis,
-              const core::SkeletonNode& at, double spacing) {
-  const Vec stay = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
+// shaded, or arms meeting at a fork): node `at` moves onto the cylinder's axis (`onto`, NaN
+// when it stays), and the points' scatter about the cylinder is the scan's noise there
+// (`scatter`, NaN when the cylinder fits something else).
+struct OntoAxis {
+  Vec onto = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
+  double scatter = std::numeric_limits<double>::quiet_NaN();
+};
+OntoAxis onto_axis(const std::vector<Vec>& pts, const Vec& mean, const Vec& axis,
+                   const core::SkeletonNode& at, double spacing, std::vector<double>& off) {
+  OntoAxis out;
   Cylinder c{mean, axis, at.radius};
   if (!refine_cylinder(pts, c, kSoftL1Spacings * spacing, kCylinderSteps) ||
       c.radius < at.radius / kThickRadiusFactor || c.radius > kThickRadiusFactor * at.radius)
-    return stay;
+    return out;
+  out.scatter = scatter_about(pts, c, off);
   const Vec onto = c.foot(at.position);
-  return (onto - at.position).norm() <= at.radius ? onto : stay;
+  if ((onto - at.position).norm() <= at.radius) out.onto = onto;
+  return out;
 }
 
 // A thin node's radius from the cylinder through the stretch's points, 0 when it keeps its
@@ -216,11 +233,7 @@ double thin_radius(const std::vector<Vec>& pts, const Vec& axis, const core::Ske
   for (const Vec& p : pts) centroid += p;
   Cylinder c{centroid / static_cast<double>(pts.size()), axis, at.radius};
   if (!refine_cylinder(pts, c, kSoftL1Spacings * spacing, kCylinderSteps)) return 0;
-  off.clear();
-  for (const Vec& p : pts) off.push_back(c.distance(p) - c.radius);
-  const double mid = median(off);
-  for (double& f : off) f = std::abs(f - mid);
-  const double scatter = kMadToDeviation * median(off);
+  const double scatter = scatter_about(pts, c, off);
   const double r = std::sqrt(std::max(c.radius * c.radius - scatter * scatter,
                                       c.radius * c.radius / (kMaxShrink * kMaxShrink)));
   return r > kThinMin * at.radius && r < kThinMax * at.radius ? r : 0;
@@ -228,17 +241,18 @@ double thin_radius(const std::vector<Vec>& pts, const Vec& axis, const core::Ske
 
 }  // namespace
 
-void refit_stretches(std::vector<core::SkeletonNode>& s, const std::vector<Eigen::Vector3f>& cloud,
-                     const std::vector<std::uint32_t>& points, const StretchFit& o,
-                     unsigned threads) {
+double refit_stretches(std::vector<core::SkeletonNode>& s,
+                       const std::vector<Eigen::Vector3f>& cloud,
+                       const std::vector<std::uint32_t>& points, const StretchFit& o,
+                       unsigned threads) {
   const std::size_t n = s.size();
-  if (n < 2) return;
+  if (n < 2) return 0;
   const auto children = child_lists(s);
   const auto thin = [&](std::size_t i) { return s[i].radius < o.measured; };
   const EdgePoints e = edge_points(s, cloud, points, o, threads);
   const double straight = std::cos(o.turn);
   std::vector<double> radius(n, 0);
-  std::vector<Vec> position(n, Vec::Constant(std::numeric_limits<double>::quiet_NaN()));
+  std::vector<OntoAxis> thick(n);
   core::parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end) {
     std::vector<std::size_t> stretch;
     std::vector<Vec> pts, nodes;
@@ -259,18 +273,21 @@ void refit_stretches(std::vector<core::SkeletonNode>& s, const std::vector<Eigen
       if (thin(i))
         radius[i] = thin_radius(pts, axis, s[i], o.spacing, off);
       else
-        position[i] = onto_axis(pts, mean, axis, s[i], o.spacing);
+        thick[i] = onto_axis(pts, mean, axis, s[i], o.spacing, off);
     }
   });
+  std::vector<double> scatter;
   for (std::size_t i = 1; i < n; ++i) {
     if (radius[i] > 0) s[i].radius = radius[i];
-    if (position[i].allFinite()) s[i].position = position[i];
+    if (thick[i].onto.allFinite()) s[i].position = thick[i].onto;
+    if (std::isfinite(thick[i].scatter)) scatter.push_back(thick[i].scatter);
   }
   // Running medians along the chains, each node no thicker than the largest of its ten
   // nearest ancestors (already capped).
   const std::vector<double> medians = chain_medians(s, children);
   s[0].radius = medians[0];
   for (std::size_t i = 1; i < n; ++i) s[i].radius = std::min(medians[i], largest_ancestor(s, i));
+  return scatter.empty() ? 0 : median(scatter);
 }
 
 }  // namespace lsys::extract

@@ -23,6 +23,15 @@ struct Options {
   std::function<void(const std::string& stage, double fraction)> progress;
 };
 
+// The tree's pipe model r = a · sqrt(L), L the length of skeleton a node carries (taper.cpp).
+struct Taper {
+  bool fitted = false;  // false: no section measured well enough to fit a; radii as fitted
+  double a = 0;
+  double resolved = 0;           // radii under it are bounded by the model
+  std::size_t fitted_nodes = 0;  // nodes whose sections fitted a
+  std::size_t bounded = 0;       // nodes whose radius the model or the parent lowered
+};
+
 // What the extraction measured on the way, for the report.
 struct Stats {
   double spacing = 0;  // median distance between neighbouring points
@@ -34,6 +43,8 @@ struct Stats {
   std::size_t sections = 0;          // cross-sections fitted
   std::size_t closed = 0;            // of which closed contours (the rest circle fits)
   std::size_t pruned = 0;            // spurious twigs removed
+  double scatter = 0;                // the points' scatter about the thick branches' surface
+  Taper taper;
 };
 
 // Throws core::CloudError when there is no tree to extract (too few points, no stem).
