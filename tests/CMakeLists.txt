@@ -20,6 +20,7 @@ add_executable(lsys_tests
   render/render_test.cpp
   skeleton/skeleton_test.cpp
   scan/scan_test.cpp
+  scan/leaf_test.cpp
   scan/compare_test.cpp
   scan/fidelity_test.cpp
   core/io_test.cpp

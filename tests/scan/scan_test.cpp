@@ -14,6 +14,7 @@
 #include "lsys/scan/scan.hpp"
 #include "lsys/turtle/skeleton.hpp"
 #include "lsys/turtle/turtle.hpp"
+#include "scan/scene.hpp"
 #include "support.hpp"
 
 namespace {
@@ -22,55 +23,14 @@ using Eigen::Vector3d;
 using lsys::mesh::Mesh;
 using lsys::scan::Cloud;
 using lsys::scan::ScanOptions;
-
-std::uint32_t add_vertex(Mesh& m, const Vector3d& p) {
-  for (int i = 0; i < 3; ++i) {
-    m.positions.push_back(static_cast<float>(p[i]));
-    m.normals.push_back(0);
-    m.colors.push_back(0.5f);
-  }
-  return static_cast<std::uint32_t>(m.vertex_count() - 1);
-}
-
-void add_triangle(Mesh& m, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-  m.indices.insert(m.indices.end(), {a, b, c});
-}
-
-// An open vertical tube around (x, y) from z0 to z1.
-void add_cylinder(Mesh& m, double x, double y, double radius, double z0, double z1, int sides) {
-  const std::uint32_t first = static_cast<std::uint32_t>(m.vertex_count());
-  for (int i = 0; i < sides; ++i) {
-    const double a = 2 * std::numbers::pi * i / sides;
-    add_vertex(m, {x + radius * std::cos(a), y + radius * std::sin(a), z0});
-    add_vertex(m, {x + radius * std::cos(a), y + radius * std::sin(a), z1});
-  }
-  const auto n = static_cast<std::uint32_t>(sides);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t j = (i + 1) % n;
-    add_triangle(m, first + 2 * i, first + 2 * j, first + 2 * j + 1);
-    add_triangle(m, first + 2 * i, first + 2 * j + 1, first + 2 * i + 1);
-  }
-}
-
-void add_box(Mesh& m, const Vector3d& lo, const Vector3d& hi) {
-  const std::uint32_t f = static_cast<std::uint32_t>(m.vertex_count());
-  for (int i = 0; i < 8; ++i)
-    add_vertex(m, {i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()});
-  const std::uint32_t q[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
-                                 {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
-  for (const auto& s : q) {
-    add_triangle(m, f + s[0], f + s[1], f + s[2]);
-    add_triangle(m, f + s[0], f + s[2], f + s[3]);
-  }
-}
+using lsys::test::add_box;
+using lsys::test::add_cylinder;
+using lsys::test::add_quad;
 
 // The quad y = 0, x in [-1, 1], z in [0, 2]: station 0 looks at it from -Y.
 Mesh quad() {
   Mesh m;
-  const std::uint32_t a = add_vertex(m, {-1, 0, 0}), b = add_vertex(m, {1, 0, 0}),
-                      c = add_vertex(m, {1, 0, 2}), d = add_vertex(m, {-1, 0, 2});
-  add_triangle(m, a, b, c);
-  add_triangle(m, a, c, d);
+  add_quad(m, 0, -1, 1, 0, 2);
   return m;
 }
 
@@ -200,10 +160,7 @@ TEST_CASE("scan: mixed pixels lie between an edge and the surface behind it") {
   Mesh m;
   add_cylinder(m, 0, 0, 0.1, 0.5, 1.5, 64);
   // A wall behind the cylinder (seen from station 0 at -Y), filling its silhouette.
-  const std::uint32_t a = add_vertex(m, {-1, 1, 0}), b = add_vertex(m, {1, 1, 0}),
-                      c = add_vertex(m, {1, 1, 2}), d = add_vertex(m, {-1, 1, 2});
-  add_triangle(m, a, b, c);
-  add_triangle(m, a, c, d);
+  add_quad(m, 1, -1, 1, 0, 2);
   ScanOptions o = one_station();
   auto between = [](const Cloud& cl) {
     std::size_t n = 0;
@@ -218,10 +175,11 @@ TEST_CASE("scan: mixed pixels lie between an edge and the surface behind it") {
   CHECK(between(lsys::scan::scan(m, o)) > 10);
 }
 
-TEST_CASE("scan: the same seed gives the same cloud on 1 and 2 threads") {
-  Mesh m;
+TEST_CASE("scan: the same seed gives the same cloud and labels on 1 and 2 threads") {
+  Mesh m, leaves;
   add_box(m, {-0.5, -0.5, 0}, {0.5, 0.5, 1});
   add_cylinder(m, 0.8, 0.2, 0.05, 0, 1.2, 16);
+  add_quad(leaves, -0.7, -0.3, 0.3, 0.2, 0.8);  // in front of the box, seen from station 0
   ScanOptions o;
   o.angular_step_deg = 0.2;
   o.noise_sigma = 0.01;
@@ -229,17 +187,21 @@ TEST_CASE("scan: the same seed gives the same cloud on 1 and 2 threads") {
   o.mixed_pixels = true;
   o.seed = 42;
   o.threads = 1;
-  const Cloud one = lsys::scan::scan(m, o);
+  const Cloud one = lsys::scan::scan(m, leaves, o);
   o.threads = 2;
-  const Cloud two = lsys::scan::scan(m, o);
-  const Cloud again = lsys::scan::scan(m, o);
+  const Cloud two = lsys::scan::scan(m, leaves, o);
+  const Cloud again = lsys::scan::scan(m, leaves, o);
   REQUIRE(one.size() > 1000);
   CHECK(one.xyz == two.xyz);
   CHECK(one.station == two.station);
+  CHECK(one.leaf == two.leaf);
   CHECK(two.xyz == again.xyz);
+  CHECK(two.leaf == again.leaf);
+  CHECK(std::count(one.leaf.begin(), one.leaf.end(), 1) > 100);  // the quad is seen
+  CHECK(std::count(one.leaf.begin(), one.leaf.end(), 0) > 1000);
   CHECK(one.stats.rays == two.stats.rays);
   o.seed = 43;
-  CHECK(lsys::scan::scan(m, o).xyz != one.xyz);
+  CHECK(lsys::scan::scan(m, leaves, o).xyz != one.xyz);
   for (std::uint32_t s = 0; s < 3; ++s)  // every station sees something
     CHECK(std::count(one.station.begin(), one.station.end(), s) > 100);
 }
@@ -295,10 +257,11 @@ TEST_CASE("scan: the truth skeleton of F F [ + F ] F has one fork") {
                       std::filesystem::directory_iterator()) == 1);
 }
 
-TEST_CASE("scan: clouds are written as binary PLY and as xyz text") {
+TEST_CASE("scan: clouds are written as binary PLY and as xyz text, with their leaf labels") {
   Cloud c;
   c.xyz = {1.5f, -2, 3, 0.25f, 0, 1};
   c.station = {0, 2};
+  c.leaf = {1, 0};
   const auto dir = lsys::test::fresh_dir("scan-cloud");
   const std::string ply = (dir / "c.ply").string(), xyz = (dir / "c.xyz").string();
   lsys::scan::write_cloud(c, ply);
@@ -312,20 +275,31 @@ TEST_CASE("scan: clouds are written as binary PLY and as xyz text") {
   REQUIRE(body != std::string::npos);
   CHECK(text.find("element vertex 2\n") != std::string::npos);
   CHECK(text.find("format binary_little_endian 1.0\n") != std::string::npos);
-  CHECK(text.size() - body - end.size() == 2 * 13);
-  float x = 0;
+  CHECK(text.find("property float z\nproperty uchar station\nproperty uchar leaf\nend_header") !=
+        std::string::npos);
+  // A point: x y z as 4-byte floats, then its station and its label, one byte each.
+  REQUIRE(text.size() - body - end.size() == 2 * 14);
   const char* data = text.data() + body + end.size();
-  std::memcpy(&x, data, 4);  // the test machines are little-endian
-  CHECK(x == 1.5f);
-  CHECK(static_cast<unsigned char>(data[25]) == 2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const char* p = data + 14 * i;
+    float x = 0;
+    std::memcpy(&x, p, 4);  // the test machines are little-endian
+    CHECK(x == c.xyz[3 * i]);
+    CHECK(static_cast<unsigned char>(p[12]) == c.station[i]);
+    CHECK(static_cast<unsigned char>(p[13]) == c.leaf[i]);
+  }
   std::ifstream tin(xyz);
   std::string line;
   std::getline(tin, line);
-  CHECK(line == "1.5 -2 3 0");
+  CHECK(line == "1.5 -2 3 0 1");
   std::getline(tin, line);
-  CHECK(line == "0.25 0 1 2");
+  CHECK(line == "0.25 0 1 2 0");
+  Cloud unlabelled = c;
+  unlabelled.leaf.pop_back();
+  CHECK_THROWS_AS(lsys::scan::write_cloud(unlabelled, xyz), lsys::scan::ScanError);
   CHECK_THROWS_AS(lsys::scan::write_cloud(c, (dir / "c.obj").string()), lsys::scan::ScanError);
-  // Both read back through the readers every command uses.
+  // Both read back through the readers every command uses, which skip the extra property
+  // and columns.
   for (const std::string& path : {ply, xyz}) {
     const lsys::core::PointCloud back = lsys::core::read_cloud(path);
     REQUIRE(back.points.size() == 2);

@@ -1,6 +1,7 @@
-// scan(): one Embree device and scene per call; work items are chunks of rows of one
-// station, traced by a pool of std::threads into per-chunk buffers that are concatenated
-// in (station, row) order, so the cloud does not depend on the thread count.
+// scan(): one Embree device and scene per call, wood and leaves its two geometries; work
+// items are chunks of rows of one station, traced by a pool of std::threads into per-chunk
+// buffers that are concatenated in (station, row) order, so the cloud does not depend on the
+// thread count.
 #include "lsys/scan/scan.hpp"
 
 #include "lsys/core/random.hpp"
@@ -35,22 +36,36 @@ constexpr float kMiss = std::numeric_limits<float>::infinity();
 
 enum Draw : std::uint64_t { kDropout = 0, kNoise = 1 /* and 2 */, kMixed = 3 };
 
+// The geometry IDs of the scene: what a ray hit first.
+enum Part : unsigned { kWood = 0, kLeaves = 1 };
+
 struct Bounds {
   Vector3d min, max;
 };
 
-Bounds mesh_bounds(const mesh::Mesh& m) {
-  if (m.positions.size() < 3 || m.positions.size() % 3 != 0 || m.indices.empty() ||
-      m.indices.size() % 3 != 0)
-    throw ScanError("scan: the mesh has no triangles");
+// Whether a mesh has triangles; a ScanError when its arrays are not whole triples.
+bool has_triangles(const mesh::Mesh& m) {
+  if (m.positions.size() % 3 != 0 || m.indices.size() % 3 != 0)
+    throw ScanError("scan: a mesh's positions or indices do not come in threes");
+  return !m.indices.empty();
+}
+
+// The box around the vertices of those of the two meshes that have triangles.
+Bounds mesh_bounds(const mesh::Mesh& wood, const mesh::Mesh& leaves) {
   Bounds b{Vector3d::Constant(std::numeric_limits<double>::infinity()),
            Vector3d::Constant(-std::numeric_limits<double>::infinity())};
-  for (std::size_t i = 0; i < m.positions.size(); i += 3) {
-    const Vector3d p(m.positions[i], m.positions[i + 1], m.positions[i + 2]);
-    if (!p.allFinite()) throw ScanError("scan: the mesh has a vertex that is not finite");
-    b.min = b.min.cwiseMin(p);
-    b.max = b.max.cwiseMax(p);
+  bool any = false;
+  for (const mesh::Mesh* m : {&wood, &leaves}) {
+    if (!has_triangles(*m)) continue;
+    any = true;
+    for (std::size_t i = 0; i < m->positions.size(); i += 3) {
+      const Vector3d p(m->positions[i], m->positions[i + 1], m->positions[i + 2]);
+      if (!p.allFinite()) throw ScanError("scan: the mesh has a vertex that is not finite");
+      b.min = b.min.cwiseMin(p);
+      b.max = b.max.cwiseMax(p);
+    }
   }
+  if (!any || !b.min.allFinite()) throw ScanError("scan: the mesh has no triangles");
   return b;
 }
 
@@ -154,13 +169,12 @@ void check_device(RTCDevice d, const char* what) {
     throw ScanError(fmt::format("scan: Embree failed to {} (error {})", what, static_cast<int>(e)));
 }
 
-ScenePtr build_scene(RTCDevice device, const mesh::Mesh& m) {
+// The mesh as the scene's geometry `part`; nothing when it has no triangles.
+void attach(RTCDevice device, RTCScene scene, const mesh::Mesh& m, Part part) {
+  if (!has_triangles(m)) return;
   const std::size_t nv = m.vertex_count(), nt = m.triangle_count();
   for (std::uint32_t i : m.indices)
     if (i >= nv) throw ScanError("scan: the mesh has an index past its vertices");
-  ScenePtr scene(rtcNewScene(device));
-  check_device(device, "create a scene");
-  rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   check_device(device, "create a geometry");
   // Embree's own buffers are padded so that it may read the last vertex as 16 bytes.
@@ -176,15 +190,30 @@ ScenePtr build_scene(RTCDevice device, const mesh::Mesh& m) {
   std::copy(m.positions.begin(), m.positions.end(), v);
   std::copy(m.indices.begin(), m.indices.end(), t);
   rtcCommitGeometry(geometry);
-  rtcAttachGeometry(scene.get(), geometry);
+  rtcAttachGeometryByID(scene, geometry, part);
   rtcReleaseGeometry(geometry);
+  check_device(device, "attach a mesh");
+}
+
+ScenePtr build_scene(RTCDevice device, const mesh::Mesh& wood, const mesh::Mesh& leaves) {
+  ScenePtr scene(rtcNewScene(device));
+  check_device(device, "create a scene");
+  rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
+  attach(device, scene.get(), wood, kWood);
+  attach(device, scene.get(), leaves, kLeaves);
   rtcCommitScene(scene.get());
   check_device(device, "build the scene");
   return scene;
 }
 
-// Traces one row: the hit distance of every column, kMiss where the ray hits nothing.
-void trace_row(RTCScene scene, const Grid& g, int row, float* t) {
+// What a ray hit first: its distance (kMiss where it hits nothing) and which part.
+struct Hit {
+  float range = kMiss;
+  unsigned part = RTC_INVALID_GEOMETRY_ID;
+};
+
+// Traces one row: the first hit of every column.
+void trace_row(RTCScene scene, const Grid& g, int row, Hit* hits) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -212,7 +241,9 @@ void trace_row(RTCScene scene, const Grid& g, int row, float* t) {
     }
     rtcIntersect16(valid, scene, &context, &rh);
     for (int i = 0; i < n; ++i)
-      t[c0 + i] = rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ? kMiss : rh.ray.tfar[i];
+      hits[c0 + i] = rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID
+                         ? Hit{}
+                         : Hit{rh.ray.tfar[i], rh.hit.geomID[i]};
   }
 }
 
@@ -220,19 +251,25 @@ struct Item {
   int station, row0, row1;
 };
 
+// The points of one item: coordinates and leaf labels.
+struct Chunk {
+  std::vector<float> xyz;
+  std::vector<std::uint8_t> leaf;
+};
+
 struct Worker {
   RTCScene scene;
   const std::vector<Grid>& grids;
   const std::vector<Item>& items;
   const ScanOptions& o;
-  std::vector<std::vector<float>>& out;
+  std::vector<Chunk>& out;
   std::atomic<std::size_t>& next;
   std::atomic<std::uint64_t>& points;
   std::atomic<std::uint64_t>& rays;
   std::atomic<bool>& stop;
 
   void run() {
-    std::vector<float> t;
+    std::vector<Hit> t;
     std::uint64_t traced = 0;
     for (std::size_t k; !stop.load(std::memory_order_relaxed) && (k = next++) < items.size();) {
       const Item& it = items[k];
@@ -240,17 +277,17 @@ struct Worker {
       const int halo = o.mixed_pixels ? 1 : 0;
       const int first = std::max(0, it.row0 - halo), last = std::min(g.rows, it.row1 + halo);
       const std::size_t cols = static_cast<std::size_t>(g.cols);
-      t.assign(static_cast<std::size_t>(last - first) * cols, kMiss);
+      t.assign(static_cast<std::size_t>(last - first) * cols, Hit{});
       for (int r = first; r < last; ++r)
         trace_row(scene, g, r, t.data() + static_cast<std::size_t>(r - first) * cols);
       traced += static_cast<std::uint64_t>(last - first) * cols;
-      std::vector<float>& xyz = out[k];
+      std::vector<float>& xyz = out[k].xyz;
       for (int r = it.row0; r < it.row1; ++r)
         for (int c = 0; c < g.cols; ++c) {
-          auto at = [&](int rr, int cc) {
+          auto at = [&](int rr, int cc) -> const Hit& {
             return t[static_cast<std::size_t>(rr - first) * cols + static_cast<std::size_t>(cc)];
           };
-          const float hit = at(r, c);
+          const float hit = at(r, c).range;
           if (hit == kMiss) continue;
           const std::uint64_t ray =
               static_cast<std::uint64_t>(r) * cols + static_cast<std::uint64_t>(c);
@@ -261,7 +298,7 @@ struct Worker {
             double far = range;
             auto consider = [&](int rr, int cc) {
               if (rr < first || rr >= last || cc < 0 || cc >= g.cols) return;
-              const float n = at(rr, cc);
+              const float n = at(rr, cc).range;
               if (n != kMiss && n > hit * (1 + kMixedPixelJump)) far = std::max(far, double{n});
             };
             consider(r - 1, c);
@@ -275,6 +312,7 @@ struct Worker {
           xyz.push_back(static_cast<float>(p.x()));
           xyz.push_back(static_cast<float>(p.y()));
           xyz.push_back(static_cast<float>(p.z()));
+          out[k].leaf.push_back(at(r, c).part == kLeaves ? 1 : 0);
         }
       const std::uint64_t total = points += xyz.size() / 3;
       if (total > o.max_points) stop = true;
@@ -283,24 +321,43 @@ struct Worker {
   }
 };
 
+// The chunks' points appended to the cloud in item order, each chunk freed once copied.
+void gather(std::vector<Chunk>& out, const std::vector<Item>& items, std::uint64_t points,
+            Cloud& cloud) {
+  cloud.xyz.reserve(3 * points);
+  cloud.station.reserve(points);
+  cloud.leaf.reserve(points);
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    cloud.xyz.insert(cloud.xyz.end(), out[k].xyz.begin(), out[k].xyz.end());
+    cloud.station.insert(cloud.station.end(), out[k].leaf.size(),
+                         static_cast<std::uint32_t>(items[k].station));
+    cloud.leaf.insert(cloud.leaf.end(), out[k].leaf.begin(), out[k].leaf.end());
+    out[k] = Chunk{};
+  }
+}
+
 }  // namespace
 
 std::vector<Vector3d> station_positions(const mesh::Mesh& m, const ScanOptions& o) {
   check(o);
-  return stations_for(mesh_bounds(m), o);
+  return stations_for(mesh_bounds(m, {}), o);
 }
 
 std::uint64_t default_max_points() {
-  // Half the memory at 32 bytes a point: its coordinates while tracing and in the cloud, its
-  // station, and the writer's copy.
+  // Half the memory at 32 bytes a point: its coordinates and leaf label while tracing and in
+  // the cloud, its station, and the writer's copy.
   return core::items_in_memory(2, 32);
 }
 
-Cloud scan(const mesh::Mesh& m, const ScanOptions& given) {
+Cloud scan(const mesh::Mesh& m, const ScanOptions& o) {
+  return scan(m, mesh::Mesh{}, o);
+}
+
+Cloud scan(const mesh::Mesh& wood, const mesh::Mesh& leaves, const ScanOptions& given) {
   check(given);
   ScanOptions o = given;
   if (o.max_points == 0) o.max_points = default_max_points();
-  const Bounds b = mesh_bounds(m);
+  const Bounds b = mesh_bounds(wood, leaves);
   Cloud cloud;
   cloud.origins = stations_for(b, o);
   const double step = o.angular_step_deg * std::numbers::pi / 180;
@@ -315,12 +372,12 @@ Cloud scan(const mesh::Mesh& m, const ScanOptions& given) {
   DevicePtr device(rtcNewDevice(nullptr));
   if (!device) check_device(nullptr, "create a device");
   if (!device) throw ScanError("scan: Embree failed to create a device");
-  ScenePtr scene = build_scene(device.get(), m);
+  ScenePtr scene = build_scene(device.get(), wood, leaves);
 
   unsigned threads = o.threads > 0 ? o.threads : std::thread::hardware_concurrency();
   threads = std::clamp<unsigned>(threads, 1,
                                  static_cast<unsigned>(std::max<std::size_t>(1, items.size())));
-  std::vector<std::vector<float>> out(items.size());
+  std::vector<Chunk> out(items.size());
   std::atomic<std::size_t> next{0};
   std::atomic<std::uint64_t> points{0}, rays{0};
   std::atomic<bool> stop{false};
@@ -351,14 +408,7 @@ Cloud scan(const mesh::Mesh& m, const ScanOptions& given) {
                     "--max-points, or make --angular-step larger)",
                     o.max_points));
 
-  cloud.xyz.reserve(3 * points);
-  cloud.station.reserve(points);
-  for (std::size_t k = 0; k < items.size(); ++k) {
-    cloud.xyz.insert(cloud.xyz.end(), out[k].begin(), out[k].end());
-    cloud.station.insert(cloud.station.end(), out[k].size() / 3,
-                         static_cast<std::uint32_t>(items[k].station));
-    std::vector<float>().swap(out[k]);
-  }
+  gather(out, items, points, cloud);
   return cloud;
 }
 

@@ -12,6 +12,8 @@ namespace lsys::scan {
 
 namespace {
 
+constexpr std::size_t kPointBytes = 14;  // float x y z, uchar station, uchar leaf
+
 void put_le(std::string& b, float v) {
   const auto u = std::bit_cast<std::uint32_t>(v);
   for (int i = 0; i < 4; ++i) b.push_back(static_cast<char>((u >> (8 * i)) & 0xffu));
@@ -29,8 +31,8 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 void write_cloud(const Cloud& c, const std::string& path) {
-  if (c.xyz.size() != 3 * c.station.size())
-    throw ScanError("write_cloud: xyz and station sizes disagree");
+  if (c.xyz.size() != 3 * c.station.size() || c.leaf.size() != c.station.size())
+    throw ScanError("write_cloud: the xyz, station and leaf sizes disagree");
   for (std::uint32_t s : c.station)
     if (s > 255) throw ScanError("write_cloud: a station index does not fit a uchar");
   const std::size_t n = c.station.size();
@@ -39,17 +41,18 @@ void write_cloud(const Cloud& c, const std::string& path) {
       fmt::print(f,
                  "ply\nformat binary_little_endian 1.0\ncomment lsys virtual scan\n"
                  "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n"
-                 "property uchar station\nend_header\n",
+                 "property uchar station\nproperty uchar leaf\nend_header\n",
                  n);
       std::string b;
       constexpr std::size_t kBlock = 1 << 16;
-      b.reserve(kBlock * 13);
+      b.reserve(kBlock * kPointBytes);
       for (std::size_t i = 0; i < n; ++i) {
         put_le(b, c.xyz[3 * i]);
         put_le(b, c.xyz[3 * i + 1]);
         put_le(b, c.xyz[3 * i + 2]);
         b.push_back(static_cast<char>(c.station[i]));
-        if (b.size() >= kBlock * 13 || i + 1 == n) {
+        b.push_back(static_cast<char>(c.leaf[i]));
+        if (b.size() >= kBlock * kPointBytes || i + 1 == n) {
           std::fwrite(b.data(), 1, b.size(), f);
           b.clear();
         }
@@ -58,8 +61,8 @@ void write_cloud(const Cloud& c, const std::string& path) {
   } else if (ends_with(path, ".xyz")) {
     core::write_atomically(path, [&](std::FILE* f) {
       for (std::size_t i = 0; i < n; ++i)
-        fmt::print(f, "{} {} {} {}\n", c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2],
-                   c.station[i]);
+        fmt::print(f, "{} {} {} {} {}\n", c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2],
+                   c.station[i], unsigned{c.leaf[i]});
     });
   } else {
     throw ScanError(fmt::format("write_cloud: '{}' is neither .ply nor .xyz", path));

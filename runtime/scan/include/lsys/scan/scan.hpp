@@ -16,6 +16,9 @@
 // Random draws of a ray (drop-out, noise, mixed pixel) come from a splitmix64 stream keyed
 // by (seed, station, ray index), and rows are traced into per-row buffers concatenated in
 // row order: the cloud is identical for any thread count.
+//
+// Wood and leaves are two meshes of one scene: each point is labelled by what its ray hit
+// first, and keeps that label when noise or a mixed pixel moves it along the ray.
 #pragma once
 
 #include "lsys/core/error.hpp"
@@ -60,6 +63,7 @@ struct RayStats {
 struct Cloud {
   std::vector<float> xyz;                // x y z per point
   std::vector<std::uint32_t> station;    // the station of each point
+  std::vector<std::uint8_t> leaf;        // 1 where the ray first hit a leaf, 0 wood
   std::vector<Eigen::Vector3d> origins;  // the position of each station
   RayStats stats;
 
@@ -74,9 +78,14 @@ struct ScanError : core::InputError {
 // What fits in about half of this machine's memory, with room for writing it.
 std::uint64_t default_max_points();
 
-// The station positions scan() uses for this mesh and these options.
+// The station positions scan() uses for this mesh and these options; a scan of wood and
+// leaves places them as for the two meshes in one.
 std::vector<Eigen::Vector3d> station_positions(const mesh::Mesh& m, const ScanOptions& o);
 
+// A scan of wood and leaves, each point labelled by the mesh its ray hit first. Either mesh
+// may have no triangles, not both (a ScanError).
+Cloud scan(const mesh::Mesh& wood, const mesh::Mesh& leaves, const ScanOptions& o);
+// A scan of one mesh, all of it wood.
 Cloud scan(const mesh::Mesh& m, const ScanOptions& o);
 
 // Leaf clutter for a scan: the grammar's own leaves (its polygons), none, or synthetic
@@ -92,8 +101,9 @@ struct FoliageOptions {
 };
 geom::Geometry with_foliage(const geom::Geometry& g, const FoliageOptions& o);
 
-// Binary little-endian PLY (float x y z, uchar station) for ".ply", text "x y z station"
-// lines for ".xyz"; through a temporary file and a rename (core::write_atomically).
+// Binary little-endian PLY (float x y z, uchar station, uchar leaf) for ".ply", text
+// "x y z station leaf" lines for ".xyz"; through a temporary file and a rename
+// (core::write_atomically).
 void write_cloud(const Cloud& c, const std::string& path);
 
 // The true skeleton (turtle::skeleton_of) as CSV "node_id,parent_id,x,y,z,radius" with a
