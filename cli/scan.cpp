@@ -3,6 +3,7 @@
 
 #include <iostream>
 #include <memory>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -15,7 +16,10 @@ namespace {
 std::function<int()> add_flags(CLI::App& app) {
   auto c = std::make_shared<ScanCommand>();
   app.add_option("file", c->file, "The .lsys file")->required();
-  app.add_option("-o,--output", c->output, "CLOUD.ply (binary) or CLOUD.xyz")->required();
+  app.add_option("-o,--output", c->output,
+                 "CLOUD.ply (binary: float x y z, uchar station, uchar leaf) or CLOUD.xyz "
+                 "(x y z station leaf); leaf is 1 where the ray first hit a leaf, 0 wood")
+      ->required();
   app.add_option("--truth", c->truth, "SKELETON.csv: node_id,parent_id,x,y,z,radius")->required();
   app.add_option("--max-points", c->options.max_points,
                  fmt::format("Stop with an error when the cloud would pass N points (default "
@@ -38,7 +42,7 @@ std::function<int()> add_flags(CLI::App& app) {
                              {"none", scan::Foliage::None},
                              {"synthetic", scan::Foliage::Synthetic}},
                             "Leaf clutter: grammar (its own leaves, default), none, or "
-                            "synthetic leaves around twigs");
+                            "synthetic leaves around twigs; its points are labelled leaf");
   app.add_option("--leaf-size", c->foliage.leaf_size, "Length of synthetic leaves")
       ->check(CLI::PositiveNumber);
   app.add_option("--twig-radius", c->foliage.twig_radius,
@@ -68,10 +72,14 @@ Scanned scan_tree(const ir::Program& p, const ScanCommand& c) {
   geom::Geometry g = geometry_of(p, c.geometry, p.derivation_length);
   scan::FoliageOptions f = c.foliage;
   f.seed = p.seed;
-  mesh::Mesh m = mesh::build(scan::with_foliage(g, f), mesh_options(c.geometry));
+  // Leaves are the polygons (the grammar's or synthetic); segments and spheres are wood.
+  geom::Geometry wood = scan::with_foliage(g, f), leaves;
+  leaves.polygons = std::move(wood.polygons);
+  wood.polygons.clear();
+  const mesh::Options m = mesh_options(c.geometry);
   scan::ScanOptions o = c.options;
   o.seed = p.seed;  // --seed drives the derivation and the scanner's noise alike
-  return {scan::scan(m, o), turtle::skeleton_of(g)};
+  return {scan::scan(mesh::build(wood, m), mesh::build(leaves, m), o), turtle::skeleton_of(g)};
 }
 
 void write_scan(const Scanned& s, const ScanCommand& c) {

@@ -139,6 +139,9 @@ same "scan same cloud for a seed and any thread count" "$(cmp -s "$tmp/h.ply" "$
 expect "scan bad extension" 2 "$lsys" scan "$src/examples/fig2-06-honda.lsys" -o "$tmp/h.obj" --truth "$tmp/t.csv"
 expect "scan --foliage synthetic" 0 "$lsys" scan "$src/examples/fig2-06-honda.lsys" -n 5 --width-scale 0.02 --angular-step 0.2 --foliage synthetic --twig-radius 0.05 -o "$tmp/hf.ply" --truth "$tmp/hf.csv"
 same "foliage leaves the truth alone" "$(cmp -s "$tmp/h.csv" "$tmp/hf.csv" && echo same)" "same"
+expect "scan --foliage synthetic .xyz" 0 "$lsys" scan "$src/examples/fig2-06-honda.lsys" -n 5 --width-scale 0.02 --angular-step 0.5 --foliage synthetic --twig-radius 0.05 -o "$tmp/hf.xyz" --truth "$tmp/hf5.csv"
+same "scan labels points wood (0) and leaf (1) in a fifth column" "$(awk '{print NF, $5}' "$tmp/hf.xyz" | sort -u | tr '\n' ,)" "5 0,5 1,"
+same "scan without leaves labels every point wood" "$(awk '{print NF, $5}' "$tmp/h.xyz" | sort -u | tr '\n' ,)" "5 0,"
 expect "scan --foliage bad" 2 "$lsys" scan "$src/examples/fig2-06-honda.lsys" --foliage trees -o "$tmp/x.ply" --truth "$tmp/x.csv"
 expect "compare self" 0 "$lsys" compare "$tmp/h.csv" "$tmp/h.csv" --tol 0.01
 python3 - "$tmp/out" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL compare json"; }
