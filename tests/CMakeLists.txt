@@ -15,6 +15,7 @@ add_executable(lsys_tests
   turtle/turtle_test.cpp
   turtle/query_test.cpp
   mesh/mesh_test.cpp
+  mesh/measure_test.cpp
   export/export_test.cpp
   export/export_malformed_test.cpp
   render/render_test.cpp
