@@ -18,3 +18,8 @@ target_compile_definitions(scan_bench PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURC
 
 add_executable(read_bench read_bench.cpp)
 target_link_libraries(read_bench PRIVATE lsys::core fmt::fmt lsys_warnings)
+
+add_executable(measure_bench measure_bench.cpp)
+target_link_libraries(measure_bench PRIVATE lsys::extractor lsys::scan lsys::mesh lsys::compiler
+  lsys::grow lsys::core fmt::fmt lsys_warnings)
+target_compile_definitions(measure_bench PRIVATE LSYS_TREES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/trees")
