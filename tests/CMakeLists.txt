@@ -15,11 +15,13 @@ add_executable(lsys_tests
   turtle/turtle_test.cpp
   turtle/query_test.cpp
   mesh/mesh_test.cpp
+  mesh/measure_test.cpp
   export/export_test.cpp
   export/export_malformed_test.cpp
   render/render_test.cpp
   skeleton/skeleton_test.cpp
   scan/scan_test.cpp
+  scan/leaf_test.cpp
   scan/compare_test.cpp
   scan/fidelity_test.cpp
   core/io_test.cpp
