@@ -14,8 +14,9 @@
 //
 // Usage: measure_bench [TREE.lsys...]
 // Prints the truth of each tree, then one row per tree and condition (volume, DBH, their
-// ratios to the truth, the points and the share of them on leaves), then the mean and worst
-// ratios per condition; progress on stderr.
+// ratios to the truth, the points and the share of them on leaves, and the extractor's
+// wood/leaf separation scored against the scanner's labels), then the mean and worst ratios
+// per condition; progress on stderr.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -130,15 +131,29 @@ core::PointCloud point_cloud(const scan::Cloud& c) {
 
 // What the scan's per-point labels say of a cloud; a separation's score against them (given
 // the points it kept as wood) would be computed here too.
+// The share of the cloud on leaves, and the separation against those labels: of the points
+// the extractor removed as leaves, the share that are leaves (precision), of the leaves the
+// share removed (recall), and of the wood the share removed (wood lost).
 struct LabelScore {
   double leaf_fraction = 0;
+  std::optional<double> precision, recall, wood_lost;
 };
 
-LabelScore score_labels(const std::vector<std::uint8_t>& leaf) {
+std::optional<double> share(std::size_t part, std::size_t whole) {
+  if (whole == 0) return std::nullopt;
+  return static_cast<double>(part) / static_cast<double>(whole);
+}
+
+LabelScore score_labels(const std::vector<std::uint8_t>& leaf,
+                        const std::vector<std::uint32_t>& removed) {
   LabelScore s;
-  if (!leaf.empty())
-    s.leaf_fraction = static_cast<double>(std::count(leaf.begin(), leaf.end(), 1)) /
-                      static_cast<double>(leaf.size());
+  const auto leaves = static_cast<std::size_t>(std::count(leaf.begin(), leaf.end(), 1));
+  s.leaf_fraction = share(leaves, leaf.size()).value_or(0);
+  std::size_t hit = 0;
+  for (const std::uint32_t i : removed) hit += leaf[i];
+  s.precision = share(hit, removed.size());
+  s.recall = share(hit, leaves);
+  s.wood_lost = share(removed.size() - hit, leaf.size() - leaves);
   return s;
 }
 
@@ -168,7 +183,7 @@ Row measure_scan(const std::string& tree, const std::string& condition, const Tr
   row.volume = r.measurements.volume_total;
   row.dbh = r.measurements.dbh;
   row.points = scanned.size();
-  row.labels = score_labels(scanned.leaf);
+  row.labels = score_labels(scanned.leaf, r.tree.leaves);
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return row;
 }
@@ -231,13 +246,15 @@ void print_truth(const std::vector<Row>& rows) {
 void print_rows(const std::vector<Row>& rows) {
   fmt::print(
       "\n| tree | leaves | truth volume m³ | volume | ratio | truth DBH m | DBH | ratio | points "
-      "| leaf share | s |\n");
-  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| leaf share | removed: leaf precision | leaf recall | wood lost | s |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows)
-    fmt::print("| {} | {} | {:.4f} | {:.4f} | {} | {} | {} | {} | {} | {:.3f} | {:.1f} |\n", r.tree,
-               r.condition, r.truth.volume, r.volume, value(ratio(r.volume, r.truth.volume), 3),
-               value(r.truth.dbh, 4), value(r.dbh, 4), value(ratio(r.dbh, r.truth.dbh), 3),
-               r.points, r.labels.leaf_fraction, r.seconds);
+    fmt::print(
+        "| {} | {} | {:.4f} | {:.4f} | {} | {} | {} | {} | {} | {:.3f} | {} | {} | {} | {:.1f} |\n",
+        r.tree, r.condition, r.truth.volume, r.volume, value(ratio(r.volume, r.truth.volume), 3),
+        value(r.truth.dbh, 4), value(r.dbh, 4), value(ratio(r.dbh, r.truth.dbh), 3), r.points,
+        r.labels.leaf_fraction, value(r.labels.precision, 3), value(r.labels.recall, 3),
+        value(r.labels.wood_lost, 3), r.seconds);
 }
 
 // The mean of the ratios and the one farthest from 1 (in log terms), with its tree.

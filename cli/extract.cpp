@@ -64,6 +64,13 @@ std::function<int()> add_flags(CLI::App& app) {
       {{"geodesic", extract::Slicing::Geodesic}, {"height", extract::Slicing::Height}},
       "geodesic (default): layers of distance from the root along the cloud; height: "
       "horizontal layers, as the paper does");
+  add_choice<extract::Leaves>(
+      app, "--leaves", c->options.leaves,
+      {{"auto", extract::Leaves::Auto},
+       {"keep", extract::Leaves::Keep},
+       {"remove", extract::Leaves::Remove}},
+      "auto (default): remove the leaves where they are detected (5% of the points or more); "
+      "keep: every point is wood; remove: always remove what is classified as leaves");
   app.add_option("--interval", c->options.interval,
                  "Layer interval in the cloud's units (default: 5 point spacings)")
       ->check(CLI::PositiveNumber);

@@ -34,6 +34,7 @@ add_executable(lsys_tests
   extractor/skeletonize_test.cpp
   extractor/refine_test.cpp
   extractor/taper_test.cpp
+  extractor/leaves_test.cpp
   extractor/section_test.cpp)
 target_link_libraries(lsys_tests PRIVATE lsys::compiler lsys::derive lsys::grammar lsys::turtle lsys::grow
   lsys::core lsys::mesh lsys::export lsys::render lsys::skeleton lsys::scan lsys::extractor doctest::doctest fmt::fmt nlohmann_json::nlohmann_json lsys_warnings)

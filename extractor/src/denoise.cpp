@@ -73,15 +73,19 @@ PointCounts count_points(const Voxels& vox, const std::vector<char>& removed) {
   PointCounts c;
   for (std::size_t i = 0; i < vox.centers.size(); ++i) {
     const auto w = static_cast<std::size_t>(weight(vox, static_cast<std::uint32_t>(i)));
-    (removed[i] == kGround ? c.ground : removed[i] ? c.noise : c.kept) += w;
+    (removed[i] == kGround ? c.ground
+     : removed[i] == kLeaf ? c.leaves
+     : removed[i]          ? c.noise
+                           : c.kept) += w;
   }
   return c;
 }
 
-std::vector<std::uint32_t> kept_points(const Voxels& vox, const std::vector<char>& removed) {
+std::vector<std::uint32_t> points_marked(const Voxels& vox, const std::vector<char>& removed,
+                                         char mark) {
   std::vector<std::uint32_t> kept;
   for (std::size_t v = 0; v < vox.centers.size(); ++v)
-    if (!removed[v])
+    if (removed[v] == mark)
       kept.insert(kept.end(), vox.order.begin() + vox.first[v],
                   vox.order.begin() + vox.first[v + 1]);
   return kept;

@@ -155,7 +155,10 @@ Measurements measure(const Tree& tree, const core::PointCloud& cloud) {
   Measurements m;
   const std::vector<Axis> axes = axes_of(tree);
   const Eigen::Vector3d foot = tree.skeleton.front().position;
-  for (std::uint32_t i : tree.points) m.height = std::max(m.height, point(cloud, i).z() - foot.z());
+  // Height and crown from the wood and the leaves alike.
+  std::vector<std::uint32_t> all = tree.points;
+  all.insert(all.end(), tree.leaves.begin(), tree.leaves.end());
+  for (std::uint32_t i : all) m.height = std::max(m.height, point(cloud, i).z() - foot.z());
   measure_dbh(tree, cloud, axes.front(), m);
   for (const Axis& a : axes) {
     if (a.parent == 0 && a.carried >= kCrownShare * axes.front().carried) {
@@ -171,7 +174,7 @@ Measurements measure(const Tree& tree, const core::PointCloud& cloud) {
     }
   }
   std::vector<Eigen::Vector2d> crown;
-  for (std::uint32_t i : tree.points) {
+  for (std::uint32_t i : all) {
     const Eigen::Vector3d p = point(cloud, i);
     if (p.z() - foot.z() >= m.crown_base.value_or(0)) crown.push_back(p.head<2>());
   }

@@ -100,7 +100,20 @@ Json report(const core::PointCloud& cloud, const ReconstructOptions& o, const Re
                       {"skipped_invalid", cloud.skipped},
                       {"kept", stats.kept},
                       {"noise", stats.noise},
-                      {"ground", stats.ground}};
+                      {"ground", stats.ground},
+                      {"leaves", stats.leaves_removed ? stats.leaves : 0}};
+  report["leaves"] = {
+      {"mode", o.skeleton.leaves == Leaves::Auto   ? "auto"
+               : o.skeleton.leaves == Leaves::Keep ? "keep"
+                                                   : "remove"},
+      {"classified", stats.leaves},
+      {"fraction", stats.leaf_fraction},
+      {"removed", stats.leaves_removed},
+      {"method",
+       "over the shortest paths from the root, the tufts that end them (no path goes on 2 "
+       "layers) whose points spread off a line (linearity under 0.7) and that hang free "
+       "(under 70% of their voxels touching the wood around them) are leaves; auto removes "
+       "them when they hold at least 5% of the points"}};
   report["scales"] = {
       {"spacing", stats.spacing}, {"interval", stats.interval}, {"voxel", stats.voxel}};
   report["origin"] = {cloud.origin.x(), cloud.origin.y(), cloud.origin.z()};

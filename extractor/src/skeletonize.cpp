@@ -5,7 +5,8 @@
 // clusters, with gaps that cut a thick branch bridged → fitted sections, with arcs of one stem
 // joined and the sections of arms merged above their fork split among them → pruning of
 // spurious twigs, fork placement, smoothing and straightened tips → radii bounded by the
-// tree's own pipe model. The stages are in stages.hpp, one a file.
+// tree's own pipe model. Before the layers, leaves are told from wood (leaves.cpp) and, when
+// detected, left out. The stages are in stages.hpp, one a file.
 #include "lsys/extractor/skeletonize.hpp"
 
 #include <algorithm>
@@ -65,6 +66,10 @@ Tree skeletonize(const core::PointCloud& cloud, const Options& options, Stats* s
   const Plane ground = remove_ground(vox, scales.interval, scales.voxel, removed);
   progress("distances", 0.3);
   Reach r = distances(vox, graph, ground, scales.interval, options.slicing, removed);
+  const LeafSplit leaves =
+      separate_leaves(cloud, vox, graph, r, scales.interval, options.leaves, removed);
+  if (leaves.removed) reach(vox, graph, scales.interval, r, removed);
+  st.leaf_fraction = leaves.fraction, st.leaves_removed = leaves.removed;
   progress("layers", 0.5);
   Slices slices = slice(vox, graph, r, ground, scales.interval, options.slicing, removed);
   const auto points = [&](const Slices& s) {
@@ -78,12 +83,14 @@ Tree skeletonize(const core::PointCloud& cloud, const Options& options, Stats* s
   st.layers = layer_count(slices);
   const PointCounts counts = count_points(vox, removed);
   st.kept = counts.kept, st.noise = counts.noise, st.ground = counts.ground;
+  st.leaves = leaves.removed ? counts.leaves : leaves.points;
   progress("cross-sections", 0.7);
   FineSkeleton fine =
       fit_sections(slices, points(slices), graph, r.bridges, scales.spacing, threads);
   st.sections = fine.sections, st.closed = fine.closed;
   progress("pruning", 0.9);
-  fine.tree.points = kept_points(vox, removed);
+  fine.tree.points = points_marked(vox, removed, kKept);
+  fine.tree.leaves = points_marked(vox, removed, kLeaf);
   const Refined refined =
       refine_skeleton(fine.tree.skeleton, ground, r.zmin, scales, cloud, fine.tree.points, threads);
   st.pruned = refined.pruned;

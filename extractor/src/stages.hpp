@@ -14,6 +14,8 @@
 //   link_clusters      link.cpp       clusters → the clusters' tree
 //   bridge_gaps        link.cpp       the tree's thick tips → bridges across occlusions; if
 //                                     any, reach, cluster_layers and link_clusters again
+//   separate_leaves    leaves.cpp     wood and leaves apart; if leaves are removed, reach
+//                                     again without them
 //   count_points       denoise.cpp    the points kept and removed, for the report
 //   fit_sections       sections.cpp   clusters → the fine skeleton at their fitted sections
 //   refine_skeleton    refine.cpp     the fine skeleton pruned, its forks placed, smoothed,
@@ -43,6 +45,7 @@ inline constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max()
 inline constexpr char kKept = 0;
 inline constexpr char kNoise = 1;
 inline constexpr char kGround = 2;
+inline constexpr char kLeaf = 3;
 
 // The scales the stages work at, from the cloud and the options.
 struct Scales {
@@ -101,6 +104,16 @@ struct Reach {
 Reach distances(const Voxels& vox, const Graph& graph, const Plane& ground, double interval,
                 Slicing slicing, std::vector<char>& removed);
 
+// Wood and leaves apart (leaves.cpp): the voxels classified as leaves are marked kLeaf in
+// `removed` when `mode` is Remove, or Auto and they hold enough of the points.
+struct LeafSplit {
+  std::size_t voxels = 0, points = 0;  // classified as leaves
+  double fraction = 0;                 // of the points reached
+  bool removed = false;
+};
+LeafSplit separate_leaves(const core::PointCloud& cloud, const Voxels& vox, const Graph& graph,
+                          const Reach& r, double interval, Leaves mode, std::vector<char>& removed);
+
 // The widest scan gap (occlusion) bridged, in layers.
 inline constexpr double kMaxGapLayers = 4;
 
@@ -119,7 +132,7 @@ Reached reached_voxels(const Voxels& vox, const std::vector<double>& dist);
 
 // The points kept, those dropped as ground, and those dropped as noise.
 struct PointCounts {
-  std::size_t kept = 0, noise = 0, ground = 0;
+  std::size_t kept = 0, noise = 0, ground = 0, leaves = 0;
 };
 PointCounts count_points(const Voxels& vox, const std::vector<char>& removed);
 
@@ -191,8 +204,10 @@ struct FineSkeleton {
 FineSkeleton fit_sections(Slices& slices, const PointSource& from, const Graph& graph,
                           const Bridges& bridges, double spacing, unsigned threads);
 
-// The voxels' points that are kept (not removed), voxel by voxel.
-std::vector<std::uint32_t> kept_points(const Voxels& vox, const std::vector<char>& removed);
+// The points of the voxels whose `removed` entry is `mark` (kKept: the tree's), voxel by
+// voxel.
+std::vector<std::uint32_t> points_marked(const Voxels& vox, const std::vector<char>& removed,
+                                         char mark);
 
 // The fine skeleton refined: the root taken down its axis to the stem's lowest point
 // (`zmin` above `ground`), spurious twigs pruned, forks placed, smoothed, tips straightened

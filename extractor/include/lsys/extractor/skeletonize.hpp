@@ -13,8 +13,13 @@ namespace lsys::extract {
 
 enum class Slicing { Geodesic, Height };
 
+// Wood/leaf separation: Auto removes the leaves where they are detected (at least 5% of the
+// points), Keep measures every point as wood, Remove always removes what it finds.
+enum class Leaves { Auto, Keep, Remove };
+
 struct Options {
   Slicing slicing = Slicing::Geodesic;
+  Leaves leaves = Leaves::Auto;
   double interval = 0;   // layer interval; 0 picks one from the cloud
   double thickness = 0;  // height slicing: layer thickness; 0 means the interval
   double voxel = 0;      // downsampling voxel; 0 picks one from the interval
@@ -39,6 +44,9 @@ struct Stats {
   std::size_t points = 0, kept = 0;  // points after downsampling and noise removal
   std::size_t noise = 0;             // points removed as noise
   std::size_t ground = 0;            // points removed as the ground around the tree's foot
+  std::size_t leaves = 0;            // points classified as leaves
+  double leaf_fraction = 0;          // of the points reached from the root
+  bool leaves_removed = false;       // whether they were left out of the wood
   std::size_t layers = 0;            // slices
   std::size_t sections = 0;          // cross-sections fitted
   std::size_t closed = 0;            // of which closed contours (the rest circle fits)

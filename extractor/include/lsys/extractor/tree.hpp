@@ -52,8 +52,10 @@ struct Tree {
   std::vector<TopoNode> nodes;
   std::vector<Segment> segments;
   // The cloud's points the skeleton was measured from (indices in core::PointCloud::points):
-  // neither noise nor ground.
+  // neither noise nor ground nor leaves.
   std::vector<std::uint32_t> points;
+  // The cloud's points removed as leaves (empty when the leaves were kept as wood).
+  std::vector<std::uint32_t> leaves;
 };
 
 // The name of node or segment (i, j): "N" or "L", then i and j joined by '.', e.g. "N2.1".
