@@ -96,12 +96,10 @@ Json report(const core::PointCloud& cloud, const ReconstructOptions& o, const Re
   const Stats& stats = r.stats;
   Json report;
   report["source"] = o.source;
-  report["points"] = {{"read", cloud.points.size()},
-                      {"skipped_invalid", cloud.skipped},
-                      {"kept", stats.kept},
-                      {"noise", stats.noise},
-                      {"ground", stats.ground},
-                      {"leaves", stats.leaves_removed ? stats.leaves : 0}};
+  report["points"] = {
+      {"read", cloud.points.size()}, {"skipped_invalid", cloud.skipped},
+      {"kept", stats.kept},          {"noise", stats.noise},
+      {"ground", stats.ground},      {"leaves", stats.leaves_removed ? stats.leaves : 0}};
   report["leaves"] = {
       {"mode", o.skeleton.leaves == Leaves::Auto   ? "auto"
                : o.skeleton.leaves == Leaves::Keep ? "keep"

@@ -32,12 +32,15 @@ constexpr double kForkReachRadii = 2;
 constexpr double kTipRingRadii = 2;
 
 // Keeps the nodes not removed, renumbered in order; a kept node's parent is its nearest kept
-// ancestor.
-void compact(std::vector<core::SkeletonNode>& s, const std::vector<char>& removed) {
+// ancestor. `carried` (one value a node) keeps the values of the nodes kept.
+void compact(std::vector<core::SkeletonNode>& s, const std::vector<char>& removed,
+             std::vector<double>* carried = nullptr) {
   std::vector<std::ptrdiff_t> index(s.size(), -1);
   std::vector<core::SkeletonNode> out;
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (removed[i]) continue;
+    if (carried) (*carried)[kept++] = (*carried)[i];
     std::ptrdiff_t p = s[i].parent;
     while (p >= 0 && removed[static_cast<std::size_t>(p)])
       p = s[static_cast<std::size_t>(p)].parent;
@@ -46,6 +49,7 @@ void compact(std::vector<core::SkeletonNode>& s, const std::vector<char>& remove
     out.back().id = index[i];
     out.back().parent = p < 0 ? -1 : index[static_cast<std::size_t>(p)];
   }
+  if (carried) carried->resize(kept);
   s = std::move(out);
 }
 
@@ -117,7 +121,8 @@ std::vector<std::vector<std::size_t>> child_lists(const std::vector<core::Skelet
   return c;
 }
 
-std::size_t prune_twigs(std::vector<core::SkeletonNode>& s, double min_length) {
+std::size_t prune_twigs(std::vector<core::SkeletonNode>& s, double min_length,
+                        std::vector<double>* carried) {
   std::size_t pruned = 0;
   for (bool again = true; again;) {
     again = false;
@@ -154,7 +159,7 @@ std::size_t prune_twigs(std::vector<core::SkeletonNode>& s, double min_length) {
           }
         }
       }
-      compact(s, removed);
+      compact(s, removed, carried);
     }
   }
   return pruned;
@@ -296,9 +301,10 @@ constexpr std::size_t kTipSpan = 4;
 // Stretches refitted over 2.5 layers (a few sections either side of a node).
 constexpr double kStretchLayers = 2.5;
 
-Refined refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground, double zmin,
-                        const Scales& scales, const core::PointCloud& cloud,
-                        const std::vector<std::uint32_t>& kept, unsigned threads) {
+Refined refine_skeleton(std::vector<core::SkeletonNode>& s, std::vector<double> area_ratio,
+                        const Plane& ground, double zmin, const Scales& scales,
+                        const core::PointCloud& cloud, const std::vector<std::uint32_t>& kept,
+                        unsigned threads) {
   // The root goes down its axis to the lowest point of the stem.
   if (s.size() > 1) {
     const auto kids = child_lists(s);
@@ -306,7 +312,8 @@ Refined refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground,
     if (a.z() > kMinRootRise) s[0].position -= a * ((above(ground, s[0].position) - zmin) / a.z());
   }
   Refined out;
-  out.pruned = prune_twigs(s, kMinTwigLayers * scales.interval);
+  out.pruned = prune_twigs(s, kMinTwigLayers * scales.interval, &area_ratio);
+  for (std::size_t i = 0; i < s.size(); ++i) s[i].radius *= area_ratio[i];
   place_forks(s, kForkSpan, kForkShiftLayers * scales.interval);
   smooth(s, kSmoothIterations, kMeasuredSpacings * scales.spacing);
   straighten_tips(s, kTipSpan);

@@ -16,7 +16,9 @@ namespace lsys::extract {
 
 // Removes tip chains shorter than `min_length` (from their fork, plus the fork's radius);
 // repeats while something is removed. Returns the number of chains removed.
-std::size_t prune_twigs(std::vector<core::SkeletonNode>& s, double min_length);
+// `carried`, when given, is one value a node, kept in step with the nodes that stay.
+std::size_t prune_twigs(std::vector<core::SkeletonNode>& s, double min_length,
+                        std::vector<double>* carried = nullptr);
 
 // Moves each fork to the point nearest the axes of its parent and child chains (their lines
 // through `span` nodes), at most `max_shift` plus twice the fork's radius away, and drops the

@@ -159,6 +159,7 @@ Section fit_section(const std::vector<Eigen::Vector3d>& points, const Eigen::Vec
     if (h.size() >= 3 && area > 0) {
       s.center = lift(moment / area);
       s.radius = perimeter / (2 * std::numbers::pi);
+      s.area_radius = std::sqrt(area / std::numbers::pi);
       s.closed = s.fitted = true;
       return s;
     }

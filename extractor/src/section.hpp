@@ -1,8 +1,10 @@
 // Fitting one branch cross-section: points of a layer's cluster projected on the plane across
 // the branch axis. A complete arc gives a closed contour (per-sector median distances, robust
 // to range noise): barycenter by Pappus-Guldin (the polygon's centroid) and r = C / 2 pi, as
-// the paper does. A partial arc, as real scans give, is fitted with a least-squares circle
-// (algebraic, then geometric).
+// the paper does, the radius the sections are compared and twigs pruned by; and the radius
+// of the circle of the contour's area, which a branch's volume takes (range noise zig-zags
+// the contour, which lengthens its perimeter far more than it grows its area). A partial arc, as
+// real scans give, is fitted with a least-squares circle (algebraic, then geometric).
 #pragma once
 
 #include <vector>
@@ -14,8 +16,9 @@ namespace lsys::extract {
 struct Section {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0;
-  bool closed = false;  // the closed-contour fit (else a circle fit or the fallback)
-  bool fitted = false;  // false: too few points or a degenerate arc; center is the centroid
+  double area_radius = 0;  // closed contours: the radius of a circle of the contour's area
+  bool closed = false;     // the closed-contour fit (else a circle fit or the fallback)
+  bool fitted = false;     // false: too few points or a degenerate arc; center is the centroid
 };
 
 // `points` of one cross-section; `axis` a unit vector along the branch.

@@ -300,11 +300,14 @@ FineSkeleton fit_sections(Slices& slices, const PointSource& from, const Graph& 
   const std::vector<Section> sections = cylinder_sections(slices, from, order, first, threads);
   FineSkeleton out;
   out.tree.skeleton.resize(order.size());
+  out.area_ratio.assign(order.size(), 1);
   for (std::size_t k = 0; k < order.size(); ++k) {
     const Cluster& c = slices.clusters[order[k]];
     core::SkeletonNode& node = out.tree.skeleton[k];
     node.position = sections[k].center;
     node.radius = sections[k].radius;
+    if (sections[k].closed && sections[k].radius > 0)
+      out.area_ratio[k] = sections[k].area_radius / sections[k].radius;
     node.id = static_cast<std::int64_t>(k);
     node.parent = c.parent == kNone ? -1 : static_cast<std::int64_t>(index[c.parent]);
     out.closed += sections[k].closed;

@@ -91,8 +91,8 @@ Tree skeletonize(const core::PointCloud& cloud, const Options& options, Stats* s
   progress("pruning", 0.9);
   fine.tree.points = points_marked(vox, removed, kKept);
   fine.tree.leaves = points_marked(vox, removed, kLeaf);
-  const Refined refined =
-      refine_skeleton(fine.tree.skeleton, ground, r.zmin, scales, cloud, fine.tree.points, threads);
+  const Refined refined = refine_skeleton(fine.tree.skeleton, std::move(fine.area_ratio), ground,
+                                          r.zmin, scales, cloud, fine.tree.points, threads);
   st.pruned = refined.pruned;
   st.scatter = refined.scatter;
   st.taper = correct_radii(fine.tree.skeleton, kMeasuredSpacings * scales.spacing,

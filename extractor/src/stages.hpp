@@ -196,6 +196,8 @@ bool bridge_gaps(const Slices& s, const PointSource& from, const Scales& scales,
 // how many sections were fitted, how many of them closed contours.
 struct FineSkeleton {
   Tree tree;
+  // Each node's area radius over its radius (1 but for closed contours; see section.hpp).
+  std::vector<double> area_ratio;
   std::size_t sections = 0, closed = 0;
 };
 
@@ -217,9 +219,12 @@ struct Refined {
   std::size_t pruned = 0;
   double scatter = 0;
 };
-Refined refine_skeleton(std::vector<core::SkeletonNode>& s, const Plane& ground, double zmin,
-                        const Scales& scales, const core::PointCloud& cloud,
-                        const std::vector<std::uint32_t>& kept, unsigned threads);
+// The radii are the sections' perimeter radii until the twigs are pruned, then take their
+// area radii (`area_ratio`, one a node).
+Refined refine_skeleton(std::vector<core::SkeletonNode>& s, std::vector<double> area_ratio,
+                        const Plane& ground, double zmin, const Scales& scales,
+                        const core::PointCloud& cloud, const std::vector<std::uint32_t>& kept,
+                        unsigned threads);
 
 // Radii measured from 4 spacings: a section with points enough that noise does not inflate
 // it.
