@@ -1,5 +1,6 @@
 add_library(lsys_extractor src/reconstruct.cpp src/topology.cpp src/tables.cpp src/emit_exact.cpp
-  src/axes.cpp src/compact_fit.cpp src/emit_compact.cpp src/emit_text.cpp src/measure.cpp src/section.cpp src/refine.cpp src/taper.cpp src/leaves.cpp
+  src/axes.cpp src/compact_fit.cpp src/emit_compact.cpp src/emit_text.cpp src/measure.cpp
+  src/dbh.cpp src/section.cpp src/refine.cpp src/taper.cpp src/leaves.cpp
   src/stretches.cpp src/voxelize.cpp src/graph.cpp src/denoise.cpp src/ground.cpp src/distances.cpp
   src/layers.cpp src/link.cpp src/sections.cpp src/skeletonize.cpp)
 add_library(lsys::extractor ALIAS lsys_extractor)

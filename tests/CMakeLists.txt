@@ -31,6 +31,7 @@ add_executable(lsys_tests
   extractor/emit_test.cpp
   extractor/compact_test.cpp
   extractor/measure_test.cpp
+  extractor/dbh_test.cpp
   extractor/skeletonize_test.cpp
   extractor/refine_test.cpp
   extractor/taper_test.cpp

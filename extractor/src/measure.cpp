@@ -6,44 +6,17 @@
 #include <cmath>
 
 #include <fmt/format.h>
-#include <Eigen/Dense>
 
 #include "axes.hpp"
+#include "dbh.hpp"
 #include "lsys/core/files.hpp"
-#include "section.hpp"
 
 namespace lsys::extract {
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-constexpr double kSlice = 0.05;            // half the thickness of the DBH slice
-constexpr double kCrownShare = 0.02;       // the crown starts at a branch carrying this share
-constexpr std::size_t kCirclePoints = 10;  // fewer points in the slice give no DBH
-constexpr double kNearStem = 1.5;          // times the slice's median distance from the stem
-constexpr int kTrims = 5;                  // rounds of the circle's trimming
-constexpr double kExact = 1e-3;  // off the circle by less than this share of its radius: on it
-
-// The circle (centre, radius) that fits points in the least-squares algebraic sense (Kåsa):
-// x² + y² + D x + E y + F = 0.
-struct Circle {
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  double radius = 0;
-};
-Circle fit_circle(const std::vector<Eigen::Vector2d>& p) {
-  Eigen::MatrixXd a(static_cast<Eigen::Index>(p.size()), 3);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(p.size()));
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const auto r = static_cast<Eigen::Index>(i);
-    a.row(r) << p[i].x(), p[i].y(), 1;
-    b(r) = -p[i].squaredNorm();
-  }
-  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
-  Circle c;
-  c.centre = -x.head<2>() / 2;
-  c.radius = std::sqrt(std::max(0.0, c.centre.squaredNorm() - x(2)));
-  return c;
-}
+constexpr double kCrownShare = 0.02;  // the crown starts at a branch carrying this share
 
 // The area of the convex hull of p (monotone chain).
 double hull_area(std::vector<Eigen::Vector2d> p) {
@@ -71,55 +44,6 @@ double hull_area(std::vector<Eigen::Vector2d> p) {
 
 Eigen::Vector3d point(const core::PointCloud& cloud, std::uint32_t i) {
   return cloud.points[i].cast<double>();
-}
-
-// DBH: a circle fitted to the tree's points within kSlice of breast height above the foot and
-// near the stem there (within three times its measured radius, at least 10 cm).
-void measure_dbh(const Tree& tree, const core::PointCloud& cloud, const Axis& stem,
-                 Measurements& m) {
-  const Eigen::Vector3d foot = tree.skeleton.front().position;
-  std::size_t at = 0;
-  while (at + 1 < stem.points.size() && stem.points[at].z() < kBreastHeight) ++at;
-  if (stem.points[at].z() < kBreastHeight) return;
-  const Eigen::Vector3d centre = foot + stem.points[at];
-  const double reach = std::max(0.1, 3 * stem.radius[at]);
-  std::vector<Eigen::Vector2d> slice;
-  for (std::uint32_t i : tree.points) {
-    const Eigen::Vector3d p = point(cloud, i);
-    if (std::abs(p.z() - foot.z() - kBreastHeight) <= kSlice &&
-        (p - centre).head<2>().norm() <= reach)
-      slice.push_back(p.head<2>());
-  }
-  if (slice.size() < kCirclePoints) return;
-  // Most of the slice is the stem's surface: points beyond 1.5 times their median distance
-  // from the skeleton's stem are a branch's or a leaf's.
-  std::vector<double> distance;
-  for (const Eigen::Vector2d& p : slice) distance.push_back((p - centre.head<2>()).norm());
-  const double near = kNearStem * median(distance);
-  std::erase_if(slice,
-                [&](const Eigen::Vector2d& p) { return (p - centre.head<2>()).norm() > near; });
-  m.dbh_points = slice.size();
-  if (slice.size() < kCirclePoints) return;
-  // Trimmed: points of a branch or a leaf beside the stem are dropped, a few times, when they
-  // lie farther than twice the RMS distance from the circle (and are not on it).
-  Circle c = fit_circle(slice);
-  double rms = 0;
-  for (int round = 0;; ++round) {
-    double sum = 0;
-    for (const Eigen::Vector2d& p : slice) sum += std::pow((p - c.centre).norm() - c.radius, 2);
-    rms = std::sqrt(sum / static_cast<double>(slice.size()));
-    if (round == kTrims) break;
-    std::vector<Eigen::Vector2d> kept;
-    for (const Eigen::Vector2d& p : slice)
-      if (std::abs((p - c.centre).norm() - c.radius) <= std::max(2 * rms, kExact * c.radius))
-        kept.push_back(p);
-    if (kept.size() < kCirclePoints || kept.size() == slice.size()) break;
-    slice = std::move(kept);
-    c = fit_circle(slice);
-  }
-  m.dbh = 2 * c.radius;
-  m.dbh_residual = rms;
-  m.dbh_points = slice.size();
 }
 
 // One cylinder a skeleton edge, axis by axis (the stem first), each along its axis.
@@ -203,9 +127,14 @@ Json to_json(const Measurements& m) {
        {{"value", maybe(m.dbh)},
         {"residual", m.dbh_residual},
         {"points", m.dbh_points},
-        {"method", fmt::format("a least-squares circle fitted to the tree's points within {} of "
-                               "{} above the stem's foot, near the stem",
-                               kSlice, kBreastHeight)}}},
+        {"height", m.dbh_height},
+        {"buttress", maybe(m.buttress)},
+        {"method",
+         fmt::format("a least-squares circle fitted to the tree's points within {} of the point "
+                     "of measurement, near the stem: {} above the stem's foot, or {} above the "
+                     "top of a buttress reaching higher (the stem wider than its taper by {:g}% "
+                     "from the foot up, widening toward the ground), moved up past a bulge",
+                     kDbhSlice, kBreastHeight, kAboveButtress, 100 * kSwell)}}},
       {"height", {{"value", m.height}, {"method", "the highest point above the stem's foot"}}},
       {"crown_base",
        {{"value", maybe(m.crown_base)},
@@ -241,11 +170,13 @@ void write_measurements_csv(const Measurements& m, const std::string& source,
   }
   core::write_file_atomically(
       path,
-      "source,dbh,dbh_residual,height,crown_base,crown_projection_area,volume_total,"
+      "source,dbh,dbh_residual,dbh_height,buttress,height,crown_base,crown_projection_area,volume_"
+      "total,"
       "volume_trunk,volume_branches,branch_count_by_order,length_by_order\n" +
-          fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", quoted, maybe(m.dbh), m.dbh_residual,
-                      m.height, maybe(m.crown_base), m.crown_projection_area, m.volume_total,
-                      m.volume_trunk, m.volume_branches, joined(m.branch_count_by_order),
+          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", quoted, maybe(m.dbh),
+                      m.dbh_residual, m.dbh_height, maybe(m.buttress), m.height,
+                      maybe(m.crown_base), m.crown_projection_area, m.volume_total, m.volume_trunk,
+                      m.volume_branches, joined(m.branch_count_by_order),
                       joined(m.length_by_order)));
 }
 

@@ -212,7 +212,7 @@ contains "compare names the grammar and the seed" "$tmp/err" "nothing.lsys: seed
 # extract
 expect "scan a tree to extract" 0 "$lsys" scan "$src/bench/trees/sympodial.lsys" -n 5 --angular-step 0.08 --noise 0.002 --tube-sides 24 -o "$tmp/t.ply" --truth "$tmp/t.csv"
 expect "extract compact" 0 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.lsys" --skeleton "$tmp/tx.csv" --tables "$tmp/tables" --report "$tmp/t.json" --measurements "$tmp/tm.csv" --qsm "$tmp/tq.csv"
-same "measurements header" "$(head -1 "$tmp/tm.csv")" "source,dbh,dbh_residual,height,crown_base,crown_projection_area,volume_total,volume_trunk,volume_branches,branch_count_by_order,length_by_order"
+same "measurements header" "$(head -1 "$tmp/tm.csv")" "source,dbh,dbh_residual,dbh_height,buttress,height,crown_base,crown_projection_area,volume_total,volume_trunk,volume_branches,branch_count_by_order,length_by_order"
 same "measurements: one row" "$(wc -l <"$tmp/tm.csv")" "2"
 same "qsm header" "$(head -1 "$tmp/tq.csv")" "radius,length,start_x,start_y,start_z,axis_x,axis_y,axis_z,parent,extension,branch,branch_order,position_in_branch"
 same "qsm: a cylinder per skeleton edge" "$(($(wc -l <"$tmp/tq.csv") - 1))" "$(($(wc -l <"$tmp/tx.csv") - 2))"

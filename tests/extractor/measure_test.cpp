@@ -141,7 +141,7 @@ TEST_CASE("measure: one CSV row of the measures") {
   const std::vector<std::string> lines = lines_of(path);
   REQUIRE(lines.size() == 2);
   CHECK(lines[0] ==
-        "source,dbh,dbh_residual,height,crown_base,crown_projection_area,volume_total,"
+        "source,dbh,dbh_residual,dbh_height,buttress,height,crown_base,crown_projection_area,volume_total,"
         "volume_trunk,volume_branches,branch_count_by_order,length_by_order");
   CHECK(lines[1].rfind("\"tree, one.xyz\",0.3", 0) == 0);
   CHECK(lines[1].find(",1,3;") != std::string::npos);  // one branch of order 1; the stem's 3

@@ -22,12 +22,14 @@ namespace lsys::extract {
 inline constexpr double kBreastHeight = 1.3;
 
 struct Measurements {
-  std::optional<double> dbh;         // none when the stem has too few points at breast height
-  double dbh_residual = 0;           // RMS distance of the slice's points from the fitted circle
-  std::size_t dbh_points = 0;        // points in the slice
-  double height = 0;                 // the highest point above the foot
-  std::optional<double> crown_base;  // the lowest branch that carries a share of the crown
-  double crown_projection_area = 0;  // the convex hull of the crown's points seen from above
+  std::optional<double> dbh;          // none when the stem has too few points at breast height
+  double dbh_residual = 0;            // RMS distance of the slice's points from the fitted circle
+  std::size_t dbh_points = 0;         // points in the slice
+  double dbh_height = kBreastHeight;  // the point of measurement, above the stem's foot
+  std::optional<double> buttress;     // the top of a buttress that moved it up
+  double height = 0;                  // the highest point above the foot
+  std::optional<double> crown_base;   // the lowest branch that carries a share of the crown
+  double crown_projection_area = 0;   // the convex hull of the crown's points seen from above
   double volume_total = 0, volume_trunk = 0, volume_branches = 0;
   std::vector<std::size_t> branch_count_by_order;  // index o - 1: branches of order o
   std::vector<double> length_by_order;             // index o: order 0 is the stem
