@@ -1,4 +1,5 @@
 // Pass "names": formals, variables, tables and functions of every expression.
+#include <cmath>
 #include <set>
 
 #include <fmt/format.h>
@@ -60,7 +61,10 @@ void collect(const std::vector<ast::Pattern>& ps, Formals& formals, Context& ctx
 void names(Context& ctx) {
   if (ctx.axiom)
     for (const ast::Module& m : ctx.axiom->modules)
-      for (const ast::Expr& a : m.args) fold(a, ctx, "the axiom");
+      for (const ast::Expr& a : m.args)
+        if (const std::optional<double> v = fold(a, ctx, "the axiom"); v && !std::isfinite(*v))
+          ctx.diagnostics.error(a.span,
+                                fmt::format("the axiom's parameter is not finite ({})", *v));
   for (const ProductionRef& ref : ctx.productions) {
     const ast::Production& p = *ref.production;
     Formals formals;

@@ -62,6 +62,10 @@ expect "missing file" 74 "$lsys" derive "$tmp/none.lsys"
 contains "missing file message" "$tmp/err" "cannot read"
 expect "max modules" 65 "$lsys" derive "$src/examples/fig1-24a.lsys" -n 12 --max-modules 100000
 contains "max modules message" "$tmp/err" "derivation step"
+printf 'axiom: A(1)\nA(x) --> A(x * 1e300)\n' >"$tmp/inf.lsys"
+expect "non-finite parameter" 65 "$lsys" derive "$tmp/inf.lsys" -n 3
+contains "non-finite message" "$tmp/err" "derivation step 2: the production at line 2 gives module A at position 0"
+same "non-finite: no output" "$(cat "$tmp/out")" ""
 
 # Query modules: the final string is printed with its answers. The query stands at z = 0.5,
 # then 1.5 and 2.5 after one and two steps; the third step reads 2.5 and stops growing.

@@ -280,6 +280,13 @@ TEST_CASE("diagnostics: left contexts and predecessors") {
   CHECK(lsys::compile_source("test.lsys", "axiom: A[B]C\nA > [B]C --> D").program.has_value());
 }
 
+TEST_CASE("diagnostics: a parameter of the axiom that is not finite") {
+  check_all({
+      {"axiom: A(1e400)", 1, 10, 5, "the axiom's parameter is not finite (inf)"},
+      {"axiom: F A(-exp(1000))", 1, 12, 1, "the axiom's parameter is not finite (-inf)"},
+  });
+}
+
 TEST_CASE("diagnostics: an empty axiom is a warning") {
   check_only({"axiom:", 1, 1, 0, "the axiom is empty", Severity::Warning});
   check_only(

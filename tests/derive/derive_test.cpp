@@ -10,6 +10,20 @@
 using lsys::test::compile_ok;
 using lsys::test::derive_text;
 
+namespace {
+
+// The message of the DerivationError that deriving p with o throws; "" when it throws none.
+std::string derivation_error(const lsys::ir::Program& p, const lsys::derive::Options& o) {
+  try {
+    lsys::derive::derive(p, o);
+  } catch (const lsys::derive::DerivationError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
 TEST_CASE("identity copies modules without productions") {
   CHECK(derive_text("axiom: A B(1) +(2)\nA --> C\n", 1) == "CB(1)+(2)");
   CHECK(derive_text("axiom: A\n", 5) == "A");
@@ -57,15 +71,32 @@ TEST_CASE("a table index out of range at run time is an error naming the step an
   lsys::derive::Options o;
   o.steps = 3;
   o.threads = 1;
-  try {
-    lsys::derive::derive(p, o);
-    FAIL("expected an error");
-  } catch (const lsys::derive::DerivationError& e) {
-    std::string m = e.what();
-    CHECK(m.find("derivation step 3") != std::string::npos);
-    CHECK(m.find("line 3") != std::string::npos);
-    CHECK(m.find("index 2 is out of range of table 'T' (2 entries)") != std::string::npos);
+  const std::string m = derivation_error(p, o);
+  CHECK(m.find("derivation step 3") != std::string::npos);
+  CHECK(m.find("line 3") != std::string::npos);
+  CHECK(m.find("index 2 is out of range of table 'T' (2 entries)") != std::string::npos);
+}
+
+TEST_CASE("a parameter that is not finite is an error naming the step, module and position") {
+  // x doubles from 1e300: 2^k 1e300 passes the largest double (1.8e308) at k = 28, in step
+  // 28, whose string is 28 F, A, 27 B: A is at position 28. B(x - x) is 0 until x is
+  // infinite, and A comes first. Positions count from 0, as the turtle's do. The error is
+  // the same on any number of threads.
+  lsys::ir::Program p = compile_ok("axiom: A(1e300)\nA(x) --> F A(x * 2) B(x - x)\n");
+  for (unsigned threads : {1u, 2u, 4u}) {
+    lsys::derive::Options o;
+    o.steps = 40;
+    o.threads = threads;
+    CHECK(derivation_error(p, o) ==
+          "derivation step 28: the production at line 2 gives module A at position 28 of the "
+          "string a parameter that is not finite (inf)");
   }
+  // 0/0 through the general expression machine, in a context-sensitive production.
+  lsys::ir::Program q = compile_ok("axiom: B(0) A(0)\nB(y) < A(x) --> A(sin(x) / y)\n");
+  lsys::derive::Options o;
+  o.steps = 1;
+  CHECK(derivation_error(q, o).find("module A at position 1 of the string a parameter that is "
+                                    "not finite (") != std::string::npos);
 }
 
 TEST_CASE("an empty successor erases the module") {
@@ -151,14 +182,9 @@ TEST_CASE("the module limit stops a derivation with an error naming the step") {
   lsys::derive::Options o;
   o.steps = 20;
   o.max_modules = 1000;
-  try {
-    lsys::derive::derive(p, o);
-    FAIL("expected an error");
-  } catch (const lsys::derive::DerivationError& e) {
-    // 2^10 = 1024 > 1000: step 10 is the first over the limit.
-    CHECK(std::string(e.what()).find("derivation step 10 would make 1024 modules, over the "
-                                     "limit of 1000") != std::string::npos);
-  }
+  // 2^10 = 1024 > 1000: step 10 is the first over the limit.
+  CHECK(derivation_error(p, o).find("derivation step 10 would make 1024 modules, over the "
+                                    "limit of 1000") != std::string::npos);
 }
 
 TEST_CASE("statistics count modules, steps and the bytes of both strings") {

@@ -124,9 +124,13 @@ TEST_CASE("turtle: tropism bends the heading toward T by e |H x T| (ABOP eq. 2.7
 }
 
 TEST_CASE("turtle: a parameter that is not finite is an error naming the module and step") {
-  lsys::ir::Program p = lsys::test::compile_ok("axiom: A(1)\nA(x) --> F(x/0 - x/0)\n");
+  // The derivation refuses to compute one; an environment may still write one.
+  lsys::ir::Program p = lsys::test::compile_ok("axiom: A(1)\nA(x) --> F(x)\n");
   lsys::derive::Options o;
   o.steps = 1;
+  o.environment = [](lsys::derive::String& s, std::uint32_t steps) {
+    if (steps == 1) s.as<std::uint8_t>()->params.data()[0] = std::nan("");
+  };
   lsys::derive::Result r = lsys::derive::derive(p, o);
   lsys::turtle::Options t;
   t.derivation_step = 1;

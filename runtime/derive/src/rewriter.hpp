@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "alphabet.hpp"
@@ -74,7 +75,8 @@ class Rewriter {
     peak_bytes = std::max<std::uint64_t>(peak_bytes, in.bytes() + out.bytes());
     for_each_chunk(limits, chunks, step, [&](std::size_t c) {
       write_chunk(in, chunks.begin(c), chunks.begin(c + 1), first_param(in, chunks, c, parametric_),
-                  step, seed, out.symbols.data() + o.modules[c], out.params.data() + o.params[c]);
+                  step, seed, out.symbols.data(), out.symbols.data() + o.modules[c],
+                  out.params.data() + o.params[c]);
       if (parametric_)
         fill_checkpoints(out, alpha_.arity, o.modules[c], o.modules[c + 1], o.params[c]);
     });
@@ -241,21 +243,36 @@ class Rewriter {
     return out;
   }
 
-  void emit(const Compiled& c, const double* formals, core::Random* rng, Sym*& os,
+  // Writes a successor at os (module os - base of the output) and its parameters at opar.
+  // Throws DerivationError when a parameter it computes is not finite.
+  void emit(const Compiled& c, const double* formals, core::Random* rng, const Sym* base, Sym*& os,
             double*& opar) const {
     copy(os, c.symbols.data(), c.symbols.size());
-    os += c.symbols.size();
     if (!c.params.empty()) {
       copy(opar, c.params.data(), c.params.size());
-      for (const Dynamic& d : c.dynamic) opar[d.slot] = compute(p_, *c.rule, d, formals, rng);
+      for (const Dynamic& d : c.dynamic) {
+        const double v = compute(p_, *c.rule, d, formals, rng);
+        if (!std::isfinite(v)) [[unlikely]]
+          not_finite(c, d, v, static_cast<std::uint64_t>(os - base));
+        opar[d.slot] = v;
+      }
       opar += c.params.size();
     }
+    os += c.symbols.size();
+  }
+
+  [[noreturn]] void not_finite(const Compiled& c, const Dynamic& d, double v,
+                               std::uint64_t at) const {
+    throw DerivationError(fmt::format(
+        "the production at line {} gives module {} at position {} of the string a parameter "
+        "that is not finite ({})",
+        c.rule->line, p_.symbols[c.symbols[d.module]].name, at + d.module, v));
   }
 
   // The write pass over modules [begin, end), whose first has param `po`, to os and opar.
   void write_chunk(const ModuleString<Sym>& in, std::size_t begin, std::size_t end,
-                   std::uint64_t po, std::uint32_t step, std::uint64_t seed, Sym* os,
-                   double* opar) const {
+                   std::uint64_t po, std::uint32_t step, std::uint64_t seed, const Sym* base,
+                   Sym* os, double* opar) const {
     const Sym* S = in.symbols.data();
     const double* P = in.params.data();
     std::vector<double> formals(max_formals_ + 1);
@@ -281,9 +298,9 @@ class Rewriter {
           const Compiled& c = rules_[fixed_rule_[s]];
           if (c.random) {
             core::Random rng(seed, step, i);
-            emit(c, P + po, &rng, os, opar);
+            emit(c, P + po, &rng, base, os, opar);
           } else if (!c.dynamic.empty()) {
-            emit(c, P + po, nullptr, os, opar);
+            emit(c, P + po, nullptr, base, os, opar);
           } else {
             copy(os, c.symbols.data(), c.symbols.size());
             os += c.symbols.size();
@@ -304,7 +321,7 @@ class Rewriter {
             copy(opar, P + po, alpha_.arity[s]);
             opar += alpha_.arity[s];
           } else {
-            emit(rules_[r], kind_[s] == Kind::Draw ? P + po : formals.data(), &rng, os, opar);
+            emit(rules_[r], kind_[s] == Kind::Draw ? P + po : formals.data(), &rng, base, os, opar);
           }
           break;
         }

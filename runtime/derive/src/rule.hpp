@@ -26,6 +26,7 @@ inline std::optional<double> constant_of(const ir::Program& p, std::uint32_t e) 
 struct Dynamic {
   std::uint32_t slot;  // index in the successor's parameters
   std::uint32_t expr;
+  std::uint32_t module = 0;   // index in the successor's modules
   ir::Op op = ir::Op::Const;  // Const: general expression; Formal: plain copy; else binary
   bool constant_first = false;
   std::uint32_t formal = 0;
@@ -89,14 +90,17 @@ CompiledRule<Sym> compile_rule(const ir::Program& p, const std::vector<std::uint
     slot += arity[s];
   }
   for (const ir::SuccessorModule& m : r.successor) {
+    const auto module = static_cast<std::uint32_t>(c.symbols.size());
     c.symbols.push_back(static_cast<Sym>(m.symbol));
     for (std::uint32_t e : m.args) {
       const ir::Expr& x = p.exprs[e];
       c.random = c.random || x.uses_random;
       bool is_const = x.end - x.begin == 1 && p.code[x.begin].op == ir::Op::Const;
       c.params.push_back(is_const ? p.constants[p.code[x.begin].arg] : 0.0);
-      if (!is_const)
+      if (!is_const) {
         c.dynamic.push_back(decode_dynamic(p, static_cast<std::uint32_t>(c.params.size() - 1), e));
+        c.dynamic.back().module = module;
+      }
     }
   }
   for (std::uint32_t e : {r.condition, r.probability})
