@@ -1,14 +1,21 @@
-// Derivation throughput and memory: lsys on one thread and on all, against the npm package
-// lindenmayer 1.5.4 (bench/peer) on the same grammars, in the same run.
+// Derivation throughput and memory: lsys on one thread and on all, against the limit of
+// rewriting by copying (measured here) and the npm package lindenmayer 1.5.4 (bench/peer) on
+// the same grammars, in the same run.
 //
 // Usage: derive_bench [--no-peer] [--examples DIR] [--peer DIR]
-// Prints one row per grammar: modules, seconds and M modules/s for 1 and N threads, peak bytes
+// Prints the copy limit and memcpy's bandwidth, then one row per grammar: modules, seconds
+// and M modules/s for 1 and N threads, the share of the copy limit on one thread, peak bytes
 // per module (both strings of the last step included), the peer's numbers and the ratios.
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -56,6 +63,78 @@ Measure measure(const lsys::ir::Program& p, std::uint32_t steps, unsigned thread
       best = {r.stats.modules, r.stats.seconds, r.stats.peak_bytes};
   }
   return best;
+}
+
+// The fastest of repeated runs of f (at least 3 and 0.5 s), in seconds.
+template <typename F>
+double fastest(F&& f) {
+  double best = 1e30, spent = 0;
+  for (int run = 0; run < 3 || (spent < 0.5 && run < 10000); ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    spent += s;
+    best = std::min(best, s);
+  }
+  return best;
+}
+
+// The limit of rewriting by copying, on one thread: Fig 1.24a's D0L (F -> FF,
+// X -> F-[[X]+X]+F[+FX]-X) stepped by a bare loop over one-byte modules, a size pass and then
+// one fixed-size block copy a module (the output padded for the overrun), timed on its step
+// to n = 10 (M modules/s of that step's output, the same string as the grammar's row); and
+// memcpy's bandwidth (GB/s, bytes read) over 256 MiB.
+struct CopyLimit {
+  double modules_per_second = 0, memcpy_bytes_per_second = 0;
+};
+CopyLimit copy_limit() {
+  constexpr std::size_t kBlock = 32;
+  std::array<std::array<char, kBlock>, 256> block{};
+  std::array<std::size_t, 256> length{};
+  for (std::size_t c = 0; c < 256; ++c) {
+    block[c][0] = static_cast<char>(c);
+    length[c] = 1;
+  }
+  for (const auto& [from, to] : {std::pair<char, std::string>{'F', "FF"},
+                                 std::pair<char, std::string>{'X', "F-[[X]+X]+F[+FX]-X"}}) {
+    const auto c = static_cast<unsigned char>(from);
+    std::copy(to.begin(), to.end(), block[c].begin());
+    length[c] = to.size();
+  }
+  struct Text {
+    std::unique_ptr<char[]> data;
+    std::size_t size = 0;
+  };
+  auto step = [&](const Text& in) {
+    Text out;
+    for (std::size_t i = 0; i < in.size; ++i)
+      out.size += length[static_cast<unsigned char>(in.data[i])];
+    out.data.reset(new char[out.size + kBlock]);
+    char* o = out.data.get();
+    for (std::size_t i = 0; i < in.size; ++i) {
+      const auto c = static_cast<unsigned char>(in.data[i]);
+      std::memcpy(o, block[c].data(), kBlock);
+      o += length[c];
+    }
+    return out;
+  };
+  Text s{std::unique_ptr<char[]>(new char[1]{'X'}), 1};
+  for (int n = 1; n < 10; ++n) s = step(s);
+  volatile char sink = 0;
+  std::size_t modules = 0;
+  const double last = fastest([&] {
+    const Text t = step(s);
+    modules = t.size;
+    sink = t.data[t.size / 2];
+  });
+  constexpr std::size_t kCopied = std::size_t{1} << 28;  // past any cache
+  std::vector<char> from(kCopied, 'F'), to(kCopied);
+  const double bytes = fastest([&] {
+    std::memcpy(to.data(), from.data(), kCopied);
+    sink = to[kCopied / 3];
+  });
+  return {static_cast<double>(modules) / last, static_cast<double>(kCopied) / bytes};
 }
 
 struct Peer {
@@ -110,9 +189,15 @@ int main(int argc, char** argv) {
       "lsys derivation benchmark ({} cores); throughput in M modules/s of the final "
       "string\n\n",
       all);
-  fmt::print("{:<11} {:>10} {:>9} {:>8} {:>9} {:>8} {:>7} | {:>10} {:>9} {:>8} {:>7}\n", "grammar",
-             "modules", "1 thread", "M/s", fmt::format("{} thr", all), "M/s", "B/mod", "peer mods",
-             "peer s", "M/s", "ratio");
+  const CopyLimit limit = copy_limit();
+  const double limit_m = limit.modules_per_second / 1e6;
+  fmt::print(
+      "copy limit: {:.0f} M modules/s (Fig 1.24a to n = 10 by block copies on one thread); "
+      "memcpy {:.1f} GB/s\n\n",
+      limit_m, limit.memcpy_bytes_per_second / 1e9);
+  fmt::print("{:<11} {:>10} {:>9} {:>8} {:>9} {:>8} {:>8} {:>7} | {:>10} {:>9} {:>8} {:>7}\n",
+             "grammar", "modules", "1 thread", "M/s", fmt::format("{} thr", all), "M/s", "of limit",
+             "B/mod", "peer mods", "peer s", "M/s", "ratio");
   for (const Case& c : kCases) {
     lsys::Compilation comp = lsys::compile_file(examples + "/" + c.file);
     if (!comp.program) {
@@ -133,11 +218,12 @@ int main(int argc, char** argv) {
             fmt::format("{:>10} {:>9.4f} {:>8.2f} {:>6.1f}x", p.modules, p.seconds, mp, m1 / mp);
       }
     }
-    fmt::print("{:<11} {:>10} {:>9.5f} {:>8.1f} {:>9.5f} {:>8.1f} {:>7.2f} | {}\n", c.name,
-               one.modules, one.seconds, m1, many.seconds, mn, bpm, peer_cols);
+    fmt::print("{:<11} {:>10} {:>9.5f} {:>8.1f} {:>9.5f} {:>8.1f} {:>8.3f} {:>7.2f} | {}\n", c.name,
+               one.modules, one.seconds, m1, many.seconds, mn, m1 / limit_m, bpm, peer_cols);
   }
   fmt::print(
-      "\nratio = lsys single-thread throughput / peer throughput. B/mod = peak bytes of "
-      "the live strings per module of the result.\n");
+      "\nof limit = lsys single-thread throughput / the copy limit. ratio = lsys "
+      "single-thread throughput / peer throughput. B/mod = peak bytes of the live strings "
+      "per module of the result.\n");
   return 0;
 }
