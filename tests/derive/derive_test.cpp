@@ -1,9 +1,13 @@
 // Derivation features: parametric, conditional, first match, identity, tables, cut,
 // decomposition, interpretation (and where it takes each module), the environment's hook,
 // limits, thread identity.
+#include <algorithm>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "support.hpp"
 
@@ -212,6 +216,43 @@ TEST_CASE("the output is identical for 1 and N threads") {
   CHECK(derive_text(honda, 15, 2) == one);
   CHECK(derive_text(honda, 15, 3) == one);
   CHECK(derive_text(honda, 15, 7) == one);
+}
+
+namespace {
+
+// The D0L string after `steps` rewritings of `axiom` by `rules` (module to successor, every
+// module one character), by plain string building.
+std::string rewrite_d0l(std::string s, const std::vector<std::pair<char, std::string>>& rules,
+                        int steps) {
+  for (int k = 0; k < steps; ++k) {
+    std::string next;
+    for (char c : s) {
+      auto r =
+          std::find_if(rules.begin(), rules.end(), [&](const auto& x) { return x.first == c; });
+      next += r == rules.end() ? std::string(1, c) : r->second;
+    }
+    s = std::move(next);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("D0L successors of every length, across chunks, on any number of threads") {
+  // Successors of 0, 1, 33 and 70 modules: none, less than one block, one module past a
+  // block of 32, and three blocks; B and F are copied as they are.
+  const std::string a33 = "F[+A]" + std::string(26, 'F') + "A-C", c70(70, 'B');
+  const std::vector<std::pair<char, std::string>> rules = {
+      {'A', a33}, {'B', "F"}, {'C', c70}, {'D', ""}};
+  const std::string src = "axiom: A D C\nA --> " + a33 + "\nB --> F\nC --> " + c70 + "\nD -->\n";
+  const std::string expected = rewrite_d0l("ADC", rules, 10);
+  REQUIRE(expected.size() > 50000);  // the last step reads chunks of 16384 modules
+  for (unsigned threads : {1u, 2u, 3u, 7u}) CHECK(derive_text(src, 10, threads) == expected);
+  // An alphabet of more than 256 modules (two bytes a module): blocks of 16 modules.
+  std::string declared = "module ";
+  for (int i = 0; i < 300; ++i) declared += fmt::format("{}M{}", i ? ", " : "", i);
+  const std::string wide = declared + "\n" + src;
+  for (unsigned threads : {1u, 2u}) CHECK(derive_text(wide, 10, threads) == expected);
 }
 
 TEST_CASE("derivation length and seed come from the file unless overridden") {

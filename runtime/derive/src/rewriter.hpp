@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "alphabet.hpp"
@@ -37,6 +38,7 @@ class Rewriter {
     size_modules_.assign(n, 1);
     size_params_.assign(alpha_.arity.begin(), alpha_.arity.end());
     for (std::size_t s = 0; s < n; ++s) classify(s, set.by_symbol[s]);
+    lay_out_blocks();
     for (const Compiled& c : rules_)
       if (std::find(c.symbols.begin(), c.symbols.end(), static_cast<Sym>(p.cut)) != c.symbols.end())
         may_cut_ = true;
@@ -76,7 +78,7 @@ class Rewriter {
     for_each_chunk(limits, chunks, step, [&](std::size_t c) {
       write_chunk(in, chunks.begin(c), chunks.begin(c + 1), first_param(in, chunks, c, parametric_),
                   step, seed, out.symbols.data(), out.symbols.data() + o.modules[c],
-                  out.params.data() + o.params[c]);
+                  out.symbols.data() + o.modules[c + 1], out.params.data() + o.params[c]);
       if (parametric_)
         fill_checkpoints(out, alpha_.arity, o.modules[c], o.modules[c + 1], o.params[c]);
     });
@@ -272,8 +274,9 @@ class Rewriter {
   // The write pass over modules [begin, end), whose first has param `po`, to os and opar.
   void write_chunk(const ModuleString<Sym>& in, std::size_t begin, std::size_t end,
                    std::uint64_t po, std::uint32_t step, std::uint64_t seed, const Sym* base,
-                   Sym* os, double* opar) const {
+                   Sym* os, const Sym* os_end, double* opar) const {
     const Sym* S = in.symbols.data();
+    if (!blocks_.empty()) return write_blocks(S, begin, end, os, os_end);
     const double* P = in.params.data();
     std::vector<double> formals(max_formals_ + 1);
     std::size_t i = begin;
@@ -331,6 +334,47 @@ class Rewriter {
     }
   }
 
+  // A D0L rule set (no parameters, every symbol copied or rewritten by one fixed rule) writes
+  // each module's successor as whole blocks of kBlock bytes from a table in which every
+  // symbol's successor starts on a block; a block's overrun is overwritten by the next
+  // successor. Other rule sets leave the table empty.
+  static constexpr std::size_t kBlock = 32 / sizeof(Sym);
+  void lay_out_blocks() {
+    if (parametric_ || std::any_of(kind_.begin(), kind_.end(),
+                                   [](Kind k) { return k != Kind::Identity && k != Kind::Fixed; }))
+      return;
+    const std::size_t n = kind_.size();
+    block_at_.resize(n);
+    length_.resize(n);
+    padded_.resize(n);
+    for (std::size_t s = 0; s < n; ++s) {
+      const std::vector<Sym> one{static_cast<Sym>(s)};
+      const std::vector<Sym>& to = kind_[s] == Kind::Fixed ? rules_[fixed_rule_[s]].symbols : one;
+      block_at_[s] = blocks_.size();
+      length_[s] = to.size();
+      padded_[s] = (to.size() + kBlock - 1) / kBlock * kBlock;
+      blocks_.insert(blocks_.end(), to.begin(), to.end());
+      blocks_.resize(block_at_[s] + padded_[s], Sym{0});
+    }
+  }
+
+  // The write pass of a D0L rule set over modules [begin, end) to os; where a successor's
+  // blocks would pass os_end (another chunk's output), it is copied exactly.
+  void write_blocks(const Sym* S, std::size_t begin, std::size_t end, Sym* os,
+                    const Sym* os_end) const {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Sym s = S[i];
+      const Sym* from = blocks_.data() + block_at_[s];
+      if (os + padded_[s] <= os_end) {
+        for (std::size_t k = 0; k < padded_[s]; k += kBlock)
+          std::memcpy(os + k, from + k, kBlock * sizeof(Sym));
+      } else {
+        copy(os, from, length_[s]);
+      }
+      os += length_[s];
+    }
+  }
+
   const ir::Program& p_;
   const ir::RuleSet& set_;
   Alphabet<Sym> alpha_;
@@ -340,6 +384,8 @@ class Rewriter {
   std::vector<double> draw_total_;
   std::vector<std::uint32_t> fixed_rule_;
   std::vector<std::uint64_t> size_modules_, size_params_;
+  std::vector<Sym> blocks_;
+  std::vector<std::size_t> block_at_, length_, padded_;
   std::size_t max_formals_ = 0;
   bool parametric_ = false, may_cut_ = false;
 };
