@@ -1,7 +1,12 @@
 #include "lsys/derive/derive.hpp"
 
 #include <chrono>
+#include <new>
 #include <thread>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "lsys/core/limits.hpp"
 #include "rewriter.hpp"
@@ -131,7 +136,43 @@ String interpret_marked(const ir::Program& p, const String& string, const Option
   return go(*string.as<std::uint16_t>());
 }
 
+#if defined(__linux__)
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+#endif
+
 }  // namespace
+
+void* allocate_bytes(std::size_t bytes) {
+  if (bytes == 0) return nullptr;
+#if defined(__linux__)
+  if (bytes >= kHugePage) {
+    // Mapped a huge page larger and trimmed to a huge page's alignment at both ends.
+    const std::size_t length = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    void* mapped = mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE,
+                        MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mapped == MAP_FAILED) throw std::bad_alloc();
+    auto* base = static_cast<char*>(mapped);
+    const std::size_t head =
+        (kHugePage - reinterpret_cast<std::uintptr_t>(base) % kHugePage) % kHugePage;
+    if (head) munmap(base, head);
+    if (kHugePage - head) munmap(base + head + length, kHugePage - head);
+    madvise(base + head, length, MADV_HUGEPAGE);
+    return base + head;
+  }
+#endif
+  return ::operator new(bytes);
+}
+
+void free_bytes(void* p, std::size_t bytes) {
+  if (p == nullptr) return;
+#if defined(__linux__)
+  if (bytes >= kHugePage) {
+    munmap(p, (bytes + kHugePage - 1) / kHugePage * kHugePage);
+    return;
+  }
+#endif
+  ::operator delete(p);
+}
 
 std::uint64_t default_max_modules() {
   // Half the memory for the new string at 9 bytes a module (a symbol and a parameter).

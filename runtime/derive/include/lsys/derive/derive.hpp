@@ -26,22 +26,35 @@ namespace lsys::derive {
 
 inline constexpr std::size_t kCheckpoint = 4096;
 
-// A fixed-size array that is not zero-filled when allocated.
+// Storage for buffers: from the heap when small; else whole pages that, on Linux, ask for
+// transparent huge pages, so that first touching a string costs a fault per 2 MiB rather
+// than per 4 KiB. Throws std::bad_alloc.
+void* allocate_bytes(std::size_t bytes);
+void free_bytes(void* p, std::size_t bytes);
+
+// A fixed-size array of a trivial type that is not zero-filled when allocated.
 template <typename T>
 class Buffer {
  public:
   Buffer() = default;
-  explicit Buffer(std::size_t n) : data_(n ? new T[n] : nullptr), size_(n), capacity_(n) {}
+  explicit Buffer(std::size_t n)
+      : data_(static_cast<T*>(allocate_bytes(n * sizeof(T))), Free{n * sizeof(T)}),
+        size_(n),
+        capacity_(n) {}
   T* data() { return data_.get(); }
   const T* data() const { return data_.get(); }
   std::size_t size() const { return size_; }
-  T& operator[](std::size_t i) { return data_[i]; }
-  const T& operator[](std::size_t i) const { return data_[i]; }
+  T& operator[](std::size_t i) { return data_.get()[i]; }
+  const T& operator[](std::size_t i) const { return data_.get()[i]; }
   std::size_t bytes() const { return capacity_ * sizeof(T); }  // allocated
   void truncate(std::size_t n) { size_ = n < size_ ? n : size_; }
 
  private:
-  std::unique_ptr<T[]> data_;
+  struct Free {
+    std::size_t bytes = 0;
+    void operator()(T* p) const { free_bytes(p, bytes); }
+  };
+  std::unique_ptr<T, Free> data_;
   std::size_t size_ = 0, capacity_ = 0;
 };
 
