@@ -3,9 +3,6 @@
 // for the front side and once for the back side of every vertex; the two sides are drawn in
 // two passes with face culling, so a polygon seen from behind is lit with its flipped normal.
 // The camera and its framing: see camera.hpp.
-#include <GL/gl.h>
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,6 +13,7 @@
 
 #include "camera.hpp"
 #include "lsys/render/render.hpp"
+#include "osmesa.hpp"
 
 namespace lsys::render {
 namespace {
@@ -47,20 +45,22 @@ std::uint8_t to_byte(float v) {
 // One OSMesa context with its colour buffer, alive for one render call.
 class Context {
  public:
+  const Gl gl;  // first: the functions below call it
+
   explicit Context(const Options& o) {
-    ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    ctx_ = gl.OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
     if (!ctx_) throw RenderError("cannot create an OSMesa context");
     // A 1x1 buffer first, to ask the limits.
     buffer_.assign(4, 0);
-    if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, 1, 1)) {
-      OSMesaDestroyContext(ctx_);
+    if (!gl.OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, 1, 1)) {
+      gl.OSMesaDestroyContext(ctx_);
       throw RenderError("cannot bind an OSMesa buffer");
     }
     GLint dims[2] = {0, 0};
-    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
+    gl.glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
     GLint max_w = 0, max_h = 0;
-    OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &max_w);
-    OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &max_h);
+    gl.OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &max_w);
+    gl.OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &max_h);
     max_w = std::min(max_w > 0 ? max_w : kMaxSize, dims[0] > 0 ? dims[0] : kMaxSize);
     max_h = std::min(max_h > 0 ? max_h : kMaxSize, dims[1] > 0 ? dims[1] : kMaxSize);
     if (o.width > max_w || o.height > max_h) {
@@ -77,18 +77,18 @@ class Context {
       release();
       throw RenderError(fmt::format("not enough memory for a {}x{} buffer", width_, height_));
     }
-    if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
+    if (!gl.OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
       release();
       throw RenderError("cannot bind an OSMesa buffer");
     }
-    glViewport(0, 0, width_, height_);
-    glClearColor(o.background[0], o.background[1], o.background[2], 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glDisable(GL_LIGHTING);
-    glDisable(GL_DITHER);
-    glShadeModel(GL_SMOOTH);
+    gl.glViewport(0, 0, width_, height_);
+    gl.glClearColor(o.background[0], o.background[1], o.background[2], 1.0f);
+    gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.glEnable(GL_DEPTH_TEST);
+    gl.glDepthFunc(GL_LESS);
+    gl.glDisable(GL_LIGHTING);
+    gl.glDisable(GL_DITHER);
+    gl.glShadeModel(GL_SMOOTH);
   }
   ~Context() { release(); }
   Context(const Context&) = delete;
@@ -97,17 +97,17 @@ class Context {
   int supersample() const { return ss_; }
 
   void load(const Camera& c) {
-    glMatrixMode(GL_PROJECTION);
-    glLoadMatrixd(c.projection.data());
-    glMatrixMode(GL_MODELVIEW);
-    glLoadMatrixd(c.modelview.data());
+    gl.glMatrixMode(GL_PROJECTION);
+    gl.glLoadMatrixd(c.projection.data());
+    gl.glMatrixMode(GL_MODELVIEW);
+    gl.glLoadMatrixd(c.modelview.data());
   }
 
   // Waits for the drawing and averages each ss x ss block (the buffer's first row is the
   // bottom one).
   Image finish(const Options& o) {
-    glFinish();
-    GLenum err = glGetError();
+    gl.glFinish();
+    GLenum err = gl.glGetError();
     if (err != GL_NO_ERROR) throw RenderError(fmt::format("OpenGL error 0x{:x}", err));
     Image img;
     img.width = o.width;
@@ -137,8 +137,8 @@ class Context {
  private:
   void release() {
     if (ctx_) {
-      OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-      OSMesaDestroyContext(ctx_);
+      gl.OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+      gl.OSMesaDestroyContext(ctx_);
       ctx_ = nullptr;
     }
   }
@@ -210,13 +210,13 @@ void light_vertices(const mesh::Mesh& m, const std::vector<float>& normals, cons
   }
 }
 
-void draw_indexed(const std::vector<std::uint32_t>& indices) {
+void draw_indexed(const Gl& gl, const std::vector<std::uint32_t>& indices) {
   // glDrawElements takes a GLsizei count: draw in chunks that stay far below its range.
   constexpr std::size_t kChunk = std::size_t{3} << 24;
   for (std::size_t first = 0; first < indices.size(); first += kChunk) {
     std::size_t count = std::min(kChunk, indices.size() - first);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
-                   indices.data() + first);
+    gl.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
+                      indices.data() + first);
   }
 }
 
@@ -247,22 +247,23 @@ Image render_mesh(const mesh::Mesh& m, const Options& o) {
   light_vertices(m, normals, cam.light, front, back);
 
   Context ctx(o);
+  const Gl& gl = ctx.gl;
   ctx.load(cam);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_COLOR_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, m.positions.data());
-  glEnable(GL_CULL_FACE);
-  glFrontFace(GL_CCW);
+  gl.glEnableClientState(GL_VERTEX_ARRAY);
+  gl.glEnableClientState(GL_COLOR_ARRAY);
+  gl.glVertexPointer(3, GL_FLOAT, 0, m.positions.data());
+  gl.glEnable(GL_CULL_FACE);
+  gl.glFrontFace(GL_CCW);
   // Front faces with the front colours, then back faces with the back colours.
-  glCullFace(GL_BACK);
-  glColorPointer(3, GL_FLOAT, 0, front.data());
-  draw_indexed(m.indices);
-  glCullFace(GL_FRONT);
-  glColorPointer(3, GL_FLOAT, 0, back.data());
-  draw_indexed(m.indices);
+  gl.glCullFace(GL_BACK);
+  gl.glColorPointer(3, GL_FLOAT, 0, front.data());
+  draw_indexed(gl, m.indices);
+  gl.glCullFace(GL_FRONT);
+  gl.glColorPointer(3, GL_FLOAT, 0, back.data());
+  draw_indexed(gl, m.indices);
   Image img = ctx.finish(o);
-  glDisableClientState(GL_COLOR_ARRAY);
-  glDisableClientState(GL_VERTEX_ARRAY);
+  gl.glDisableClientState(GL_COLOR_ARRAY);
+  gl.glDisableClientState(GL_VERTEX_ARRAY);
   return img;
 }
 
@@ -284,28 +285,29 @@ Image render_points(const std::vector<float>& xyz, const std::vector<float>& rgb
     colors[i] = rgb.empty() ? fallback[i % 3] : std::clamp(rgb[i], 0.0f, 1.0f);
 
   Context ctx(o);
+  const Gl& gl = ctx.gl;
   ctx.load(cam);
   GLfloat range[2] = {1, 1};
-  glGetFloatv(GL_SMOOTH_POINT_SIZE_RANGE, range);
+  gl.glGetFloatv(GL_SMOOTH_POINT_SIZE_RANGE, range);
   float size = o.point_size * static_cast<float>(ctx.supersample());
-  glPointSize(std::clamp(size, range[0], std::max(range[0], range[1])));
+  gl.glPointSize(std::clamp(size, range[0], std::max(range[0], range[1])));
   // Round dots: smooth points give coverage in alpha; the alpha test keeps the inner disc
   // with a hard edge, so the depth test still works, and supersampling smooths it.
-  glEnable(GL_POINT_SMOOTH);
-  glEnable(GL_ALPHA_TEST);
-  glAlphaFunc(GL_GREATER, 0.5f);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_COLOR_ARRAY);
+  gl.glEnable(GL_POINT_SMOOTH);
+  gl.glEnable(GL_ALPHA_TEST);
+  gl.glAlphaFunc(GL_GREATER, 0.5f);
+  gl.glEnableClientState(GL_VERTEX_ARRAY);
+  gl.glEnableClientState(GL_COLOR_ARRAY);
   const std::size_t n = xyz.size() / 3;
   constexpr std::size_t kChunk = std::size_t{1} << 24;
   for (std::size_t first = 0; first < n; first += kChunk) {
-    glVertexPointer(3, GL_FLOAT, 0, xyz.data() + 3 * first);
-    glColorPointer(3, GL_FLOAT, 0, colors.data() + 3 * first);
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(std::min(kChunk, n - first)));
+    gl.glVertexPointer(3, GL_FLOAT, 0, xyz.data() + 3 * first);
+    gl.glColorPointer(3, GL_FLOAT, 0, colors.data() + 3 * first);
+    gl.glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(std::min(kChunk, n - first)));
   }
   Image img = ctx.finish(o);
-  glDisableClientState(GL_COLOR_ARRAY);
-  glDisableClientState(GL_VERTEX_ARRAY);
+  gl.glDisableClientState(GL_COLOR_ARRAY);
+  gl.glDisableClientState(GL_VERTEX_ARRAY);
   return img;
 }
 
