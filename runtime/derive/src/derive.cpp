@@ -1,7 +1,6 @@
 #include "lsys/derive/derive.hpp"
 
 #include <chrono>
-#include <new>
 #include <thread>
 
 #if defined(__linux__)
@@ -144,33 +143,17 @@ constexpr std::size_t kHugePage = std::size_t{2} << 20;
 
 void* allocate_bytes(std::size_t bytes) {
   if (bytes == 0) return nullptr;
+  void* p = ::operator new(bytes);
 #if defined(__linux__)
-  if (bytes >= kHugePage) {
-    // Mapped a huge page larger and trimmed to a huge page's alignment at both ends.
-    const std::size_t length = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    void* mapped = mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE,
-                        MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (mapped == MAP_FAILED) throw std::bad_alloc();
-    auto* base = static_cast<char*>(mapped);
-    const std::size_t head =
-        (kHugePage - reinterpret_cast<std::uintptr_t>(base) % kHugePage) % kHugePage;
-    if (head) munmap(base, head);
-    if (kHugePage - head) munmap(base + head + length, kHugePage - head);
-    madvise(base + head, length, MADV_HUGEPAGE);
-    return base + head;
-  }
+  // The whole huge pages inside the block; memory the heap hands out again keeps its pages.
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) / kHugePage * kHugePage;
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) / kHugePage * kHugePage;
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #endif
-  return ::operator new(bytes);
+  return p;
 }
 
-void free_bytes(void* p, std::size_t bytes) {
-  if (p == nullptr) return;
-#if defined(__linux__)
-  if (bytes >= kHugePage) {
-    munmap(p, (bytes + kHugePage - 1) / kHugePage * kHugePage);
-    return;
-  }
-#endif
+void free_bytes(void* p, std::size_t) {
   ::operator delete(p);
 }
 

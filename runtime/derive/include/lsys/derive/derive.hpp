@@ -26,7 +26,7 @@ namespace lsys::derive {
 
 inline constexpr std::size_t kCheckpoint = 4096;
 
-// Storage for buffers: from the heap when small; else whole pages that, on Linux, ask for
+// Storage for buffers, from the heap; on Linux the whole 2 MiB pages inside a block ask for
 // transparent huge pages, so that first touching a string costs a fault per 2 MiB rather
 // than per 4 KiB. Throws std::bad_alloc.
 void* allocate_bytes(std::size_t bytes);
