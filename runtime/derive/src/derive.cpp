@@ -153,7 +153,7 @@ void* allocate_bytes(std::size_t bytes) {
   return p;
 }
 
-void free_bytes(void* p, std::size_t) {
+void free_bytes(void* p) {
   ::operator delete(p);
 }
 

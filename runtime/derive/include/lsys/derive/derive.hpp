@@ -30,7 +30,7 @@ inline constexpr std::size_t kCheckpoint = 4096;
 // transparent huge pages, so that first touching a string costs a fault per 2 MiB rather
 // than per 4 KiB. Throws std::bad_alloc.
 void* allocate_bytes(std::size_t bytes);
-void free_bytes(void* p, std::size_t bytes);
+void free_bytes(void* p);
 
 // A fixed-size array of a trivial type that is not zero-filled when allocated.
 template <typename T>
@@ -38,9 +38,7 @@ class Buffer {
  public:
   Buffer() = default;
   explicit Buffer(std::size_t n)
-      : data_(static_cast<T*>(allocate_bytes(n * sizeof(T))), Free{n * sizeof(T)}),
-        size_(n),
-        capacity_(n) {}
+      : data_(static_cast<T*>(allocate_bytes(n * sizeof(T)))), size_(n), capacity_(n) {}
   T* data() { return data_.get(); }
   const T* data() const { return data_.get(); }
   std::size_t size() const { return size_; }
@@ -51,8 +49,7 @@ class Buffer {
 
  private:
   struct Free {
-    std::size_t bytes = 0;
-    void operator()(T* p) const { free_bytes(p, bytes); }
+    void operator()(T* p) const { free_bytes(p); }
   };
   std::unique_ptr<T, Free> data_;
   std::size_t size_ = 0, capacity_ = 0;
