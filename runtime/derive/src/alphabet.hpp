@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "lsys/derive/derive.hpp"
@@ -17,10 +18,31 @@ struct Alphabet {
   Sym lb = 0, rb = 0;
 };
 
-// memcpy of n elements; an empty successor or parameter list may have no buffer at all.
+// memcpy of n elements; an empty successor or parameter list may have no buffer at all. Up
+// to 64 bytes, the size of most successors and their parameters, as two fixed-size copies
+// that overlap in the middle, inline rather than a call.
 template <typename T>
 inline void copy(T* to, const T* from, std::size_t n) {
-  if (n) std::memcpy(to, from, n * sizeof(T));
+  const std::size_t bytes = n * sizeof(T);
+  auto* d = reinterpret_cast<unsigned char*>(to);
+  const auto* s = reinterpret_cast<const unsigned char*>(from);
+  auto both_ends = [&](auto size) {
+    std::memcpy(d, s, size);
+    std::memcpy(d + bytes - size, s + bytes - size, size);
+  };
+  if (bytes > 64) {
+    std::memcpy(d, s, bytes);
+  } else if (bytes > 32) {
+    both_ends(std::integral_constant<std::size_t, 32>{});
+  } else if (bytes > 16) {
+    both_ends(std::integral_constant<std::size_t, 16>{});
+  } else if (bytes >= 8) {
+    both_ends(std::integral_constant<std::size_t, 8>{});
+  } else if (bytes >= 4) {
+    both_ends(std::integral_constant<std::size_t, 4>{});
+  } else {
+    for (std::size_t i = 0; i < bytes; ++i) d[i] = s[i];
+  }
 }
 
 // The param offsets of checkpoints of modules [from, to), whose first has param `param`.
