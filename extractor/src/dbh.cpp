@@ -207,13 +207,11 @@ void measure_dbh(const Tree& tree, const core::PointCloud& cloud, const Axis& st
     m.buttress = buttress;
     at = buttress + kAboveButtress;
   }
-  auto nearest = [&](double h) {
-    return std::min_element(slices.begin(), slices.end(), [&](const Slice& a, const Slice& b) {
-      return std::abs(a.height - h) < std::abs(b.height - h);
-    });
-  };
-  auto s = nearest(at);
-  if (s == slices.end() || std::abs(s->height - at) > kStep / 2) return;
+  m.dbh_height = at;
+  auto s = std::min_element(slices.begin(), slices.end(), [&](const Slice& a, const Slice& b) {
+    return std::abs(a.height - at) < std::abs(b.height - at);
+  });
+  if (s == slices.end() || std::abs(s->height - at) > kStep / 2) return;  // above the profile
   // A bulge at the point of measurement (a branch's collar, a wound): the first slice above it
   // that is not swollen. (Flanges alone do not move it: a twig or a leaf beside the stem
   // spreads a slice as much.)
