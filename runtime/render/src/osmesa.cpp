@@ -12,8 +12,9 @@
 namespace lsys::render::detail {
 
 Gl::Gl() {
+  // Never unloaded: its LLVM starts once a process, and what it keeps stays reachable.
   for (const char* name : {"libOSMesa.so.8", "libOSMesa.so"})
-    if ((library_ = dlopen(name, RTLD_NOW | RTLD_LOCAL))) break;
+    if ((library_ = dlopen(name, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE))) break;
   if (!library_)
     throw RenderError(fmt::format(
         "rendering needs OSMesa (Debian's package libosmesa6), which cannot be loaded: {}",

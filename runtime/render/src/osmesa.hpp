@@ -1,7 +1,7 @@
 // OSMesa, loaded when a picture is rendered rather than when lsys starts: linked, its LLVM
 // would cost every command (check, derive, fmt...) some 30 ms of start-up. Gl holds the
-// functions render.cpp calls, looked up by name; the loader counts references, so making
-// one for each render call is cheap.
+// functions render.cpp calls, looked up by name. The library stays loaded once opened, so
+// making a Gl for each render call is cheap.
 #pragma once
 
 #include <GL/gl.h>
