@@ -47,36 +47,40 @@ struct Measure {
   std::uint64_t peak_bytes = 0;
 };
 
-// The fastest of repeated derivations: at least 3 runs and 0.5 s.
+// The fastest of repeated runs (at least 3 and 0.5 s) of `run`, which returns its seconds.
+template <typename F>
+double fastest(F&& run) {
+  double best = 1e30, spent = 0;
+  for (int k = 0; k < 3 || (spent < 0.5 && k < 10000); ++k) {
+    const double s = run();
+    spent += s;
+    best = std::min(best, s);
+  }
+  return best;
+}
+
+// The wall-clock seconds of f().
+template <typename F>
+double timed(F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The fastest of repeated derivations.
 Measure measure(const lsys::ir::Program& p, std::uint32_t steps, unsigned threads) {
   Measure best;
   best.seconds = 1e30;
-  double spent = 0;
-  for (int run = 0; run < 3 || (spent < 0.5 && run < 10000); ++run) {
+  fastest([&] {
     lsys::grow::Options o;
     o.derive.steps = steps;
     o.derive.seed = p.seed;
     o.derive.threads = threads;
     lsys::derive::Result r = lsys::grow::derive(p, o);
-    spent += r.stats.seconds;
     if (r.stats.seconds < best.seconds)
       best = {r.stats.modules, r.stats.seconds, r.stats.peak_bytes};
-  }
-  return best;
-}
-
-// The fastest of repeated runs of f (at least 3 and 0.5 s), in seconds.
-template <typename F>
-double fastest(F&& f) {
-  double best = 1e30, spent = 0;
-  for (int run = 0; run < 3 || (spent < 0.5 && run < 10000); ++run) {
-    const auto start = std::chrono::steady_clock::now();
-    f();
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    spent += s;
-    best = std::min(best, s);
-  }
+    return r.stats.seconds;
+  });
   return best;
 }
 
@@ -124,15 +128,19 @@ CopyLimit copy_limit() {
   volatile char sink = 0;
   std::size_t modules = 0;
   const double last = fastest([&] {
-    const Text t = step(s);
-    modules = t.size;
-    sink = t.data[t.size / 2];
+    return timed([&] {
+      const Text t = step(s);
+      modules = t.size;
+      sink = t.data[t.size / 2];
+    });
   });
   constexpr std::size_t kCopied = std::size_t{1} << 28;  // past any cache
   std::vector<char> from(kCopied, 'F'), to(kCopied);
   const double bytes = fastest([&] {
-    std::memcpy(to.data(), from.data(), kCopied);
-    sink = to[kCopied / 3];
+    return timed([&] {
+      std::memcpy(to.data(), from.data(), kCopied);
+      sink = to[kCopied / 3];
+    });
   });
   return {static_cast<double>(modules) / last, static_cast<double>(kCopied) / bytes};
 }

@@ -345,13 +345,11 @@ class Rewriter {
       return;
     const std::size_t n = kind_.size();
     block_at_.resize(n);
-    length_.resize(n);
     padded_.resize(n);
     for (std::size_t s = 0; s < n; ++s) {
       const std::vector<Sym> one{static_cast<Sym>(s)};
       const std::vector<Sym>& to = kind_[s] == Kind::Fixed ? rules_[fixed_rule_[s]].symbols : one;
       block_at_[s] = blocks_.size();
-      length_[s] = to.size();
       padded_[s] = (to.size() + kBlock - 1) / kBlock * kBlock;
       blocks_.insert(blocks_.end(), to.begin(), to.end());
       blocks_.resize(block_at_[s] + padded_[s], Sym{0});
@@ -369,9 +367,9 @@ class Rewriter {
         for (std::size_t k = 0; k < padded_[s]; k += kBlock)
           std::memcpy(os + k, from + k, kBlock * sizeof(Sym));
       } else {
-        copy(os, from, length_[s]);
+        copy(os, from, size_modules_[s]);
       }
-      os += length_[s];
+      os += size_modules_[s];
     }
   }
 
@@ -385,7 +383,7 @@ class Rewriter {
   std::vector<std::uint32_t> fixed_rule_;
   std::vector<std::uint64_t> size_modules_, size_params_;
   std::vector<Sym> blocks_;
-  std::vector<std::size_t> block_at_, length_, padded_;
+  std::vector<std::size_t> block_at_, padded_;
   std::size_t max_formals_ = 0;
   bool parametric_ = false, may_cut_ = false;
 };

@@ -3,8 +3,6 @@
 
 #include <dlfcn.h>
 
-#include <string>
-
 #include <fmt/format.h>
 
 #include "lsys/render/render.hpp"
