@@ -123,14 +123,16 @@ Json report(const core::PointCloud& cloud, const ReconstructOptions& o, const Re
                         {"pruned_twigs", stats.pruned}};
   const Taper& t = stats.taper;
   report["radii"] = {
-      {"model", t.fitted ? "r = a * sqrt(L), L the length of skeleton a node carries" : "none"},
+      {"model", t.fitted ? "r = a * L^b, L the length of skeleton a node carries" : "none"},
       {"a", t.a},
+      {"b", t.exponent},
       {"fitted_nodes", t.fitted_nodes},
       {"scatter", stats.scatter},
       {"resolved", t.resolved},
       {"bounded_nodes", t.bounded},
       {"method",
-       "the pipe model (a branch's area in proportion to the length it carries), its a fitted "
+       "the tree's allometry (a branch's radius a power of the length it carries; the pipe model "
+       "has b = 1/2), a and b fitted "
        "to the sections of at least 4 point spacings; a section thinner than what the cloud "
        "resolves (twice the points' scatter about the thick branches) takes at most the "
        "model's radius; none thicker than its parent"}};

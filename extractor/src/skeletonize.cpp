@@ -5,7 +5,7 @@
 // clusters, with gaps that cut a thick branch bridged → fitted sections, with arcs of one stem
 // joined and the sections of arms merged above their fork split among them → pruning of
 // spurious twigs, fork placement, smoothing and straightened tips → radii bounded by the
-// tree's own pipe model. Before the layers, leaves are told from wood (leaves.cpp) and, when
+// tree's own allometry. Before the layers, leaves are told from wood (leaves.cpp) and, when
 // detected, left out. The stages are in stages.hpp, one a file.
 #include "lsys/extractor/skeletonize.hpp"
 

@@ -20,7 +20,7 @@
 //   fit_sections       sections.cpp   clusters → the fine skeleton at their fitted sections
 //   refine_skeleton    refine.cpp     the fine skeleton pruned, its forks placed, smoothed,
 //                                     stretches refitted (stretches.cpp)
-//   correct_radii      taper.cpp      radii bounded by the tree's fitted pipe model
+//   correct_radii      taper.cpp      radii bounded by the tree's fitted allometry
 #pragma once
 
 #include <cstddef>

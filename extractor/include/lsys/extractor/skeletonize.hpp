@@ -28,10 +28,10 @@ struct Options {
   std::function<void(const std::string& stage, double fraction)> progress;
 };
 
-// The tree's pipe model r = a · sqrt(L), L the length of skeleton a node carries (taper.cpp).
+// The tree's allometry r = a · L^b, L the length of skeleton a node carries (taper.cpp).
 struct Taper {
-  bool fitted = false;  // false: no section measured well enough to fit a; radii as fitted
-  double a = 0;
+  bool fitted = false;           // false: no section measured well enough to fit a; radii as fitted
+  double a = 0, exponent = 0.5;  // r = a L^exponent
   double resolved = 0;           // radii under it are bounded by the model
   std::size_t fitted_nodes = 0;  // nodes whose sections fitted a
   std::size_t bounded = 0;       // nodes whose radius the model or the parent lowered
