@@ -49,6 +49,8 @@ void straighten_tips(std::vector<core::SkeletonNode>& s, std::size_t span);
 // - A thick node (its section may hold part of its ring, off the axis) with twice as many
 //   points moves onto the cylinder's axis, when the cylinder's radius is within a factor 2
 //   of the node's and the move is at most the node's radius.
+// A tip (its section the barycenter of its branch's last layer, short of the end) moves out
+// along its edge to the 95th percentile of its points beyond it, when 3 or more are.
 // The radii then take running medians along the chains again, each no thicker than the
 // largest of its ten nearest ancestors. Returns the scan's noise: the median over the thick
 // nodes of their points' robust scatter about their cylinders (0 when no thick node fitted).

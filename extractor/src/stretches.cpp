@@ -42,6 +42,10 @@ constexpr double kThickRadiusFactor = 2;
 constexpr double kMaxShrink = 2;
 constexpr double kThinMin = 0.4;
 constexpr double kThinMax = 2.5;
+// A tip goes out to the 95th percentile of its points beyond it (range noise scatters the
+// farthest few past the end), when 3 or more lie beyond.
+constexpr double kTipQuantile = 0.95;
+constexpr std::size_t kMinTipPoints = 3;
 
 // The distance from p to the segment ab.
 double segment_distance(const Vec& p, const Vec& a, const Vec& b) {
@@ -239,6 +243,27 @@ double thin_radius(const std::vector<Vec>& pts, const Vec& axis, const core::Ske
   return r > kThinMin * at.radius && r < kThinMax * at.radius ? r : 0;
 }
 
+// A tip's section is the barycenter of its branch's last layer, inside it by up to half a
+// layer: each tip moves out along its edge to where its points end.
+void extend_tips(std::vector<core::SkeletonNode>& s,
+                 const std::vector<std::vector<std::size_t>>& children, const EdgePoints& e) {
+  std::vector<double> beyond;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (!children[i].empty()) continue;
+    const Vec d = edge_direction(s, i);
+    beyond.clear();
+    for (std::size_t k = e.first[i]; k < e.first[i + 1]; ++k) {
+      const double u = (e.owned[k] - s[i].position).dot(d);
+      if (u > 0) beyond.push_back(u);
+    }
+    if (beyond.size() < kMinTipPoints) continue;
+    const auto at = beyond.begin() + static_cast<std::ptrdiff_t>(
+                                         kTipQuantile * static_cast<double>(beyond.size() - 1));
+    std::nth_element(beyond.begin(), at, beyond.end());
+    s[i].position += d * *at;
+  }
+}
+
 }  // namespace
 
 double refit_stretches(std::vector<core::SkeletonNode>& s,
@@ -282,6 +307,7 @@ double refit_stretches(std::vector<core::SkeletonNode>& s,
     if (thick[i].onto.allFinite()) s[i].position = thick[i].onto;
     if (std::isfinite(thick[i].scatter)) scatter.push_back(thick[i].scatter);
   }
+  extend_tips(s, children, e);
   // Running medians along the chains, each node no thicker than the largest of its ten
   // nearest ancestors (already capped).
   const std::vector<double> medians = chain_medians(s, children);

@@ -121,6 +121,22 @@ TEST_CASE("refine: a thin twig's radius is fitted over the points of its straigh
   }
 }
 
+TEST_CASE("refine: a tip moves out to where its branch's points end") {
+  // The twig's last section sat inside its last layer: its points go on 1 cm past the tip
+  // node at 0.4. The tip moves there (to 1.5 mm, the points' spacing along the twig); the
+  // nodes before it stay.
+  auto s = chain(std::vector<double>(21, 0.0045));
+  for (std::size_t i = 0; i < s.size(); ++i) s[i].position.z() = 0.02 * static_cast<double>(i);
+  std::mt19937 rng(14);
+  std::vector<Eigen::Vector3f> cloud;
+  twig_points(cloud, s.front().position, Eigen::Vector3d(0, 0, 0.41), 0.003, 280, rng);
+  lsys::extract::refit_stretches(s, cloud, all(cloud.size()), {0.02, 0.004, 0.05}, 1);
+  CHECK(s.back().position.z() == doctest::Approx(0.41).epsilon(0.0015 / 0.41));
+  CHECK(s.back().position.head<2>().norm() < 1e-9);
+  for (std::size_t i = 0; i + 1 < s.size(); ++i)
+    CHECK(s[i].position.z() == doctest::Approx(0.02 * static_cast<double>(i)));
+}
+
 TEST_CASE("refine: a refitted twig is no thicker than what carries it") {
   // A stem of radius 2.5 mm with no points near it, and a twig turning 60 degrees off it
   // whose points lie on a cylinder of 3 mm: the twig keeps 2.5 mm.
