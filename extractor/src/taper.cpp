@@ -29,12 +29,13 @@ namespace {
 
 // The second fit leaves out residuals past 3 robust deviations (of log radius).
 constexpr double kTrim = 3;
-// The exponent is fitted where the lengths carried by the measured nodes spread by a factor
-// 1.65 (a standard deviation of 0.5 in log L), within what trees are measured to follow.
-constexpr double kMinLogSpread = 0.5;
 // A node is an outlier of the first fit past kTrim robust deviations, but never within 1% of
 // the fitted radius.
 constexpr double kMinSpread = 0.01;
+// The exponent is fitted where the lengths carried by the measured nodes spread by a factor
+// 1.65 (a standard deviation of 0.5 in log L), and kept between a quarter and three quarters
+// (about the pipe model's 1/2, which a noisy fit over a narrow range can leave far behind).
+constexpr double kMinLogSpread = 0.5;
 constexpr double kMinExponent = 0.25, kMaxExponent = 0.75;
 
 struct Sample {
