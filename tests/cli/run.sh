@@ -280,7 +280,7 @@ contains "extract one point says why" "$tmp/err" "too few"
 expect "extract missing cloud" 74 "$lsys" extract "$tmp/none.ply" -o "$tmp/none.lsys"
 printf 'LASF' >"$tmp/x.laz"
 expect "extract LAZ" 65 "$lsys" extract "$tmp/x.laz" -o "$tmp/x.lsys"
-contains "extract LAZ says how to convert" "$tmp/err" "las"
+contains "extract LAZ names the header" "$tmp/err" "x.laz: header: the file ends inside the header"
 expect "extract -o the input" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.ply"
 expect "extract -o not .lsys" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.txt"
 expect "extract bad mode" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t2.lsys" --mode fast

@@ -301,8 +301,7 @@ TEST_CASE("read_cloud: malformed las") {
   laz.format = 0x83;
   laz.record = 34;
   f = file("laz.las", laz.bytes());
-  CHECK(error_of(f).find(f + ": header: the points are LAZ-compressed") == 0);
-  CHECK(error_of(f).find("laszip") != std::string::npos);
+  CHECK(error_of(f) == f + ": header: the points are compressed but there is no LASzip record");
   Las small = las;
   small.format = 3;
   f = file("record.las", small.bytes());
@@ -316,8 +315,7 @@ TEST_CASE("read_cloud: malformed las") {
 TEST_CASE("read_cloud: refused formats and files that cannot be opened") {
   TempDir dir("refused");
   const std::string laz = dir.file("a.LAZ", "LASF");
-  CHECK(error_of(laz).find(laz + ": LAZ is compressed LAS; convert it with `laszip") == 0);
-  CHECK(error_of(laz).find("cloudcompare") != std::string::npos);
+  CHECK(error_of(laz) == laz + ": header: the file ends inside the header (4 bytes)");
   const std::string e57 = dir.file("a.e57", "ASTM-E57");
   CHECK(error_of(e57).find(e57 + ": E57") == 0);
   CHECK(error_of(e57).find("CloudCompare") != std::string::npos);

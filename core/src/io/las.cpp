@@ -3,7 +3,9 @@
 // file coordinate = int32 * scale + offset; and the colour of the formats that have one. The
 // origin is the header's offset, unless the first point lies more than 10 km from it (an
 // offset of 0 with UTM coordinates): then that point, rounded to a metre. Messages read
-// `path: header: what` and `path: point N: what`.
+// `path: header: what` and `path: point N: what`. Compressed points (LAZ) are laz.cpp's.
+#include "las.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -13,37 +15,8 @@
 
 #include <fmt/format.h>
 
-#include "readers.hpp"
-
 namespace lsys::core::io {
 namespace {
-
-std::uint64_t uint_at(const unsigned char* b, int bytes) {
-  std::uint64_t v = 0;
-  for (int i = bytes - 1; i >= 0; --i) v = v << 8 | b[i];
-  return v;
-}
-
-double double_at(const unsigned char* b) {
-  std::uint64_t bits = uint_at(b, 8);
-  double v;
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
-}
-
-std::int32_t int32_at(const unsigned char* b) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(uint_at(b, 4)));
-}
-
-// What the public header block says about the points.
-struct LasHeader {
-  unsigned minor = 0;
-  unsigned format = 0;
-  std::size_t record = 0;   // bytes a point
-  std::uint64_t start = 0;  // offset of the first point
-  std::uint64_t count = 0;
-  Eigen::Vector3d scale, offset;
-};
 
 // The bytes of a point record in each point data format, and where its colour (three 16-bit
 // values) starts, 0 for the formats without colour.
@@ -73,7 +46,7 @@ LasHeader layout_of(std::string_view bytes, const std::string& path) {
   if (major != 1 || h.minor > 4) {
     bad(path, fmt::format("unsupported LAS version {}.{}", major, h.minor));
   }
-  const std::size_t header_size = uint_at(b + 94, 2);
+  const std::size_t header_size = h.header_size = uint_at(b + 94, 2);
   const std::size_t needed = h.minor >= 4 ? 375 : h.minor == 3 ? 235 : 227;
   if (header_size < needed) {
     bad(path, fmt::format("the header size {} is less than a LAS {}.{} header's {} bytes",
@@ -90,11 +63,8 @@ LasHeader layout_of(std::string_view bytes, const std::string& path) {
                           h.start));
   }
   const unsigned format_byte = b[104];
-  if ((format_byte & 0xC0) != 0) {
-    bad(path, fmt::format("the points are LAZ-compressed (format byte 0x{:02x}); decompress them "
-                          "with `laszip -i in.laz -o out.las` or CloudCompare",
-                          format_byte));
-  }
+  // LASzip marks its files by the format byte's top bit (early writers, the next one).
+  h.compressed = (format_byte & 0xC0) != 0;
   h.format = format_byte & 0x3F;
   if (h.format > 10) bad(path, fmt::format("unknown point data format {}", h.format));
   h.record = uint_at(b + 105, 2);
@@ -124,6 +94,11 @@ void read_counts(std::string_view bytes, const std::string& path, LasHeader& h) 
       bad(path, fmt::format("bad scale {} or offset {} for {}", h.scale[i], h.offset[i], "xyz"[i]));
     }
   }
+}
+
+// The uncompressed records fit where they lie: they end where the next data begins.
+void check_room(std::string_view bytes, const std::string& path, const LasHeader& h) {
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
   // The records end where the next data begins: waveforms (1.3), extended VLRs (1.4) or the end.
   std::uint64_t limit = bytes.size();
   if (h.minor >= 3) {
@@ -150,38 +125,54 @@ void read_counts(std::string_view bytes, const std::string& path, LasHeader& h) 
 
 }  // namespace
 
+LasHeader read_header(std::string_view bytes, const std::string& path) {
+  LasHeader h = layout_of(bytes, path);
+  read_counts(bytes, path, h);
+  return h;
+}
+
+void start_points(const LasHeader& h, const unsigned char* first, Sink& sink) {
+  Eigen::Vector3d p;
+  for (int i = 0; i < 3; ++i) p[i] = int32_at(first + 4 * i) * h.scale[i] + h.offset[i];
+  sink.set_origin((p - h.offset).cwiseAbs().maxCoeff() > 1e4 ? nearest_metre(p) : h.offset);
+  sink.reserve(static_cast<std::size_t>(h.count));
+}
+
+void add_record(const LasHeader& h, const unsigned char* rec, std::uint64_t n,
+                const std::string& path, Sink& sink) {
+  const Eigen::Vector3d q(int32_at(rec) * h.scale.x() + h.offset.x(),
+                          int32_at(rec + 4) * h.scale.y() + h.offset.y(),
+                          int32_at(rec + 8) * h.scale.z() + h.offset.z());
+  const std::size_t colour_at = kColourAt[h.format];
+  Sink::Rgb rgb;
+  for (int c = 0; c < 3 && colour_at > 0; ++c)
+    rgb[c] = static_cast<float>(uint_at(rec + colour_at + 2 * c, 2));
+  if (const char* why = sink.add(q, colour_at > 0 ? &rgb : nullptr))
+    fail(fmt::format("{}: point {}: {}", path, n + 1, why));
+}
+
+void finish_points(Sink& sink) {
+  sink.scale_colours(sink.top_colour() > kByteColour ? kShortColour : kByteColour);
+}
+
 void read_las(MappedFile& file, Sink& sink) {
   const std::string& path = file.path();
   const std::string_view bytes = file.bytes();
   const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
-  LasHeader h = layout_of(bytes, path);
-  read_counts(bytes, path, h);
-  if (h.count == 0) return;
-
-  const unsigned char* p = b + h.start;
-  Eigen::Vector3d first;
-  for (int i = 0; i < 3; ++i) first[i] = int32_at(p + 4 * i) * h.scale[i] + h.offset[i];
-  if ((first - h.offset).cwiseAbs().maxCoeff() > 1e4) {
-    sink.set_origin(nearest_metre(first));
-  } else {
-    sink.set_origin(h.offset);
+  const LasHeader h = read_header(bytes, path);
+  if (h.compressed) {
+    read_laz(file, h, sink);
+    return;
   }
-  sink.reserve(static_cast<std::size_t>(h.count));
-  const std::size_t colour_at = kColourAt[h.format];
+  check_room(bytes, path, h);
+  if (h.count == 0) return;
+  const unsigned char* p = b + h.start;
+  start_points(h, p, sink);
   for (std::uint64_t n = 0; n < h.count; ++n, p += h.record) {
-    Eigen::Vector3d q(int32_at(p) * h.scale.x() + h.offset.x(),
-                      int32_at(p + 4) * h.scale.y() + h.offset.y(),
-                      int32_at(p + 8) * h.scale.z() + h.offset.z());
-    Sink::Rgb rgb;
-    for (int c = 0; c < 3 && colour_at > 0; ++c) {
-      rgb[c] = static_cast<float>(uint_at(p + colour_at + 2 * c, 2));
-    }
-    if (const char* why = sink.add(q, colour_at > 0 ? &rgb : nullptr)) {
-      fail(fmt::format("{}: point {}: {}", path, n + 1, why));
-    }
+    add_record(h, p, n, path, sink);
     file.passed(static_cast<std::size_t>(p - b));
   }
-  sink.scale_colours(sink.top_colour() > kByteColour ? kShortColour : kByteColour);
+  finish_points(sink);
 }
 
 }  // namespace lsys::core::io

@@ -155,14 +155,8 @@ PointCloud read_cloud(const std::string& path, const ReadOptions& options) {
     reader = io::read_ptx;
   } else if (ext == ".ply") {
     reader = io::read_ply;
-  } else if (ext == ".las") {
+  } else if (ext == ".las" || ext == ".laz") {
     reader = io::read_las;
-  } else if (ext == ".laz") {
-    io::fail(fmt::format(
-        "{}: LAZ is compressed LAS; convert it with `laszip -i in.laz -o out.las` (LAStools) or "
-        "`pdal translate in.laz out.las`, or with CloudCompare (Debian package cloudcompare), "
-        "then read the .las",
-        path));
   } else if (ext == ".e57") {
     io::fail(fmt::format(
         "{}: E57 is not read directly; convert it to .ply or .las with CloudCompare (Debian "
@@ -171,7 +165,7 @@ PointCloud read_cloud(const std::string& path, const ReadOptions& options) {
   } else {
     io::fail(fmt::format(
         "{}: unknown point cloud extension '{}'; supported: .xyz .txt .csv .asc (x y z text), "
-        ".pts, .ptx, .ply, .las (.laz and .e57 must be converted first)",
+        ".pts, .ptx, .ply, .las, .laz (.e57 must be converted first)",
         path, ext));
   }
   io::Sink sink(options);

@@ -61,8 +61,8 @@ struct ReadOptions {
 // What fits in about a quarter of this machine's memory (a growing vector may double).
 std::uint64_t default_max_points();
 
-// Reads a cloud, choosing the format by extension (.xyz .txt .csv .asc .pts .ptx .ply .las;
-// .laz and .e57 are refused with a message saying how to convert them). Throws CloudError.
+// Reads a cloud, choosing the format by extension (.xyz .txt .csv .asc .pts .ptx .ply .las
+// .laz; .e57 is refused with a message saying how to convert it). Throws CloudError.
 PointCloud read_cloud(const std::string& path, const ReadOptions& options = {});
 
 // A point of the working frame (Z up, relative to the origin) in the file's frame, and back.

@@ -1,0 +1,233 @@
+// The LAZ reader: LAS files whose points LASzip compressed, point data formats 0 to 3 (the
+// POINT10, GPSTIME11, RGB12 and BYTE items of version 2, in chunks of a fixed or variable
+// size). The LASzip record (user "laszip encoded", record 22204) lists the items; the chunk
+// table, itself arithmetic-coded, gives each chunk's bytes (and points, when variable). The
+// chunks are decoded in parallel, a batch at a time, and their records handed to the sink in
+// file order as the LAS reader's. Messages read `path: header: what`, `path: chunk N: what`.
+#include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "las.hpp"
+#include "laz_codec.hpp"
+#include "laz_items.hpp"
+#include "lsys/core/parallel.hpp"
+
+namespace lsys::core::io {
+namespace {
+
+constexpr std::size_t kVlrHeader = 54;
+constexpr std::uint64_t kLaszipRecord = 22204;
+// Compressors: points one after another in chunks (1: one chunk; 3: layered, formats 6-10).
+constexpr std::uint64_t kPointwiseChunked = 2;
+constexpr std::uint32_t kVariableChunks = 0xFFFFFFFFu;
+// Item types and the version read.
+enum : std::uint64_t { kByte = 0, kPoint10 = 6, kGpsTime11 = 7, kRgb12 = 8 };
+constexpr std::uint64_t kItemVersion = 2;
+// Chunks decoded at once: two a thread.
+constexpr unsigned kChunksPerThread = 2;
+
+[[noreturn]] void bad(const std::string& path, const std::string& what) {
+  fail(fmt::format("{}: header: {}", path, what));
+}
+
+// What the LASzip record says: the items' layout within a record, and the chunks' size.
+struct Layout {
+  bool gps_time = false, rgb = false;
+  std::size_t extra = 0;  // bytes after the others
+  std::uint32_t chunk_size = 0;
+};
+
+Layout laszip_layout(std::string_view bytes, const LasHeader& h, const std::string& path) {
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+  const std::uint64_t vlrs = uint_at(b + 100, 4);
+  std::uint64_t at = h.header_size;
+  for (std::uint64_t v = 0; v < vlrs; ++v) {
+    if (at + kVlrHeader > h.start)
+      bad(path, fmt::format("variable-length record {} runs into the points", v + 1));
+    const std::string_view user(reinterpret_cast<const char*>(b + at + 2), 16);
+    const std::uint64_t record = uint_at(b + at + 18, 2), length = uint_at(b + at + 20, 2);
+    const unsigned char* p = b + at + kVlrHeader;
+    at += kVlrHeader + length;
+    if (user.substr(0, user.find('\0')) != "laszip encoded" || record != kLaszipRecord) continue;
+    if (at > h.start || length < 34) bad(path, "the LASzip record is cut short");
+    const std::uint64_t compressor = uint_at(p, 2), coder = uint_at(p + 2, 2);
+    if (compressor != kPointwiseChunked)
+      bad(path,
+          fmt::format(
+              "LASzip compressor {} is not read (only pointwise chunked, 2: point formats 0 to 3)",
+              compressor));
+    if (coder != 0)
+      bad(path, fmt::format("LASzip coder {} is not read (only the arithmetic coder, 0)", coder));
+    Layout l;
+    l.chunk_size = static_cast<std::uint32_t>(uint_at(p + 12, 4));
+    const std::uint64_t items = uint_at(p + 32, 2);
+    if (length < 34 + 6 * items) bad(path, "the LASzip record's item list is cut short");
+    std::size_t size = 0;
+    for (std::uint64_t i = 0; i < items; ++i) {
+      const unsigned char* item = p + 34 + 6 * i;
+      const std::uint64_t type = uint_at(item, 2), bytes_of = uint_at(item + 2, 2),
+                          version = uint_at(item + 4, 2);
+      const bool known =
+          (type == kPoint10 && bytes_of == 20 && i == 0) ||
+          (type == kGpsTime11 && bytes_of == 8 && size == 20) ||
+          (type == kRgb12 && bytes_of == 6 && !l.rgb && l.extra == 0 && size >= 20) ||
+          (type == kByte && bytes_of > 0 && l.extra == 0 && size >= 20);
+      if (!known)
+        bad(path,
+            fmt::format("LASzip item {} (type {}, {} bytes) is not read: point formats 0 to 3 are",
+                        i + 1, type, bytes_of));
+      if (version != kItemVersion)
+        bad(path,
+            fmt::format("LASzip item {} is of version {}; version 2 is read", i + 1, version));
+      if (type == kGpsTime11) l.gps_time = true;
+      if (type == kRgb12) l.rgb = true;
+      if (type == kByte) l.extra = bytes_of;
+      size += bytes_of;
+    }
+    if (size != h.record)
+      bad(path, fmt::format("the LASzip items make {} bytes a point, the header says {}", size,
+                            h.record));
+    const bool gps = h.format == 1 || h.format == 3, rgb = h.format == 2 || h.format == 3;
+    if (h.format > 3 || l.gps_time != gps || l.rgb != rgb)
+      bad(path, fmt::format("LASzip items do not match point format {} (formats 0 to 3 are read)",
+                            h.format));
+    return l;
+  }
+  bad(path, "the points are compressed but there is no LASzip record");
+}
+
+// Each chunk's first byte and point count.
+struct Chunk {
+  std::uint64_t begin = 0, end = 0, points = 0;
+};
+
+std::vector<Chunk> chunk_table(std::string_view bytes, const LasHeader& h, const Layout& l,
+                               const std::string& path) {
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (h.start + 8 > bytes.size()) bad(path, "the file ends before the chunk table's offset");
+  std::uint64_t table = uint_at(b + h.start, 8);
+  if (table == ~std::uint64_t{0} && bytes.size() >= 8) table = uint_at(b + bytes.size() - 8, 8);
+  if (table < h.start + 8 || table + 8 > bytes.size())
+    bad(path,
+        fmt::format("the chunk table's offset {} lies outside the points (the file is cut short?)",
+                    table));
+  if (uint_at(b + table, 4) != 0)
+    bad(path, fmt::format("unknown chunk table version {}", uint_at(b + table, 4)));
+  const std::uint64_t count = uint_at(b + table + 4, 4);
+  const bool variable = l.chunk_size == kVariableChunks;
+  if (!variable && l.chunk_size == 0) bad(path, "the LASzip chunk size is 0");
+  const std::uint64_t expected = variable ? count : (h.count + l.chunk_size - 1) / l.chunk_size;
+  if (count != expected)
+    bad(path, fmt::format("the chunk table lists {} chunks; {} points in chunks of {} make {}",
+                          count, h.count, l.chunk_size, expected));
+  std::vector<Chunk> chunks(static_cast<std::size_t>(count));
+  try {
+    ArithmeticDecoder d(b + table + 8, b + bytes.size());
+    IntegerDecompressor ic(32, 2);
+    std::uint64_t at = h.start + 8, left = h.count;
+    std::int32_t points = 0, size = 0;
+    for (std::uint64_t i = 0; i < count; ++i) {
+      Chunk& c = chunks[i];
+      if (variable) points = ic.decompress(d, points, 0);
+      size = ic.decompress(d, size, 1);
+      c.points = variable ? static_cast<std::uint32_t>(points)
+                          : std::min<std::uint64_t>(l.chunk_size, left);
+      c.begin = at;
+      c.end = at + static_cast<std::uint32_t>(size);
+      if (c.points > left || c.end > table)
+        bad(path,
+            fmt::format("the chunk table's chunk {} ({} points, {} bytes) runs past the points",
+                        i + 1, c.points, static_cast<std::uint32_t>(size)));
+      left -= c.points;
+      at = c.end;
+    }
+    if (left != 0)
+      bad(path, fmt::format("the chunk table's chunks hold {} points, the header says {}",
+                            h.count - left, h.count));
+  } catch (const LazCorrupt& e) {
+    bad(path, fmt::format("the chunk table: {}", e.what()));
+  }
+  return chunks;
+}
+
+// The items of a point, decoding a chunk's records into `out`.
+class PointDecoder {
+ public:
+  explicit PointDecoder(const Layout& l) {
+    if (l.gps_time) gps_.emplace();
+    if (l.rgb) rgb_.emplace();
+    if (l.extra > 0) extra_.emplace(l.extra);
+  }
+  void decode(const unsigned char* begin, const unsigned char* end, std::uint64_t points,
+              std::size_t record, unsigned char* out) {
+    if (points == 0) return;
+    if (static_cast<std::size_t>(end - begin) < record)
+      throw LazCorrupt("the chunk is shorter than its first point");
+    std::copy(begin, begin + record, out);
+    const std::size_t rgb_at = gps_ ? 28 : 20, extra_at = rgb_at + (rgb_ ? 6 : 0);
+    point_.start(out);
+    if (gps_) gps_->start(out + 20);
+    if (rgb_) rgb_->start(out + rgb_at);
+    if (extra_) extra_->start(out + extra_at);
+    if (points == 1) return;
+    ArithmeticDecoder d(begin + record, end);
+    for (std::uint64_t i = 1; i < points; ++i) {
+      unsigned char* rec = out + i * record;
+      point_.read(d, rec);
+      if (gps_) gps_->read(d, rec + 20);
+      if (rgb_) rgb_->read(d, rec + rgb_at);
+      if (extra_) extra_->read(d, rec + extra_at);
+    }
+  }
+
+ private:
+  Point10Decoder point_;
+  std::optional<GpsTimeDecoder> gps_;
+  std::optional<RgbDecoder> rgb_;
+  std::optional<ByteDecoder> extra_;
+};
+
+}  // namespace
+
+void read_laz(MappedFile& file, const LasHeader& h, Sink& sink) {
+  const std::string& path = file.path();
+  const std::string_view bytes = file.bytes();
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+  const Layout l = laszip_layout(bytes, h, path);
+  if (h.count == 0) return;
+  const std::vector<Chunk> chunks = chunk_table(bytes, h, l, path);
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t batch = static_cast<std::size_t>(threads) * kChunksPerThread;
+  std::vector<std::vector<unsigned char>> records(std::min(batch, chunks.size()));
+  std::uint64_t n = 0;
+  for (std::size_t first = 0; first < chunks.size(); first += batch) {
+    const std::size_t size = std::min(batch, chunks.size() - first);
+    std::vector<std::string> errors(size);
+    parallel_for(threads, size, [&](std::size_t k) {
+      const Chunk& c = chunks[first + k];
+      records[k].resize(static_cast<std::size_t>(c.points) * h.record);
+      try {
+        PointDecoder(l).decode(b + c.begin, b + c.end, c.points, h.record, records[k].data());
+      } catch (const LazCorrupt& e) {
+        errors[k] = e.what();
+      }
+    });
+    for (std::size_t k = 0; k < size; ++k) {
+      if (!errors[k].empty()) fail(fmt::format("{}: chunk {}: {}", path, first + k + 1, errors[k]));
+      const Chunk& c = chunks[first + k];
+      if (n == 0) start_points(h, records[k].data(), sink);
+      for (std::uint64_t i = 0; i < c.points; ++i, ++n)
+        add_record(h, records[k].data() + i * h.record, n, path, sink);
+      file.passed(static_cast<std::size_t>(c.end));
+    }
+  }
+  finish_points(sink);
+}
+
+}  // namespace lsys::core::io

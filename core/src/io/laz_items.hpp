@@ -1,0 +1,85 @@
+// LASzip's item decoders (version 2) for LAS point formats 0 to 3: the 20-byte core of every
+// point (POINT10), its GPS time (GPSTIME11), its colour (RGB12) and extra bytes (BYTE), each
+// predicting a point from the points before it in its chunk. A chunk's first point is stored
+// raw; the decoders start from it.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "laz_codec.hpp"
+
+namespace lsys::core::io {
+
+// The x, y, z integers, intensity and the rest of a point's first 20 bytes.
+class Point10Decoder {
+ public:
+  Point10Decoder();
+  void start(const unsigned char* raw);
+  void read(ArithmeticDecoder& d, unsigned char* out);
+
+ private:
+  // The median of the last five values, kept as LASzip keeps it (the middle of five sorted
+  // slots, each new value replacing one end in turn).
+  struct Median5 {
+    std::array<std::int32_t, 5> v{};
+    bool high = true;
+    void add(std::int32_t x);
+    std::int32_t get() const { return v[2]; }
+  };
+  SymbolModel& model(std::vector<std::optional<SymbolModel>>& bank, unsigned char key);
+
+  std::array<unsigned char, 20> last_{};
+  SymbolModel changed_{64};
+  IntegerDecompressor intensity_{16, 4}, source_{16, 1};
+  IntegerDecompressor dx_{32, 2}, dy_{32, 22}, z_{32, 20};
+  std::array<SymbolModel, 2> scan_angle_{SymbolModel(256), SymbolModel(256)};
+  // Created at a context's first use, reset with the chunk.
+  std::vector<std::optional<SymbolModel>> bit_byte_, classification_, user_data_;
+  std::array<Median5, 16> x_median_, y_median_;
+  std::array<std::int32_t, 16> last_intensity_{};
+  std::array<std::int32_t, 8> last_height_{};
+};
+
+class GpsTimeDecoder {
+ public:
+  void start(const unsigned char* raw);
+  void read(ArithmeticDecoder& d, unsigned char* out);
+
+ private:
+  void full(ArithmeticDecoder& d);
+  SymbolModel multi_{516}, zero_diff_{6};
+  IntegerDecompressor time_{32, 9};
+  // Four interleaved sequences of times, each with its last difference.
+  std::uint32_t last_ = 0, next_ = 0;
+  std::array<std::uint64_t, 4> time_bits_{};
+  std::array<std::int32_t, 4> diff_{}, extreme_{};
+};
+
+class RgbDecoder {
+ public:
+  void start(const unsigned char* raw);
+  void read(ArithmeticDecoder& d, unsigned char* out);
+
+ private:
+  SymbolModel used_{128};
+  std::array<SymbolModel, 6> diff_{SymbolModel(256), SymbolModel(256), SymbolModel(256),
+                                   SymbolModel(256), SymbolModel(256), SymbolModel(256)};
+  std::array<std::uint16_t, 3> last_{};
+};
+
+class ByteDecoder {
+ public:
+  explicit ByteDecoder(std::size_t bytes) : models_(bytes, SymbolModel(256)), last_(bytes) {}
+  void start(const unsigned char* raw);
+  void read(ArithmeticDecoder& d, unsigned char* out);
+
+ private:
+  std::vector<SymbolModel> models_;
+  std::vector<unsigned char> last_;
+};
+
+}  // namespace lsys::core::io
