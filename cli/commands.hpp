@@ -18,11 +18,12 @@ Command make_scan();
 Command make_extract();
 Command make_compare();
 Command make_demo();
+Command make_convert();
 
 // Every subcommand, in the order of `lsys --help`.
 inline std::vector<Command> commands() {
   return {make_derive(), make_check(),   make_fmt(),     make_mesh(), make_render(),
-          make_scan(),   make_extract(), make_compare(), make_demo()};
+          make_scan(),   make_extract(), make_compare(), make_demo(), make_convert()};
 }
 
 }  // namespace lsys::cli

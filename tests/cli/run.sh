@@ -285,7 +285,19 @@ expect "extract -o the input" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.ply"
 expect "extract -o not .lsys" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t.txt"
 expect "extract bad mode" 2 "$lsys" extract "$tmp/t.ply" -o "$tmp/t2.lsys" --mode fast
 
-for cmd in "" derive check fmt mesh render scan extract compare demo; do
+# convert: a cloud through each written format comes back as it was read, colours kept
+printf '1000.25 2000.5 3.125 255 0 10\n1000.75 2001.0 4.0 0 128 255\n1001.0 2000.0 5.5 12 34 56\n' >"$tmp/c.xyz"
+expect "convert xyz to las" 0 "$lsys" convert "$tmp/c.xyz" -o "$tmp/c.las"
+contains "convert says what it wrote" "$tmp/err" "3 points with colours"
+expect "convert las to ply" 0 "$lsys" convert "$tmp/c.las" -o "$tmp/c.ply"
+expect "convert ply to xyz" 0 "$lsys" convert "$tmp/c.ply" -o "$tmp/c2.xyz"
+same "convert round trip" "$(cat "$tmp/c2.xyz")" "$(printf '1000.250000 2000.500000 3.125000 255 0 10\n1000.750000 2001.000000 4.000000 0 128 255\n1001.000000 2000.000000 5.500000 12 34 56')"
+expect "convert to an unknown format" 2 "$lsys" convert "$tmp/c.xyz" -o "$tmp/c.obj"
+expect "convert a grammar" 2 "$lsys" convert "$tmp/p.lsys" -o "$tmp/p.xyz"
+expect "convert a bad cloud" 65 "$lsys" convert "$tmp/x.laz" -o "$tmp/unread.xyz"
+same "convert leaves no output on error" "$(ls "$tmp/unread.xyz" 2>/dev/null)" ""
+
+for cmd in "" derive check fmt mesh render scan extract compare demo convert; do
   expect "help $cmd" 0 "$lsys" $cmd --help
   contains "help $cmd exit statuses" "$tmp/out" "Exit status"
 done

@@ -65,6 +65,13 @@ std::uint64_t default_max_points();
 // .laz; .e57 is refused with a message saying how to convert it). Throws CloudError.
 PointCloud read_cloud(const std::string& path, const ReadOptions& options = {});
 
+// Writes a cloud in its file's frame, by the extension of `path`: .xyz (x y z, and r g b in
+// 0..255 when it has colours, to the micrometre), .ply (binary, double x y z, uchar red green
+// blue) or .las (LAS 1.2, point format 0, or 2 with colours; offset the cloud's origin, scale
+// 0.1 mm or the power of ten its extent needs). Atomic: no partial file is left. Throws
+// CloudError for another extension, IoError when the file cannot be written.
+void write_cloud(const PointCloud& c, const std::string& path);
+
 // A point of the working frame (Z up, relative to the origin) in the file's frame, and back.
 Eigen::Vector3d to_file_frame(const PointCloud& c, const Eigen::Vector3d& p);
 Eigen::Vector3d from_file_frame(const PointCloud& c, const Eigen::Vector3d& file_point);

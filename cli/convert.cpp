@@ -1,0 +1,57 @@
+// lsys convert: a point cloud in any format read, written in another (.xyz .ply .las), so
+// that what lsys reads can be seen and handed to other tools.
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+
+namespace lsys::cli {
+namespace {
+
+struct ConvertCommand {
+  std::string input, output;
+  bool skip_invalid = false;
+};
+
+int run_convert(const ConvertCommand& c) {
+  if (!is_cloud(c.input))
+    throw UsageError(
+        fmt::format("convert {}: the input is a point cloud (.xyz .txt .csv .asc "
+                    ".pts .ptx .ply .las .laz)",
+                    c.input));
+  const std::string ext = lower_extension(c.output);
+  if (ext != ".xyz" && ext != ".ply" && ext != ".las")
+    throw UsageError(fmt::format("-o {}: the cloud is written as .xyz, .ply or .las", c.output));
+  core::ReadOptions o;
+  o.skip_invalid = c.skip_invalid;
+  o.colours = true;
+  const core::PointCloud cloud = core::read_cloud(c.input, o);
+  core::write_cloud(cloud, c.output);
+  std::cerr << fmt::format(
+      "{}: {} points{}{}\n", c.output, cloud.points.size(),
+      cloud.rgb.empty() ? "" : " with colours",
+      cloud.skipped ? fmt::format(" ({} invalid skipped)", cloud.skipped) : "");
+  return kOk;
+}
+
+std::function<int()> add_flags(CLI::App& app) {
+  auto c = std::make_shared<ConvertCommand>();
+  app.add_option("input", c->input, "The point cloud to read")->required();
+  app.add_option("-o,--output", c->output, "The cloud to write: .xyz, .ply or .las")->required();
+  app.add_flag("--skip-invalid", c->skip_invalid,
+               "Drop points with a coordinate that is not finite or too far from the origin");
+  app.footer(
+      "Writes the points in the input's own frame and units: .xyz as x y z text (and r g b in\n"
+      "0..255 when the input has colours) to the micrometre, .ply as binary doubles, .las as\n"
+      "LAS 1.2 (point format 0, or 2 with colours) scaled to 0.1 mm. Reads LAZ (formats 0-3).\n\n" +
+      std::string(kExitStatus));
+  return [c] { return run_convert(*c); };
+}
+
+}  // namespace
+
+Command make_convert() {
+  return {"convert", "Convert a point cloud to .xyz, .ply or .las, as lsys reads it", add_flags};
+}
+
+}  // namespace lsys::cli
