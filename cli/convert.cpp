@@ -20,8 +20,9 @@ int run_convert(const ConvertCommand& c) {
                     ".pts .ptx .ply .las .laz)",
                     c.input));
   const std::string ext = lower_extension(c.output);
-  if (ext != ".xyz" && ext != ".ply" && ext != ".las")
-    throw UsageError(fmt::format("-o {}: the cloud is written as .xyz, .ply or .las", c.output));
+  if (ext != ".xyz" && ext != ".ply" && ext != ".las" && ext != ".laz")
+    throw UsageError(
+        fmt::format("-o {}: the cloud is written as .xyz, .ply, .las or .laz", c.output));
   core::ReadOptions o;
   o.skip_invalid = c.skip_invalid;
   o.colours = true;

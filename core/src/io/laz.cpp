@@ -129,7 +129,7 @@ std::vector<Chunk> chunk_table(std::string_view bytes, const LasHeader& h, const
   std::vector<Chunk> chunks(static_cast<std::size_t>(count));
   try {
     ArithmeticDecoder d(b + table + 8, b + bytes.size());
-    IntegerDecompressor ic(32, 2);
+    IntegerCoder ic(32, 2);
     std::uint64_t at = h.start + 8, left = h.count;
     std::int32_t points = 0, size = 0;
     for (std::uint64_t i = 0; i < count; ++i) {

@@ -180,8 +180,7 @@ std::uint32_t ArithmeticDecoder::read_int() {
   return read_short() << 16 | low;
 }
 
-IntegerDecompressor::IntegerDecompressor(std::uint32_t bits, std::uint32_t contexts,
-                                         std::uint32_t bits_high)
+IntegerCoder::IntegerCoder(std::uint32_t bits, std::uint32_t contexts, std::uint32_t bits_high)
     : bits_high_(bits_high) {
   if (bits > 0 && bits < 32) {
     corr_bits_ = bits;
@@ -197,14 +196,14 @@ IntegerDecompressor::IntegerDecompressor(std::uint32_t bits, std::uint32_t conte
     correctors_.emplace_back(1u << std::min(i, bits_high_));
 }
 
-void IntegerDecompressor::reset() {
+void IntegerCoder::reset() {
   k_ = 0;
   for (SymbolModel& m : lengths_) m.reset();
   zero_.reset();
   for (SymbolModel& m : correctors_) m.reset();
 }
 
-std::int32_t IntegerDecompressor::read_corrector(ArithmeticDecoder& d, SymbolModel& bits) {
+std::int32_t IntegerCoder::read_corrector(ArithmeticDecoder& d, SymbolModel& bits) {
   k_ = d.decode_symbol(bits);
   if (k_ == 0) return static_cast<std::int32_t>(d.decode_bit(zero_));
   if (k_ >= 32) return corr_min_;
@@ -221,8 +220,8 @@ std::int32_t IntegerDecompressor::read_corrector(ArithmeticDecoder& d, SymbolMod
   return static_cast<std::int32_t>(c);
 }
 
-std::int32_t IntegerDecompressor::decompress(ArithmeticDecoder& d, std::int32_t prediction,
-                                             std::uint32_t context) {
+std::int32_t IntegerCoder::decompress(ArithmeticDecoder& d, std::int32_t prediction,
+                                      std::uint32_t context) {
   const std::uint32_t c = static_cast<std::uint32_t>(read_corrector(d, lengths_[context]));
   auto real = static_cast<std::int32_t>(static_cast<std::uint32_t>(prediction) + c);
   if (corr_range_ != 0) {
@@ -232,6 +231,123 @@ std::int32_t IntegerDecompressor::decompress(ArithmeticDecoder& d, std::int32_t 
       real -= static_cast<std::int32_t>(corr_range_);
   }
   return real;
+}
+
+void ArithmeticEncoder::carry() {
+  auto p = out_.end();
+  while (*--p == 0xFF) *p = 0;
+  ++*p;
+}
+
+void ArithmeticEncoder::renormalize() {
+  do {
+    out_.push_back(static_cast<unsigned char>(base_ >> 24));
+    base_ <<= 8;
+  } while ((length_ <<= 8) < kMinLength);
+}
+
+void ArithmeticEncoder::encode_bit(BitModel& m, std::uint32_t bit) {
+  const std::uint32_t x = m.bit_0_prob_ * (length_ >> kBitLengthShift);
+  if (bit == 0) {
+    length_ = x;
+    ++m.bit_0_count_;
+  } else {
+    const std::uint32_t before = base_;
+    base_ += x;
+    length_ -= x;
+    if (before > base_) carry();
+  }
+  if (length_ < kMinLength) renormalize();
+  if (--m.bits_until_update_ == 0) m.update();
+}
+
+void ArithmeticEncoder::encode_symbol(SymbolModel& m, std::uint32_t sym) {
+  const std::uint32_t before = base_;
+  if (sym == m.last_symbol_) {
+    const std::uint32_t x = m.distribution_[sym] * (length_ >> kLengthShift);
+    base_ += x;
+    length_ -= x;
+  } else {
+    const std::uint32_t x = m.distribution_[sym] * (length_ >>= kLengthShift);
+    base_ += x;
+    length_ = m.distribution_[sym + 1] * length_ - x;
+  }
+  if (before > base_) carry();
+  if (length_ < kMinLength) renormalize();
+  ++m.symbol_count_[sym];
+  if (--m.symbols_until_update_ == 0) m.update();
+}
+
+void ArithmeticEncoder::write_bits(std::uint32_t bits, std::uint32_t value) {
+  if (bits > 19) {
+    write_short(value & 0xFFFF);
+    value >>= 16;
+    bits -= 16;
+  }
+  const std::uint32_t before = base_;
+  base_ += value * (length_ >>= bits);
+  if (before > base_) carry();
+  if (length_ < kMinLength) renormalize();
+}
+
+void ArithmeticEncoder::write_short(std::uint32_t value) {
+  const std::uint32_t before = base_;
+  base_ += value * (length_ >>= 16);
+  if (before > base_) carry();
+  if (length_ < kMinLength) renormalize();
+}
+
+void ArithmeticEncoder::write_int(std::uint32_t value) {
+  write_short(value & 0xFFFF);
+  write_short(value >> 16);
+}
+
+std::vector<unsigned char> ArithmeticEncoder::done() {
+  const std::uint32_t before = base_;
+  const bool another_byte = length_ > 2 * kMinLength;
+  if (another_byte) {
+    base_ += kMinLength;
+    length_ = kMinLength >> 1;
+  } else {
+    base_ += kMinLength >> 1;
+    length_ = kMinLength >> 9;
+  }
+  if (before > base_) carry();
+  renormalize();
+  out_.insert(out_.end(), another_byte ? 3 : 2, 0);
+  return std::move(out_);
+}
+
+void IntegerCoder::compress(ArithmeticEncoder& e, std::int32_t prediction, std::int32_t real,
+                            std::uint32_t context) {
+  std::int64_t c = static_cast<std::int32_t>(static_cast<std::uint32_t>(real) -
+                                             static_cast<std::uint32_t>(prediction));
+  if (corr_range_ != 0) {
+    if (c < corr_min_)
+      c += corr_range_;
+    else if (c > corr_min_ + static_cast<std::int64_t>(corr_range_) - 1)
+      c -= corr_range_;
+  }
+  // The tightest [-(2^k - 1), 2^k] holding c.
+  std::uint64_t magnitude =
+      c <= 0 ? static_cast<std::uint64_t>(-c) : static_cast<std::uint64_t>(c - 1);
+  std::uint32_t k = 0;
+  while (magnitude) magnitude >>= 1, ++k;
+  k_ = k;
+  e.encode_symbol(lengths_[context], k);
+  if (k == 0) {
+    e.encode_bit(zero_, static_cast<std::uint32_t>(c));
+    return;
+  }
+  if (k >= 32) return;
+  auto v = static_cast<std::uint32_t>(c < 0 ? c + ((std::int64_t{1} << k) - 1) : c - 1);
+  if (k <= bits_high_) {
+    e.encode_symbol(correctors_[k - 1], v);
+  } else {
+    const std::uint32_t low_bits = k - bits_high_;
+    e.encode_symbol(correctors_[k - 1], v >> low_bits);
+    e.write_bits(low_bits, v & ((1u << low_bits) - 1));
+  }
 }
 
 }  // namespace lsys::core::io

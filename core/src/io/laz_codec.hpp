@@ -1,8 +1,8 @@
 // The entropy coding of LASzip's compressed points (the LASzip compression description,
-// after Said's arithmetic coder): an arithmetic decoder over one chunk's bytes, its adaptive
-// bit and symbol models, and the integer decompressor that codes a value as a correction to a
-// prediction (the correction's bit length k as a symbol, then its bits). Every operation is
-// in 32-bit unsigned arithmetic, as the encoder's, so that a decoding is exact.
+// after Said's arithmetic coder): an arithmetic decoder over one chunk's bytes and its
+// encoder, their adaptive bit and symbol models, and the integer coder that codes a value as
+// a correction to a prediction (the correction's bit length k as a symbol, then its bits). Every
+// operation is in 32-bit unsigned arithmetic, as the encoder's, so that a decoding is exact.
 //
 // A stream that is not one (the bytes of the chunk run out, or the decoder's state is one no
 // encoder leaves) throws LazCorrupt; the reader names the chunk.
@@ -27,6 +27,7 @@ class BitModel {
 
  private:
   friend class ArithmeticDecoder;
+  friend class ArithmeticEncoder;
   void update();
   std::uint32_t update_cycle_ = 0, bits_until_update_ = 0;
   std::uint32_t bit_0_prob_ = 0, bit_0_count_ = 0, bit_count_ = 0;
@@ -41,6 +42,7 @@ class SymbolModel {
 
  private:
   friend class ArithmeticDecoder;
+  friend class ArithmeticEncoder;
   void update();
   std::uint32_t symbols_, last_symbol_;
   std::uint32_t table_size_ = 0, table_shift_ = 0;
@@ -67,15 +69,35 @@ class ArithmeticDecoder {
   std::uint32_t value_ = 0, length_ = 0;
 };
 
+// The encoder the decoder mirrors, into a growing buffer.
+class ArithmeticEncoder {
+ public:
+  void encode_bit(BitModel& m, std::uint32_t bit);
+  void encode_symbol(SymbolModel& m, std::uint32_t sym);
+  void write_bits(std::uint32_t bits, std::uint32_t value);
+  void write_short(std::uint32_t value);
+  void write_int(std::uint32_t value);
+  // Flushes the interval (and the bytes a decoder reads ahead) and returns the stream.
+  std::vector<unsigned char> done();
+
+ private:
+  void carry();
+  void renormalize();
+  std::vector<unsigned char> out_;
+  std::uint32_t base_ = 0, length_ = 0xFFFFFFFFu;
+};
+
 // Integers coded as corrections to a prediction, each of `contexts` contexts with its own
 // model of the correction's bit length. `bits` is the values' width (32: any int32); lengths
 // above `bits_high` code their top bits with a model and the rest raw.
-class IntegerDecompressor {
+class IntegerCoder {
  public:
-  IntegerDecompressor(std::uint32_t bits, std::uint32_t contexts, std::uint32_t bits_high = 8);
+  IntegerCoder(std::uint32_t bits, std::uint32_t contexts, std::uint32_t bits_high = 8);
   // Back to the models' initial state (a chunk starts afresh).
   void reset();
   std::int32_t decompress(ArithmeticDecoder& d, std::int32_t prediction, std::uint32_t context);
+  void compress(ArithmeticEncoder& e, std::int32_t prediction, std::int32_t real,
+                std::uint32_t context);
   // The bit length of the last correction decoded.
   std::uint32_t k() const { return k_; }
 

@@ -62,7 +62,7 @@ constexpr std::int32_t kExtremes = 3;
 
 }  // namespace
 
-void Point10Decoder::Median5::add(std::int32_t x) {
+void Point10State::Median5::add(std::int32_t x) {
   if (high) {
     if (x < v[2]) {
       v[4] = v[3], v[3] = v[2];
@@ -98,15 +98,14 @@ void Point10Decoder::Median5::add(std::int32_t x) {
   }
 }
 
-Point10Decoder::Point10Decoder() : bit_byte_(256), classification_(256), user_data_(256) {}
+Point10State::Point10State() : bit_byte_(256), classification_(256), user_data_(256) {}
 
-SymbolModel& Point10Decoder::model(std::vector<std::optional<SymbolModel>>& bank,
-                                   unsigned char key) {
+SymbolModel& Point10State::model(std::vector<std::optional<SymbolModel>>& bank, unsigned char key) {
   if (!bank[key]) bank[key].emplace(256);
   return *bank[key];
 }
 
-void Point10Decoder::start(const unsigned char* raw) {
+void Point10State::start(const unsigned char* raw) {
   for (Median5& m : x_median_) m = Median5{};
   for (Median5& m : y_median_) m = Median5{};
   last_intensity_.fill(0);
@@ -161,6 +160,32 @@ void Point10Decoder::read(ArithmeticDecoder& d, unsigned char* out) {
   put_int32(p + 8, z);
   last_height_[l] = z;
   std::memcpy(out, p, 20);
+}
+
+void Point10Encoder::write(ArithmeticEncoder& e, const unsigned char* rec) {
+  unsigned char* p = last_.data();
+  e.encode_symbol(changed_, 63);
+  e.encode_symbol(model(bit_byte_, p[14]), rec[14]);
+  p[14] = rec[14];
+  const unsigned r = p[14] & 7u, n = (p[14] >> 3) & 7u;
+  const unsigned m = kReturnMap[n][r], l = kReturnLevel[n][r];
+  intensity_.compress(e, last_intensity_[m], uint16_at(rec + 12), std::min(m, 3u));
+  last_intensity_[m] = uint16_at(rec + 12);
+  e.encode_symbol(model(classification_, p[15]), rec[15]);
+  e.encode_symbol(scan_angle_[(p[14] >> 6) & 1u], static_cast<unsigned char>(rec[16] - p[16]));
+  e.encode_symbol(model(user_data_, p[17]), rec[17]);
+  source_.compress(e, uint16_at(p + 18), uint16_at(rec + 18), 0);
+  const std::uint32_t single = n == 1;
+  std::int32_t diff = wrap_add(int32_at(rec), -int32_at(p));
+  dx_.compress(e, x_median_[m].get(), diff, single);
+  x_median_[m].add(diff);
+  diff = wrap_add(int32_at(rec + 4), -int32_at(p + 4));
+  dy_.compress(e, y_median_[m].get(), diff, single + k_context(dx_.k(), 20));
+  y_median_[m].add(diff);
+  const std::uint32_t k = (dx_.k() + dy_.k()) / 2;
+  z_.compress(e, last_height_[l], int32_at(rec + 8), single + k_context(k, 18));
+  last_height_[l] = int32_at(rec + 8);
+  std::memcpy(p, rec, 20);
 }
 
 void GpsTimeDecoder::start(const unsigned char* raw) {
@@ -242,7 +267,7 @@ void GpsTimeDecoder::read(ArithmeticDecoder& d, unsigned char* out) {
   std::memcpy(out, &time_bits_[last_], 8);
 }
 
-void RgbDecoder::start(const unsigned char* raw) {
+void RgbState::start(const unsigned char* raw) {
   used_.reset();
   for (SymbolModel& m : diff_) m.reset();
   for (int c = 0; c < 3; ++c) last_[c] = uint16_at(raw + 2 * c);
@@ -277,6 +302,31 @@ void RgbDecoder::read(ArithmeticDecoder& d, unsigned char* out) {
     last_[c] = static_cast<std::uint16_t>(rgb[c]);
     put_uint16(out + 2 * c, rgb[c]);
   }
+}
+
+void RgbEncoder::write(ArithmeticEncoder& e, const unsigned char* rec) {
+  std::array<std::int32_t, 3> lo{}, hi{}, last_lo{}, last_hi{};
+  for (int c = 0; c < 3; ++c) {
+    const std::uint16_t v = uint16_at(rec + 2 * c);
+    lo[c] = v & 0xFF, hi[c] = v >> 8, last_lo[c] = last_[c] & 0xFF, last_hi[c] = last_[c] >> 8;
+    last_[c] = v;
+  }
+  e.encode_symbol(used_, 0x7F);
+  // Byte `bit` as its correction to a prediction, modulo 256.
+  const auto byte = [&](int bit, std::int32_t value, std::int32_t prediction) {
+    e.encode_symbol(diff_[static_cast<std::size_t>(bit)],
+                    static_cast<std::uint32_t>(value - prediction) & 0xFF);
+  };
+  byte(0, lo[0], last_lo[0]);
+  byte(1, hi[0], last_hi[0]);
+  std::int32_t diff = lo[0] - last_lo[0];
+  byte(2, lo[1], static_cast<std::int32_t>(clamp_byte(diff + last_lo[1])));
+  diff = (diff + lo[1] - last_lo[1]) / 2;
+  byte(4, lo[2], static_cast<std::int32_t>(clamp_byte(diff + last_lo[2])));
+  diff = hi[0] - last_hi[0];
+  byte(3, hi[1], static_cast<std::int32_t>(clamp_byte(diff + last_hi[1])));
+  diff = (diff + hi[1] - last_hi[1]) / 2;
+  byte(5, hi[2], static_cast<std::int32_t>(clamp_byte(diff + last_hi[2])));
 }
 
 void ByteDecoder::start(const unsigned char* raw) {

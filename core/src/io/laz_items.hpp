@@ -14,14 +14,14 @@
 
 namespace lsys::core::io {
 
-// The x, y, z integers, intensity and the rest of a point's first 20 bytes.
-class Point10Decoder {
+// The x, y, z integers, intensity and the rest of a point's first 20 bytes: what their
+// decoder and encoder keep of the points before.
+class Point10State {
  public:
-  Point10Decoder();
+  Point10State();
   void start(const unsigned char* raw);
-  void read(ArithmeticDecoder& d, unsigned char* out);
 
- private:
+ protected:
   // The median of the last five values, kept as LASzip keeps it (the middle of five sorted
   // slots, each new value replacing one end in turn).
   struct Median5 {
@@ -34,14 +34,25 @@ class Point10Decoder {
 
   std::array<unsigned char, 20> last_{};
   SymbolModel changed_{64};
-  IntegerDecompressor intensity_{16, 4}, source_{16, 1};
-  IntegerDecompressor dx_{32, 2}, dy_{32, 22}, z_{32, 20};
+  IntegerCoder intensity_{16, 4}, source_{16, 1};
+  IntegerCoder dx_{32, 2}, dy_{32, 22}, z_{32, 20};
   std::array<SymbolModel, 2> scan_angle_{SymbolModel(256), SymbolModel(256)};
   // Created at a context's first use, reset with the chunk.
   std::vector<std::optional<SymbolModel>> bit_byte_, classification_, user_data_;
   std::array<Median5, 16> x_median_, y_median_;
   std::array<std::int32_t, 16> last_intensity_{};
   std::array<std::int32_t, 8> last_height_{};
+};
+
+class Point10Decoder : public Point10State {
+ public:
+  void read(ArithmeticDecoder& d, unsigned char* out);
+};
+
+// Codes every field as changed (the models make the unchanged ones cost next to nothing).
+class Point10Encoder : public Point10State {
+ public:
+  void write(ArithmeticEncoder& e, const unsigned char* rec);
 };
 
 class GpsTimeDecoder {
@@ -52,23 +63,33 @@ class GpsTimeDecoder {
  private:
   void full(ArithmeticDecoder& d);
   SymbolModel multi_{516}, zero_diff_{6};
-  IntegerDecompressor time_{32, 9};
+  IntegerCoder time_{32, 9};
   // Four interleaved sequences of times, each with its last difference.
   std::uint32_t last_ = 0, next_ = 0;
   std::array<std::uint64_t, 4> time_bits_{};
   std::array<std::int32_t, 4> diff_{}, extreme_{};
 };
 
-class RgbDecoder {
+class RgbState {
  public:
   void start(const unsigned char* raw);
-  void read(ArithmeticDecoder& d, unsigned char* out);
 
- private:
+ protected:
   SymbolModel used_{128};
   std::array<SymbolModel, 6> diff_{SymbolModel(256), SymbolModel(256), SymbolModel(256),
                                    SymbolModel(256), SymbolModel(256), SymbolModel(256)};
   std::array<std::uint16_t, 3> last_{};
+};
+
+class RgbDecoder : public RgbState {
+ public:
+  void read(ArithmeticDecoder& d, unsigned char* out);
+};
+
+// Codes all six bytes as corrections.
+class RgbEncoder : public RgbState {
+ public:
+  void write(ArithmeticEncoder& e, const unsigned char* rec);
 };
 
 class ByteDecoder {

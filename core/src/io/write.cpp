@@ -1,5 +1,5 @@
-// write_cloud: a cloud in its file's frame as xyz text, binary PLY or LAS 1.2, through the
-// atomic output file.
+// write_cloud: a cloud in its file's frame as xyz text, binary PLY, LAS 1.2 or LAZ, through
+// the atomic output file.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "laz_write.hpp"
 #include "lsys/core/error.hpp"
 #include "lsys/core/files.hpp"
 #include "lsys/core/point_cloud.hpp"
@@ -25,6 +26,8 @@ constexpr double kLasScale = 1e-4;
 constexpr double kLasRange = 2e9;
 constexpr std::size_t kLasHeader = 227, kLasRecord = 20, kLasRgbRecord = 26;
 constexpr std::size_t kBlock = 1 << 16;
+// LAZ: chunks of LASzip's default size.
+constexpr std::uint32_t kLazChunk = 50000;
 
 template <class T>
 void put(std::string& b, T v) {
@@ -74,48 +77,85 @@ void write_ply(const PointCloud& c, std::FILE* f) {
   flush(f, b);
 }
 
-void write_las(const PointCloud& c, std::FILE* f) {
-  const bool rgb = !c.rgb.empty();
+// A LAS 1.2 file's frame: the records' scale and offset, the points' bounds.
+struct LasFrame {
+  double scale = kLasScale;
+  Eigen::Vector3d offset, lo, hi;
+  bool rgb = false;
+  std::size_t record = kLasRecord;
+};
+
+LasFrame las_frame(const PointCloud& c) {
   if (c.points.size() > 0xFFFFFFFFu) throw CloudError("more points than a LAS 1.2 file holds");
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  LasFrame l;
+  l.rgb = !c.rgb.empty();
+  l.record = l.rgb ? kLasRgbRecord : kLasRecord;
+  l.offset = c.origin;
+  l.lo = Eigen::Vector3d::Constant(INFINITY), l.hi = -l.lo;
   for (const Eigen::Vector3f& q : c.points) {
     const Eigen::Vector3d p = to_file_frame(c, q.cast<double>());
-    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    l.lo = l.lo.cwiseMin(p), l.hi = l.hi.cwiseMax(p);
   }
-  if (c.points.empty()) lo = hi = c.origin;
-  const Eigen::Vector3d offset = c.origin;
+  if (c.points.empty()) l.lo = l.hi = c.origin;
   const double span =
-      std::max((hi - offset).cwiseAbs().maxCoeff(), (lo - offset).cwiseAbs().maxCoeff());
-  double scale = kLasScale;
-  while (span / scale > kLasRange / 2) scale *= 10;
+      std::max((l.hi - l.offset).cwiseAbs().maxCoeff(), (l.lo - l.offset).cwiseAbs().maxCoeff());
+  while (span / l.scale > kLasRange / 2) l.scale *= 10;
+  return l;
+}
+
+// The public header block; `compressed` marks the format byte as LASzip's, with the LASzip
+// record of `vlr` bytes after the header.
+std::string las_header(const PointCloud& c, const LasFrame& l, bool compressed, std::size_t vlr) {
   std::string b;
   b += "LASF";
-  b.append(20, '\0');                                // source id, encoding, project GUID
-  b += '\x01', b += '\x02';                          // version 1.2
-  b += fmt::format("{:<32}", "lsys").substr(0, 32);  // system identifier
-  b += fmt::format("{:<32}", "lsys convert").substr(0, 32);
+  b.append(20, '\0');                  // source id, encoding, project GUID
+  b += '\x01', b += '\x02';            // version 1.2
+  b += fmt::format("{:<32}", "lsys");  // system identifier
+  b += fmt::format("{:<32}", "lsys convert");
   put<std::uint16_t>(b, 1), put<std::uint16_t>(b, 2000);  // creation day and year
   put<std::uint16_t>(b, kLasHeader);
-  put<std::uint32_t>(b, kLasHeader);  // no variable-length records
-  put<std::uint32_t>(b, 0);
-  b += static_cast<char>(rgb ? 2 : 0);
-  put<std::uint16_t>(b, static_cast<std::uint16_t>(rgb ? kLasRgbRecord : kLasRecord));
+  put<std::uint32_t>(b, static_cast<std::uint32_t>(kLasHeader + vlr));
+  put<std::uint32_t>(b, vlr > 0 ? 1 : 0);
+  b += static_cast<char>((l.rgb ? 2 : 0) | (compressed ? 0x80 : 0));
+  put<std::uint16_t>(b, static_cast<std::uint16_t>(l.record));
   put<std::uint32_t>(b, static_cast<std::uint32_t>(c.points.size()));
   put<std::uint32_t>(b, static_cast<std::uint32_t>(c.points.size()));  // first returns
   for (int k = 0; k < 4; ++k) put<std::uint32_t>(b, 0);
-  for (int k = 0; k < 3; ++k) put(b, scale);
-  for (int k = 0; k < 3; ++k) put(b, offset[k]);
-  for (int k = 0; k < 3; ++k) put(b, hi[k]), put(b, lo[k]);
+  for (int k = 0; k < 3; ++k) put(b, l.scale);
+  for (int k = 0; k < 3; ++k) put(b, l.offset[k]);
+  for (int k = 0; k < 3; ++k) put(b, l.hi[k]), put(b, l.lo[k]);
+  return b;
+}
+
+// Point i's record, appended to `b`.
+void add_record(const PointCloud& c, const LasFrame& l, std::size_t i, std::string& b) {
+  const Eigen::Vector3d p = to_file_frame(c, c.points[i].cast<double>());
+  for (int k = 0; k < 3; ++k)
+    put(b, static_cast<std::int32_t>(std::llround((p[k] - l.offset[k]) / l.scale)));
+  put<std::uint16_t>(b, 0);  // intensity
+  b += '\x09';               // return 1 of 1
+  b.append(5, '\0');         // classification, scan angle, user data, point source
+  for (int k = 0; k < 3 && l.rgb; ++k) put(b, colour16(c.rgb[i][k]));
+}
+
+void write_las(const PointCloud& c, std::FILE* f) {
+  const LasFrame l = las_frame(c);
+  std::string b = las_header(c, l, false, 0);
   for (std::size_t i = 0; i < c.points.size(); ++i) {
-    const Eigen::Vector3d p = to_file_frame(c, c.points[i].cast<double>());
-    for (int k = 0; k < 3; ++k)
-      put(b, static_cast<std::int32_t>(std::llround((p[k] - offset[k]) / scale)));
-    put<std::uint16_t>(b, 0);  // intensity
-    b += '\x09';               // return 1 of 1
-    b.append(5, '\0');         // classification, scan angle, user data, point source
-    for (int k = 0; k < 3 && rgb; ++k) put(b, colour16(c.rgb[i][k]));
+    add_record(c, l, i, b);
     if (b.size() >= kBlock * kLasRgbRecord) flush(f, b);
   }
+  flush(f, b);
+}
+
+void write_laz(const PointCloud& c, std::FILE* f) {
+  const LasFrame l = las_frame(c);
+  std::string records;
+  records.reserve(c.points.size() * l.record);
+  for (std::size_t i = 0; i < c.points.size(); ++i) add_record(c, l, i, records);
+  const std::string vlr = io::laszip_record(l.rgb, kLazChunk);
+  std::string b = las_header(c, l, true, vlr.size()) + vlr;
+  b += io::laz_points(records, l.record, l.rgb, kLazChunk, b.size());
   flush(f, b);
 }
 
@@ -132,8 +172,10 @@ void write_cloud(const PointCloud& c, const std::string& path) {
     write = [&](std::FILE* f) { write_ply(c, f); };
   else if (ext == ".las")
     write = [&](std::FILE* f) { write_las(c, f); };
+  else if (ext == ".laz")
+    write = [&](std::FILE* f) { write_laz(c, f); };
   else
-    throw CloudError(fmt::format("{}: a cloud is written as .xyz, .ply or .las", path));
+    throw CloudError(fmt::format("{}: a cloud is written as .xyz, .ply, .las or .laz", path));
   write_atomically(path, write);
 }
 
