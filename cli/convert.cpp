@@ -1,4 +1,4 @@
-// lsys convert: a point cloud in any format read, written in another (.xyz .ply .las), so
+// lsys convert: a point cloud in any format read, written in another (.xyz .ply .las .laz), so
 // that what lsys reads can be seen and handed to other tools.
 #include <iostream>
 #include <memory>
@@ -38,13 +38,16 @@ int run_convert(const ConvertCommand& c) {
 std::function<int()> add_flags(CLI::App& app) {
   auto c = std::make_shared<ConvertCommand>();
   app.add_option("input", c->input, "The point cloud to read")->required();
-  app.add_option("-o,--output", c->output, "The cloud to write: .xyz, .ply or .las")->required();
+  app.add_option("-o,--output", c->output, "The cloud to write: .xyz, .ply, .las or .laz")
+      ->required();
   app.add_flag("--skip-invalid", c->skip_invalid,
                "Drop points with a coordinate that is not finite or too far from the origin");
   app.footer(
       "Writes the points in the input's own frame and units: .xyz as x y z text (and r g b in\n"
       "0..255 when the input has colours) to the micrometre, .ply as binary doubles, .las as\n"
-      "LAS 1.2 (point format 0, or 2 with colours) scaled to 0.1 mm. Reads LAZ (formats 0-3).\n\n" +
+      "LAS 1.2 (point format 0, or 2 with colours) scaled to 0.1 mm, .laz as that LAS\n"
+      "compressed by LASzip's coder (chunks of 50 000 points). Reads LAZ of point formats "
+      "0-3.\n\n" +
       std::string(kExitStatus));
   return [c] { return run_convert(*c); };
 }
@@ -52,7 +55,8 @@ std::function<int()> add_flags(CLI::App& app) {
 }  // namespace
 
 Command make_convert() {
-  return {"convert", "Convert a point cloud to .xyz, .ply or .las, as lsys reads it", add_flags};
+  return {"convert", "Convert a point cloud to .xyz, .ply, .las or .laz, as lsys reads it",
+          add_flags};
 }
 
 }  // namespace lsys::cli
