@@ -1,5 +1,6 @@
 // Cloud reading throughput: writes a cloud of N points (10 M by default) as XYZ text, binary
-// PLY and LAS 1.2 into the temporary folder, reads each back with read_cloud and removes it.
+// PLY, LAS 1.2 and LAZ into the temporary folder, reads each back with read_cloud and removes
+// it.
 //
 // Usage: read_bench [MILLION_POINTS]
 // Prints, per format, the file size, the seconds, M points/s and the peak growth of the
@@ -135,5 +136,8 @@ int main(int argc, char** argv) {
     put(out, x, sizeof x);
     out.append(8, '\0');  // intensity, return bits, class, angle, user data, source id
   });
+  // The same points as LAZ, written by lsys's own LASzip coder.
+  lsys::core::write_cloud(lsys::core::read_cloud(dir + "cloud.las"), dir + "cloud.laz");
   measure("las", dir + "cloud.las", n);
+  measure("laz", dir + "cloud.laz", n);
 }
