@@ -59,6 +59,10 @@ endif()
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/run.sh $<TARGET_FILE:lsys> ${PROJECT_SOURCE_DIR})
 add_test(NAME bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad/run.sh $<TARGET_FILE:lsys>)
 add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers/run.sh ${PROJECT_SOURCE_DIR})
+add_executable(make_laz laz/make_laz.cpp)
+target_link_libraries(make_laz PRIVATE lsys::core)
+target_include_directories(make_laz PRIVATE ${PROJECT_SOURCE_DIR}/core/src/io)
 add_test(NAME laz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/laz/run.sh $<TARGET_FILE:lsys>
-                          ${PROJECT_SOURCE_DIR}/build-npm/node_modules ${PROJECT_SOURCE_DIR}/../shared/data)
+                          $<TARGET_FILE:make_laz> ${PROJECT_SOURCE_DIR}/build-npm/node_modules
+                          ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(laz PROPERTIES SKIP_RETURN_CODE 77)

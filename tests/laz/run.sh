@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # LAZ against an independent decoder: laz-perf (LASzip compiled to WebAssembly, from npm), run
 # with node. Clouds made here are written as LAZ by `lsys convert` (point formats 0 and 2,
-# three chunks); laz-perf must decode them to the points written, and lsys must read them
-# back, point for point in file order, to 10 micrometres (colours exactly). The real LAZ files
-# of DATA_DIR, when present, must read as laz-perf decodes them. Broken files exit 65 naming
-# the file and what is wrong.
-# Usage: run.sh LSYS NODE_MODULES [DATA_DIR]   (exit 77, skipped, without node or laz-perf)
+# three chunks) and by MAKE_LAZ (formats 1 and 3 with GPS times, extra bytes, a variable chunk
+# table); laz-perf must decode them to the points written, and lsys must read them back, point
+# for point in file order, to 10 micrometres (colours exactly). The real LAZ files of
+# DATA_DIR, when present, must read as laz-perf decodes them. Broken files exit 65 naming the
+# file and what is wrong.
+# Usage: run.sh LSYS MAKE_LAZ NODE_MODULES [DATA_DIR]   (exit 77, skipped, without node or
+# laz-perf)
 set -u
 lsys="$1"
-modules="$2"
-data="${3:-}"
+make_laz="$2"
+modules="$3"
+data="${4:-}"
 here=$(cd "$(dirname "$0")" && pwd)
 if ! command -v node >/dev/null 2>&1 || [ ! -d "$modules/laz-perf" ]; then
   echo "laz: skipped: node or $modules/laz-perf is missing (scripts/setup.sh installs them)"
@@ -61,6 +64,13 @@ for cloud in plain colour; do
   near "laz-perf decodes lsys's $cloud LAZ" "$tmp/$cloud.xyz" "$tmp/$cloud-lazperf.xyz"
   expect "read $cloud LAZ" 0 "$lsys" convert "$tmp/$cloud.laz" -o "$tmp/$cloud-lsys.xyz"
   near "lsys reads its $cloud LAZ back" "$tmp/$cloud.xyz" "$tmp/$cloud-lsys.xyz"
+done
+"$make_laz" "$tmp" || ko "make_laz"
+for name in gps extra; do
+  decode "$tmp/$name.laz" "$tmp/$name-lazperf.xyz"
+  near "laz-perf decodes $name.laz" "$tmp/$name.xyz" "$tmp/$name-lazperf.xyz"
+  expect "read $name.laz" 0 "$lsys" convert "$tmp/$name.laz" -o "$tmp/$name-lsys.xyz"
+  near "lsys reads $name.laz" "$tmp/$name.xyz" "$tmp/$name-lsys.xyz"
 done
 if [ "$(wc -c <"$tmp/plain.laz")" -lt "$(wc -c <"$tmp/plain.xyz")" ]; then ok; else ko "LAZ smaller than the text"; fi
 

@@ -2,6 +2,7 @@
 #include "laz_items.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 
 namespace lsys::core::io {
@@ -188,7 +189,7 @@ void Point10Encoder::write(ArithmeticEncoder& e, const unsigned char* rec) {
   std::memcpy(p, rec, 20);
 }
 
-void GpsTimeDecoder::start(const unsigned char* raw) {
+void GpsTimeState::start(const unsigned char* raw) {
   last_ = next_ = 0;
   diff_.fill(0);
   extreme_.fill(0);
@@ -267,6 +268,35 @@ void GpsTimeDecoder::read(ArithmeticDecoder& d, unsigned char* out) {
   std::memcpy(out, &time_bits_[last_], 8);
 }
 
+void GpsTimeEncoder::write(ArithmeticEncoder& e, const unsigned char* rec) {
+  std::uint64_t t;
+  std::memcpy(&t, rec, 8);
+  const auto diff = static_cast<std::int64_t>(t - time_bits_[last_]);
+  if (diff >= INT32_MIN && diff <= INT32_MAX) {
+    const auto d = static_cast<std::int32_t>(diff);
+    if (diff_[last_] == 0) {
+      e.encode_symbol(zero_diff_, 1);
+      time_.compress(e, 0, d, 0);
+      diff_[last_] = d;
+    } else {
+      e.encode_symbol(multi_, 1);
+      time_.compress(e, diff_[last_], d, 1);
+    }
+    time_bits_[last_] = t;
+    extreme_[last_] = 0;
+    return;
+  }
+  e.encode_symbol(diff_[last_] == 0 ? zero_diff_ : multi_, diff_[last_] == 0 ? 2 : kCodeFull);
+  next_ = (next_ + 1) & 3;
+  time_.compress(e, static_cast<std::int32_t>(time_bits_[last_] >> 32),
+                 static_cast<std::int32_t>(t >> 32), 8);
+  e.write_int(static_cast<std::uint32_t>(t));
+  last_ = next_;
+  time_bits_[last_] = t;
+  diff_[last_] = 0;
+  extreme_[last_] = 0;
+}
+
 void RgbState::start(const unsigned char* raw) {
   used_.reset();
   for (SymbolModel& m : diff_) m.reset();
@@ -329,7 +359,7 @@ void RgbEncoder::write(ArithmeticEncoder& e, const unsigned char* rec) {
   byte(5, hi[2], static_cast<std::int32_t>(clamp_byte(diff + last_hi[2])));
 }
 
-void ByteDecoder::start(const unsigned char* raw) {
+void ByteState::start(const unsigned char* raw) {
   for (SymbolModel& m : models_) m.reset();
   std::memcpy(last_.data(), raw, last_.size());
 }
@@ -337,6 +367,13 @@ void ByteDecoder::start(const unsigned char* raw) {
 void ByteDecoder::read(ArithmeticDecoder& d, unsigned char* out) {
   for (std::size_t i = 0; i < last_.size(); ++i)
     out[i] = last_[i] = static_cast<unsigned char>(last_[i] + d.decode_symbol(models_[i]));
+}
+
+void ByteEncoder::write(ArithmeticEncoder& e, const unsigned char* rec) {
+  for (std::size_t i = 0; i < last_.size(); ++i) {
+    e.encode_symbol(models_[i], static_cast<unsigned char>(rec[i] - last_[i]));
+    last_[i] = rec[i];
+  }
 }
 
 }  // namespace lsys::core::io

@@ -55,19 +55,32 @@ class Point10Encoder : public Point10State {
   void write(ArithmeticEncoder& e, const unsigned char* rec);
 };
 
-class GpsTimeDecoder {
+class GpsTimeState {
  public:
   void start(const unsigned char* raw);
-  void read(ArithmeticDecoder& d, unsigned char* out);
 
- private:
-  void full(ArithmeticDecoder& d);
+ protected:
   SymbolModel multi_{516}, zero_diff_{6};
   IntegerCoder time_{32, 9};
   // Four interleaved sequences of times, each with its last difference.
   std::uint32_t last_ = 0, next_ = 0;
   std::array<std::uint64_t, 4> time_bits_{};
   std::array<std::int32_t, 4> diff_{}, extreme_{};
+};
+
+class GpsTimeDecoder : public GpsTimeState {
+ public:
+  void read(ArithmeticDecoder& d, unsigned char* out);
+
+ private:
+  void full(ArithmeticDecoder& d);
+};
+
+// Codes each time as a difference from the last of its sequence when it fits 32 bits, else
+// whole (in a new sequence); never the decoder's multiples or sequence switches.
+class GpsTimeEncoder : public GpsTimeState {
+ public:
+  void write(ArithmeticEncoder& e, const unsigned char* rec);
 };
 
 class RgbState {
@@ -92,15 +105,26 @@ class RgbEncoder : public RgbState {
   void write(ArithmeticEncoder& e, const unsigned char* rec);
 };
 
-class ByteDecoder {
+class ByteState {
  public:
-  explicit ByteDecoder(std::size_t bytes) : models_(bytes, SymbolModel(256)), last_(bytes) {}
+  explicit ByteState(std::size_t bytes) : models_(bytes, SymbolModel(256)), last_(bytes) {}
   void start(const unsigned char* raw);
-  void read(ArithmeticDecoder& d, unsigned char* out);
 
- private:
+ protected:
   std::vector<SymbolModel> models_;
   std::vector<unsigned char> last_;
+};
+
+class ByteDecoder : public ByteState {
+ public:
+  using ByteState::ByteState;
+  void read(ArithmeticDecoder& d, unsigned char* out);
+};
+
+class ByteEncoder : public ByteState {
+ public:
+  using ByteState::ByteState;
+  void write(ArithmeticEncoder& e, const unsigned char* rec);
 };
 
 }  // namespace lsys::core::io

@@ -2,6 +2,7 @@
 #include "laz_write.hpp"
 
 #include <algorithm>
+#include <array>
 #include <optional>
 
 #include "laz_codec.hpp"
@@ -16,24 +17,26 @@ void put(std::string& b, T v) {
     b += static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF);
 }
 
-constexpr std::uint16_t kPoint10 = 6, kRgb12 = 8, kVersion = 2;
+constexpr std::uint16_t kByte = 0, kPoint10 = 6, kGpsTime11 = 7, kRgb12 = 8, kVersion = 2;
 
 }  // namespace
 
-std::string laszip_record(bool rgb, std::uint32_t chunk_size) {
+std::string laszip_record(const LazItems& items) {
   std::string payload;
   put<std::uint16_t>(payload, 2);  // compressor: pointwise chunked
   put<std::uint16_t>(payload, 0);  // coder: arithmetic
   payload += '\x02', payload += '\x02';
   put<std::uint16_t>(payload, 0);  // LASzip 2.2.0
   put<std::uint32_t>(payload, 0);  // options
-  put<std::uint32_t>(payload, chunk_size);
+  put<std::uint32_t>(payload, items.variable ? 0xFFFFFFFFu : items.chunk_size);
   put<std::int64_t>(payload, -1), put<std::int64_t>(payload, -1);  // no special EVLRs
-  put<std::uint16_t>(payload, rgb ? 2 : 1);
-  put<std::uint16_t>(payload, kPoint10), put<std::uint16_t>(payload, 20);
-  put<std::uint16_t>(payload, kVersion);
-  if (rgb) {
-    put<std::uint16_t>(payload, kRgb12), put<std::uint16_t>(payload, 6);
+  std::vector<std::array<std::uint16_t, 2>> list{{kPoint10, 20}};
+  if (items.gps_time) list.push_back({kGpsTime11, 8});
+  if (items.rgb) list.push_back({kRgb12, 6});
+  if (items.extra > 0) list.push_back({kByte, static_cast<std::uint16_t>(items.extra)});
+  put<std::uint16_t>(payload, static_cast<std::uint16_t>(list.size()));
+  for (const auto& [type, size] : list) {
+    put<std::uint16_t>(payload, type), put<std::uint16_t>(payload, size);
     put<std::uint16_t>(payload, kVersion);
   }
   std::string b;
@@ -45,43 +48,54 @@ std::string laszip_record(bool rgb, std::uint32_t chunk_size) {
   return b + payload;
 }
 
-std::string laz_points(const std::string& records, std::size_t record, bool rgb,
-                       std::uint32_t chunk_size, std::size_t start) {
+std::string laz_points(const std::string& records, const LazItems& items, std::size_t start) {
+  const std::size_t record = items.record();
   const auto* r = reinterpret_cast<const unsigned char*>(records.data());
   const std::size_t n = records.size() / record;
+  const std::size_t rgb_at = items.gps_time ? 28 : 20, extra_at = rgb_at + (items.rgb ? 6 : 0);
   std::string b(8, '\0');  // the chunk table's offset, once known
-  std::vector<std::uint32_t> bytes;
-  for (std::size_t first = 0; first < n; first += chunk_size) {
-    const std::size_t count = std::min<std::size_t>(chunk_size, n - first);
+  std::vector<std::uint32_t> points, bytes;
+  for (std::size_t first = 0, k = 0; first < n; first += points.back(), ++k) {
+    const std::size_t left = n - first;
+    points.push_back(static_cast<std::uint32_t>(std::min<std::size_t>(
+        items.variable && k < items.chunks.size() ? items.chunks[k] : items.chunk_size, left)));
+    const std::size_t count = points.back();
     const unsigned char* rec = r + first * record;
     const std::size_t at = b.size();
     b.append(reinterpret_cast<const char*>(rec), record);
     Point10Encoder point;
+    std::optional<GpsTimeEncoder> gps;
     std::optional<RgbEncoder> colour;
+    std::optional<ByteEncoder> extra;
     point.start(rec);
-    if (rgb) colour.emplace().start(rec + 20);
-    if (count > 1) {
-      ArithmeticEncoder e;
-      for (std::size_t i = 1; i < count; ++i) {
-        point.write(e, rec + i * record);
-        if (colour) colour->write(e, rec + i * record + 20);
-      }
-      const std::vector<unsigned char> coded = e.done();
-      b.append(coded.begin(), coded.end());
+    if (items.gps_time) gps.emplace().start(rec + 20);
+    if (items.rgb) colour.emplace().start(rec + rgb_at);
+    if (items.extra > 0) extra.emplace(items.extra).start(rec + extra_at);
+    // Even a chunk of one point holds a stream: a decoder starts one after the first point.
+    ArithmeticEncoder e;
+    for (std::size_t i = 1; i < count; ++i) {
+      const unsigned char* p = rec + i * record;
+      point.write(e, p);
+      if (gps) gps->write(e, p + 20);
+      if (colour) colour->write(e, p + rgb_at);
+      if (extra) extra->write(e, p + extra_at);
     }
+    const std::vector<unsigned char> coded = e.done();
+    b.append(coded.begin(), coded.end());
     bytes.push_back(static_cast<std::uint32_t>(b.size() - at));
   }
   const std::uint64_t table = start + b.size();
-  for (int i = 0; i < 8; ++i)
-    b[static_cast<std::size_t>(i)] = static_cast<char>((table >> (8 * i)) & 0xFF);
+  for (std::size_t i = 0; i < 8; ++i) b[i] = static_cast<char>((table >> (8 * i)) & 0xFF);
   put<std::uint32_t>(b, 0);
   put<std::uint32_t>(b, static_cast<std::uint32_t>(bytes.size()));
   ArithmeticEncoder e;
   IntegerCoder ic(32, 2);
-  std::int32_t previous = 0;
-  for (const std::uint32_t size : bytes) {
-    ic.compress(e, previous, static_cast<std::int32_t>(size), 1);
-    previous = static_cast<std::int32_t>(size);
+  for (std::size_t k = 0; k < bytes.size(); ++k) {
+    if (items.variable)
+      ic.compress(e, k ? static_cast<std::int32_t>(points[k - 1]) : 0,
+                  static_cast<std::int32_t>(points[k]), 0);
+    ic.compress(e, k ? static_cast<std::int32_t>(bytes[k - 1]) : 0,
+                static_cast<std::int32_t>(bytes[k]), 1);
   }
   const std::vector<unsigned char> coded = e.done();
   b.append(coded.begin(), coded.end());

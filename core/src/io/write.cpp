@@ -26,8 +26,6 @@ constexpr double kLasScale = 1e-4;
 constexpr double kLasRange = 2e9;
 constexpr std::size_t kLasHeader = 227, kLasRecord = 20, kLasRgbRecord = 26;
 constexpr std::size_t kBlock = 1 << 16;
-// LAZ: chunks of LASzip's default size.
-constexpr std::uint32_t kLazChunk = 50000;
 
 template <class T>
 void put(std::string& b, T v) {
@@ -153,9 +151,11 @@ void write_laz(const PointCloud& c, std::FILE* f) {
   std::string records;
   records.reserve(c.points.size() * l.record);
   for (std::size_t i = 0; i < c.points.size(); ++i) add_record(c, l, i, records);
-  const std::string vlr = io::laszip_record(l.rgb, kLazChunk);
+  io::LazItems items;
+  items.rgb = l.rgb;
+  const std::string vlr = io::laszip_record(items);
   std::string b = las_header(c, l, true, vlr.size()) + vlr;
-  b += io::laz_points(records, l.record, l.rgb, kLazChunk, b.size());
+  b += io::laz_points(records, items, b.size());
   flush(f, b);
 }
 
