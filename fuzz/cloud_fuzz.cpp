@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "lsys/core/point_cloud.hpp"
@@ -36,17 +37,18 @@ void check(const lsys::core::PointCloud& cloud) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  static const char* const kExtensions[] = {".xyz", ".pts", ".ptx", ".ply", ".las", ".csv"};
+  static const char* const kExtensions[] = {".xyz", ".pts", ".ptx", ".ply", ".las", ".csv", ".laz"};
+  constexpr unsigned kFormats = std::size(kExtensions);
   const unsigned selector = data[0];
   const std::string path =
-      "/tmp/lsys_cloud_fuzz_" + std::to_string(::getpid()) + kExtensions[selector % 6];
+      "/tmp/lsys_cloud_fuzz_" + std::to_string(::getpid()) + kExtensions[selector % kFormats];
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
   }
   lsys::core::ReadOptions options;
-  options.up = static_cast<lsys::core::Up>((selector / 6) % 3);
-  options.skip_invalid = (selector / 18) % 2 != 0;
+  options.up = static_cast<lsys::core::Up>((selector / kFormats) % 3);
+  options.skip_invalid = (selector / (3 * kFormats)) % 2 != 0;
   options.colours = true;
   try {
     check(lsys::core::read_cloud(path, options));

@@ -213,8 +213,7 @@ void GpsTimeDecoder::full(ArithmeticDecoder& d) {
 
 void GpsTimeDecoder::read(ArithmeticDecoder& d, unsigned char* out) {
   const auto add = [&](std::int32_t diff) {
-    time_bits_[last_] =
-        static_cast<std::uint64_t>(static_cast<std::int64_t>(time_bits_[last_]) + diff);
+    time_bits_[last_] += static_cast<std::uint64_t>(static_cast<std::int64_t>(diff));
   };
   // An extreme multiple: counted, and the fourth in a row becomes the sequence's difference.
   const auto extreme = [&](std::int32_t diff) {
