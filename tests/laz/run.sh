@@ -82,12 +82,17 @@ for f in "$data"/*.laz; do
   near "$name as laz-perf decodes it" "$tmp/$name-lazperf.xyz" "$tmp/$name-lsys.xyz"
 done
 
-# Broken files: cut inside the points, and with a LASzip record that is not one.
+# Broken files: cut inside the points, a byte changed in the second chunk (its points no
+# longer use its bytes exactly), and a LASzip record that is not one.
 size=$(wc -c <"$tmp/plain.laz")
 head -c $((size / 2)) "$tmp/plain.laz" >"$tmp/cut.laz"
 expect "a cut LAZ" 65 "$lsys" convert "$tmp/cut.laz" -o "$tmp/cut.xyz"
 says "a cut LAZ names the chunk table" "cut.laz: header: the chunk table's offset"
 [ ! -e "$tmp/cut.xyz" ] && ok || ko "a cut LAZ leaves an output"
+cp "$tmp/plain.laz" "$tmp/flipped.laz"
+printf '\x5a' | dd of="$tmp/flipped.laz" bs=1 seek=$((size / 2)) conv=notrunc 2>/dev/null
+expect "a corrupt chunk" 65 "$lsys" convert "$tmp/flipped.laz" -o "$tmp/flipped.xyz"
+says "a corrupt chunk is named" "flipped.laz: chunk 2: "
 cp "$tmp/plain.laz" "$tmp/items.laz"
 printf '\x09' | dd of="$tmp/items.laz" bs=1 seek=$((227 + 54 + 34)) conv=notrunc 2>/dev/null
 expect "an unknown LASzip item" 65 "$lsys" convert "$tmp/items.laz" -o "$tmp/items.xyz"

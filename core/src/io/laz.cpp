@@ -175,7 +175,6 @@ class PointDecoder {
     if (gps_) gps_->start(out + 20);
     if (rgb_) rgb_->start(out + rgb_at);
     if (extra_) extra_->start(out + extra_at);
-    if (points == 1) return;
     ArithmeticDecoder d(begin + record, end);
     for (std::uint64_t i = 1; i < points; ++i) {
       unsigned char* rec = out + i * record;
@@ -184,6 +183,10 @@ class PointDecoder {
       if (rgb_) rgb_->read(d, rec + rgb_at);
       if (extra_) extra_->read(d, rec + extra_at);
     }
+    // LASzip's own check: the points of a sound chunk use its bytes exactly.
+    if (d.position() != end)
+      throw LazCorrupt(fmt::format("its {} points decode from {} of its {} bytes (corrupt)", points,
+                                   d.position() - begin, end - begin));
   }
 
  private:

@@ -61,6 +61,9 @@ class ArithmeticDecoder {
   std::uint32_t read_bits(std::uint32_t bits);
   std::uint32_t read_short();
   std::uint32_t read_int();
+  // Where the next byte would be read from. After a chunk's last point, an encoder's stream
+  // leaves it exactly at the chunk's end.
+  const unsigned char* position() const { return at_; }
 
  private:
   unsigned char next_byte();
