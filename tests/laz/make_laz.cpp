@@ -12,18 +12,14 @@
 #include <cstring>
 #include <string>
 
+#include "las.hpp"
 #include "laz_write.hpp"
 
 namespace {
 
 using lsys::core::io::LazItems;
 
-template <class T>
-void put(std::string& b, T v) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &v, sizeof(T));
-  b.append(bytes, sizeof(T));
-}
+using lsys::core::io::put_le;
 
 // A LAS 1.2 header for `n` points of `format` (compressed), `vlr` bytes of records after it.
 std::string header(unsigned format, std::size_t record, std::uint32_t n, std::size_t vlr) {
@@ -31,15 +27,15 @@ std::string header(unsigned format, std::size_t record, std::uint32_t n, std::si
   b.append(20, '\0');
   b += '\x01', b += '\x02';
   b.append(64, ' ');
-  put<std::uint16_t>(b, 1), put<std::uint16_t>(b, 2020), put<std::uint16_t>(b, 227);
-  put<std::uint32_t>(b, static_cast<std::uint32_t>(227 + vlr)), put<std::uint32_t>(b, 1);
+  put_le<std::uint16_t>(b, 1), put_le<std::uint16_t>(b, 2020), put_le<std::uint16_t>(b, 227);
+  put_le<std::uint32_t>(b, static_cast<std::uint32_t>(227 + vlr)), put_le<std::uint32_t>(b, 1);
   b += static_cast<char>(format | 0x80);
-  put<std::uint16_t>(b, static_cast<std::uint16_t>(record));
-  put<std::uint32_t>(b, n);
-  for (int k = 0; k < 5; ++k) put<std::uint32_t>(b, k == 0 ? n : 0);
-  for (int k = 0; k < 3; ++k) put(b, 0.001);
-  put(b, 600000.0), put(b, 4100000.0), put(b, 0.0);
-  for (int k = 0; k < 6; ++k) put(b, 0.0);  // bounds: not read
+  put_le<std::uint16_t>(b, static_cast<std::uint16_t>(record));
+  put_le<std::uint32_t>(b, n);
+  for (int k = 0; k < 5; ++k) put_le<std::uint32_t>(b, k == 0 ? n : 0);
+  for (int k = 0; k < 3; ++k) put_le(b, 0.001);
+  put_le(b, 600000.0), put_le(b, 4100000.0), put_le(b, 0.0);
+  for (int k = 0; k < 6; ++k) put_le(b, 0.0);  // bounds: not read
   return b;
 }
 
@@ -51,21 +47,21 @@ void write(const std::string& dir, const std::string& name, unsigned format, Laz
     const auto x = static_cast<std::int32_t>(1000 * std::sin(i * 0.01) + i % 17);
     const auto y = static_cast<std::int32_t>(i / 3 - 7000);
     const auto z = static_cast<std::int32_t>(20000 + 500 * std::cos(i * 0.003) - i % 5);
-    put(records, x), put(records, y), put(records, z);
-    put<std::uint16_t>(records, static_cast<std::uint16_t>((i * 37) % 4096));  // intensity
+    put_le(records, x), put_le(records, y), put_le(records, z);
+    put_le<std::uint16_t>(records, static_cast<std::uint16_t>((i * 37) % 4096));  // intensity
     const unsigned returns = 1 + i % 3, r = 1 + (i / 3) % returns;
     records += static_cast<char>(r | returns << 3 | (i % 11 == 0 ? 0x40 : 0));
-    records += static_cast<char>(i % 7 == 0 ? 2 : 1);                        // class
-    records += static_cast<char>(static_cast<std::int8_t>((i % 60) - 30));   // angle
-    records += static_cast<char>(i % 250 == 0 ? 9 : 0);                      // user data
-    put<std::uint16_t>(records, static_cast<std::uint16_t>(1 + i / 20000));  // source
+    records += static_cast<char>(i % 7 == 0 ? 2 : 1);                           // class
+    records += static_cast<char>(static_cast<std::int8_t>((i % 60) - 30));      // angle
+    records += static_cast<char>(i % 250 == 0 ? 9 : 0);                         // user data
+    put_le<std::uint16_t>(records, static_cast<std::uint16_t>(1 + i / 20000));  // source
     gps += i % 1000 == 999 ? 86400.0 * 365 : 1e-5 * (1 + i % 4);
-    if (items.gps_time) put(records, gps);
+    if (items.gps_time) put_le(records, gps);
     const std::uint16_t rgb[3] = {static_cast<std::uint16_t>((i * 257) % 65536),
                                   static_cast<std::uint16_t>(65535 - (i * 13) % 65536),
                                   static_cast<std::uint16_t>((i / 100) * 256 % 65536)};
     if (items.rgb)
-      for (const std::uint16_t c : rgb) put(records, c);
+      for (const std::uint16_t c : rgb) put_le(records, c);
     for (std::size_t k = 0; k < items.extra; ++k) records += static_cast<char>((i + 5 * k) % 256);
     char line[160];
     std::snprintf(line, sizeof line, "%.6f %.6f %.6f", 600000 + 0.001 * x, 4100000 + 0.001 * y,

@@ -1,7 +1,11 @@
-// What the LAS reader (las.cpp) and the LAZ reader (laz.cpp) share: the public header block,
-// little-endian fields, and the points' records handed to the sink.
+// What the LAS and LAZ readers (las.cpp, laz.cpp) and writers (write.cpp, laz_write.cpp)
+// share: the public header block, little-endian fields, and the points' records handed to
+// the sink.
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -29,6 +33,14 @@ inline double double_at(const unsigned char* b) {
 
 inline std::int32_t int32_at(const unsigned char* b) {
   return static_cast<std::int32_t>(static_cast<std::uint32_t>(uint_at(b, 4)));
+}
+
+// Appends v in little-endian order.
+template <class T>
+void put_le(std::string& b, T v) {
+  std::array<char, sizeof(T)> bytes = std::bit_cast<std::array<char, sizeof(T)>>(v);
+  if constexpr (std::endian::native == std::endian::big) std::reverse(bytes.begin(), bytes.end());
+  b.append(bytes.data(), bytes.size());
 }
 
 // What the public header block says about the points.

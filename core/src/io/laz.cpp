@@ -15,20 +15,13 @@
 
 #include "las.hpp"
 #include "laz_codec.hpp"
+#include "laz_format.hpp"
 #include "laz_items.hpp"
 #include "lsys/core/parallel.hpp"
 
 namespace lsys::core::io {
 namespace {
 
-constexpr std::size_t kVlrHeader = 54;
-constexpr std::uint64_t kLaszipRecord = 22204;
-// Compressors: points one after another in chunks (1: one chunk; 3: layered, formats 6-10).
-constexpr std::uint64_t kPointwiseChunked = 2;
-constexpr std::uint32_t kVariableChunks = 0xFFFFFFFFu;
-// Item types and the version read.
-enum : std::uint64_t { kByte = 0, kPoint10 = 6, kGpsTime11 = 7, kRgb12 = 8 };
-constexpr std::uint64_t kItemVersion = 2;
 // Chunks decoded at once: two a thread.
 constexpr unsigned kChunksPerThread = 2;
 
@@ -36,14 +29,8 @@ constexpr unsigned kChunksPerThread = 2;
   fail(fmt::format("{}: header: {}", path, what));
 }
 
-// What the LASzip record says: the items' layout within a record, and the chunks' size.
-struct Layout {
-  bool gps_time = false, rgb = false;
-  std::size_t extra = 0;  // bytes after the others
-  std::uint32_t chunk_size = 0;
-};
-
-Layout laszip_layout(std::string_view bytes, const LasHeader& h, const std::string& path) {
+// What the LASzip record says: the items of a record, and the chunks' size.
+LazItems laszip_items(std::string_view bytes, const LasHeader& h, const std::string& path) {
   const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
   const std::uint64_t vlrs = uint_at(b + 100, 4);
   std::uint64_t at = h.header_size;
@@ -54,7 +41,7 @@ Layout laszip_layout(std::string_view bytes, const LasHeader& h, const std::stri
     const std::uint64_t record = uint_at(b + at + 18, 2), length = uint_at(b + at + 20, 2);
     const unsigned char* p = b + at + kVlrHeader;
     at += kVlrHeader + length;
-    if (user.substr(0, user.find('\0')) != "laszip encoded" || record != kLaszipRecord) continue;
+    if (user.substr(0, user.find('\0')) != kLaszipUser || record != kLaszipRecord) continue;
     if (at > h.start || length < 34) bad(path, "the LASzip record is cut short");
     const std::uint64_t compressor = uint_at(p, 2), coder = uint_at(p + 2, 2);
     if (compressor != kPointwiseChunked)
@@ -64,8 +51,9 @@ Layout laszip_layout(std::string_view bytes, const LasHeader& h, const std::stri
               compressor));
     if (coder != 0)
       bad(path, fmt::format("LASzip coder {} is not read (only the arithmetic coder, 0)", coder));
-    Layout l;
+    LazItems l;
     l.chunk_size = static_cast<std::uint32_t>(uint_at(p + 12, 4));
+    l.variable = l.chunk_size == kVariableChunks;
     const std::uint64_t items = uint_at(p + 32, 2);
     if (length < 34 + 6 * items) bad(path, "the LASzip record's item list is cut short");
     std::size_t size = 0;
@@ -107,7 +95,7 @@ struct Chunk {
   std::uint64_t begin = 0, end = 0, points = 0;
 };
 
-std::vector<Chunk> chunk_table(std::string_view bytes, const LasHeader& h, const Layout& l,
+std::vector<Chunk> chunk_table(std::string_view bytes, const LasHeader& h, const LazItems& l,
                                const std::string& path) {
   const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
   if (h.start + 8 > bytes.size()) bad(path, "the file ends before the chunk table's offset");
@@ -120,7 +108,7 @@ std::vector<Chunk> chunk_table(std::string_view bytes, const LasHeader& h, const
   if (uint_at(b + table, 4) != 0)
     bad(path, fmt::format("unknown chunk table version {}", uint_at(b + table, 4)));
   const std::uint64_t count = uint_at(b + table + 4, 4);
-  const bool variable = l.chunk_size == kVariableChunks;
+  const bool variable = l.variable;
   if (!variable && l.chunk_size == 0) bad(path, "the LASzip chunk size is 0");
   const std::uint64_t expected = variable ? count : (h.count + l.chunk_size - 1) / l.chunk_size;
   if (count != expected)
@@ -159,7 +147,7 @@ std::vector<Chunk> chunk_table(std::string_view bytes, const LasHeader& h, const
 // The items of a point, decoding a chunk's records into `out`.
 class PointDecoder {
  public:
-  explicit PointDecoder(const Layout& l) {
+  explicit PointDecoder(const LazItems& l) : rgb_at_(l.rgb_at()), extra_at_(l.extra_at()) {
     if (l.gps_time) gps_.emplace();
     if (l.rgb) rgb_.emplace();
     if (l.extra > 0) extra_.emplace(l.extra);
@@ -170,18 +158,17 @@ class PointDecoder {
     if (static_cast<std::size_t>(end - begin) < record)
       throw LazCorrupt("the chunk is shorter than its first point");
     std::copy(begin, begin + record, out);
-    const std::size_t rgb_at = gps_ ? 28 : 20, extra_at = rgb_at + (rgb_ ? 6 : 0);
     point_.start(out);
     if (gps_) gps_->start(out + 20);
-    if (rgb_) rgb_->start(out + rgb_at);
-    if (extra_) extra_->start(out + extra_at);
+    if (rgb_) rgb_->start(out + rgb_at_);
+    if (extra_) extra_->start(out + extra_at_);
     ArithmeticDecoder d(begin + record, end);
     for (std::uint64_t i = 1; i < points; ++i) {
       unsigned char* rec = out + i * record;
       point_.read(d, rec);
       if (gps_) gps_->read(d, rec + 20);
-      if (rgb_) rgb_->read(d, rec + rgb_at);
-      if (extra_) extra_->read(d, rec + extra_at);
+      if (rgb_) rgb_->read(d, rec + rgb_at_);
+      if (extra_) extra_->read(d, rec + extra_at_);
     }
     // LASzip's own check: the points of a sound chunk use its bytes exactly.
     if (d.position() != end)
@@ -190,6 +177,7 @@ class PointDecoder {
   }
 
  private:
+  std::size_t rgb_at_, extra_at_;
   Point10Decoder point_;
   std::optional<GpsTimeDecoder> gps_;
   std::optional<RgbDecoder> rgb_;
@@ -202,7 +190,7 @@ void read_laz(MappedFile& file, const LasHeader& h, Sink& sink) {
   const std::string& path = file.path();
   const std::string_view bytes = file.bytes();
   const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
-  const Layout l = laszip_layout(bytes, h, path);
+  const LazItems l = laszip_items(bytes, h, path);
   if (h.count == 0) return;
   const std::vector<Chunk> chunks = chunk_table(bytes, h, l, path);
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());

@@ -5,45 +5,34 @@
 #include <array>
 #include <optional>
 
+#include "las.hpp"
 #include "laz_codec.hpp"
 #include "laz_items.hpp"
 
 namespace lsys::core::io {
-namespace {
-
-template <class T>
-void put(std::string& b, T v) {
-  for (std::size_t i = 0; i < sizeof(T); ++i)
-    b += static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF);
-}
-
-constexpr std::uint16_t kByte = 0, kPoint10 = 6, kGpsTime11 = 7, kRgb12 = 8, kVersion = 2;
-
-}  // namespace
-
 std::string laszip_record(const LazItems& items) {
   std::string payload;
-  put<std::uint16_t>(payload, 2);  // compressor: pointwise chunked
-  put<std::uint16_t>(payload, 0);  // coder: arithmetic
+  put_le(payload, kPointwiseChunked);
+  put_le<std::uint16_t>(payload, 0);  // coder: arithmetic
   payload += '\x02', payload += '\x02';
-  put<std::uint16_t>(payload, 0);  // LASzip 2.2.0
-  put<std::uint32_t>(payload, 0);  // options
-  put<std::uint32_t>(payload, items.variable ? 0xFFFFFFFFu : items.chunk_size);
-  put<std::int64_t>(payload, -1), put<std::int64_t>(payload, -1);  // no special EVLRs
+  put_le<std::uint16_t>(payload, 0);  // LASzip 2.2.0
+  put_le<std::uint32_t>(payload, 0);  // options
+  put_le<std::uint32_t>(payload, items.variable ? kVariableChunks : items.chunk_size);
+  put_le<std::int64_t>(payload, -1), put_le<std::int64_t>(payload, -1);  // no special EVLRs
   std::vector<std::array<std::uint16_t, 2>> list{{kPoint10, 20}};
   if (items.gps_time) list.push_back({kGpsTime11, 8});
   if (items.rgb) list.push_back({kRgb12, 6});
   if (items.extra > 0) list.push_back({kByte, static_cast<std::uint16_t>(items.extra)});
-  put<std::uint16_t>(payload, static_cast<std::uint16_t>(list.size()));
+  put_le<std::uint16_t>(payload, static_cast<std::uint16_t>(list.size()));
   for (const auto& [type, size] : list) {
-    put<std::uint16_t>(payload, type), put<std::uint16_t>(payload, size);
-    put<std::uint16_t>(payload, kVersion);
+    put_le<std::uint16_t>(payload, type), put_le<std::uint16_t>(payload, size);
+    put_le(payload, kItemVersion);
   }
   std::string b;
-  put<std::uint16_t>(b, 0);
-  b += std::string("laszip encoded").append(2, '\0');
-  put<std::uint16_t>(b, 22204);
-  put<std::uint16_t>(b, static_cast<std::uint16_t>(payload.size()));
+  put_le<std::uint16_t>(b, 0);
+  b += std::string(kLaszipUser).append(16 - kLaszipUser.size(), '\0');
+  put_le(b, kLaszipRecord);
+  put_le<std::uint16_t>(b, static_cast<std::uint16_t>(payload.size()));
   b += std::string("lsys LAZ").append(24, '\0');
   return b + payload;
 }
@@ -52,7 +41,7 @@ std::string laz_points(const std::string& records, const LazItems& items, std::s
   const std::size_t record = items.record();
   const auto* r = reinterpret_cast<const unsigned char*>(records.data());
   const std::size_t n = records.size() / record;
-  const std::size_t rgb_at = items.gps_time ? 28 : 20, extra_at = rgb_at + (items.rgb ? 6 : 0);
+  const std::size_t rgb_at = items.rgb_at(), extra_at = items.extra_at();
   std::string b(8, '\0');  // the chunk table's offset, once known
   std::vector<std::uint32_t> points, bytes;
   for (std::size_t first = 0, k = 0; first < n; first += points.back(), ++k) {
@@ -86,8 +75,8 @@ std::string laz_points(const std::string& records, const LazItems& items, std::s
   }
   const std::uint64_t table = start + b.size();
   for (std::size_t i = 0; i < 8; ++i) b[i] = static_cast<char>((table >> (8 * i)) & 0xFF);
-  put<std::uint32_t>(b, 0);
-  put<std::uint32_t>(b, static_cast<std::uint32_t>(bytes.size()));
+  put_le<std::uint32_t>(b, 0);
+  put_le<std::uint32_t>(b, static_cast<std::uint32_t>(bytes.size()));
   ArithmeticEncoder e;
   IntegerCoder ic(32, 2);
   for (std::size_t k = 0; k < bytes.size(); ++k) {

@@ -5,20 +5,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <vector>
+
+#include "laz_format.hpp"
 
 namespace lsys::core::io {
-
-// The items after POINT10 and the chunks: `chunk_size` points each (the last fewer), or,
-// when `variable`, the sizes of `chunks` in turn.
-struct LazItems {
-  bool gps_time = false, rgb = false;
-  std::size_t extra = 0;
-  bool variable = false;
-  std::uint32_t chunk_size = 50000;
-  std::vector<std::uint32_t> chunks;
-  std::size_t record() const { return 20 + (gps_time ? 8 : 0) + (rgb ? 6 : 0) + extra; }
-};
 
 // The LASzip variable-length record (its 54-byte header and payload).
 std::string laszip_record(const LazItems& items);

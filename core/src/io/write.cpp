@@ -1,8 +1,6 @@
 // write_cloud: a cloud in its file's frame as xyz text, binary PLY, LAS 1.2 or LAZ, through
 // the atomic output file.
 #include <algorithm>
-#include <array>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -12,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "las.hpp"
 #include "laz_write.hpp"
 #include "lsys/core/error.hpp"
 #include "lsys/core/files.hpp"
@@ -26,13 +25,6 @@ constexpr double kLasScale = 1e-4;
 constexpr double kLasRange = 2e9;
 constexpr std::size_t kLasHeader = 227, kLasRecord = 20, kLasRgbRecord = 26;
 constexpr std::size_t kBlock = 1 << 16;
-
-template <class T>
-void put(std::string& b, T v) {
-  std::array<char, sizeof(T)> bytes = std::bit_cast<std::array<char, sizeof(T)>>(v);
-  if constexpr (std::endian::native == std::endian::big) std::reverse(bytes.begin(), bytes.end());
-  b.append(bytes.data(), bytes.size());
-}
 
 std::uint16_t colour16(float v) {
   return static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535));
@@ -68,8 +60,9 @@ void write_ply(const PointCloud& c, std::FILE* f) {
   std::string b;
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     const Eigen::Vector3d p = to_file_frame(c, c.points[i].cast<double>());
-    for (int k = 0; k < 3; ++k) put(b, p[k]);
-    for (int k = 0; k < 3 && rgb; ++k) put(b, static_cast<std::uint8_t>(colour8(c.rgb[i][k])));
+    for (int k = 0; k < 3; ++k) io::put_le(b, p[k]);
+    for (int k = 0; k < 3 && rgb; ++k)
+      io::put_le(b, static_cast<std::uint8_t>(colour8(c.rgb[i][k])));
     if (b.size() >= kBlock * 27) flush(f, b);
   }
   flush(f, b);
@@ -110,18 +103,18 @@ std::string las_header(const PointCloud& c, const LasFrame& l, bool compressed, 
   b += '\x01', b += '\x02';            // version 1.2
   b += fmt::format("{:<32}", "lsys");  // system identifier
   b += fmt::format("{:<32}", "lsys convert");
-  put<std::uint16_t>(b, 1), put<std::uint16_t>(b, 2000);  // creation day and year
-  put<std::uint16_t>(b, kLasHeader);
-  put<std::uint32_t>(b, static_cast<std::uint32_t>(kLasHeader + vlr));
-  put<std::uint32_t>(b, vlr > 0 ? 1 : 0);
+  io::put_le<std::uint16_t>(b, 1), io::put_le<std::uint16_t>(b, 2000);  // creation day and year
+  io::put_le<std::uint16_t>(b, kLasHeader);
+  io::put_le<std::uint32_t>(b, static_cast<std::uint32_t>(kLasHeader + vlr));
+  io::put_le<std::uint32_t>(b, vlr > 0 ? 1 : 0);
   b += static_cast<char>((l.rgb ? 2 : 0) | (compressed ? 0x80 : 0));
-  put<std::uint16_t>(b, static_cast<std::uint16_t>(l.record));
-  put<std::uint32_t>(b, static_cast<std::uint32_t>(c.points.size()));
-  put<std::uint32_t>(b, static_cast<std::uint32_t>(c.points.size()));  // first returns
-  for (int k = 0; k < 4; ++k) put<std::uint32_t>(b, 0);
-  for (int k = 0; k < 3; ++k) put(b, l.scale);
-  for (int k = 0; k < 3; ++k) put(b, l.offset[k]);
-  for (int k = 0; k < 3; ++k) put(b, l.hi[k]), put(b, l.lo[k]);
+  io::put_le<std::uint16_t>(b, static_cast<std::uint16_t>(l.record));
+  io::put_le<std::uint32_t>(b, static_cast<std::uint32_t>(c.points.size()));
+  io::put_le<std::uint32_t>(b, static_cast<std::uint32_t>(c.points.size()));  // first returns
+  for (int k = 0; k < 4; ++k) io::put_le<std::uint32_t>(b, 0);
+  for (int k = 0; k < 3; ++k) io::put_le(b, l.scale);
+  for (int k = 0; k < 3; ++k) io::put_le(b, l.offset[k]);
+  for (int k = 0; k < 3; ++k) io::put_le(b, l.hi[k]), io::put_le(b, l.lo[k]);
   return b;
 }
 
@@ -129,11 +122,11 @@ std::string las_header(const PointCloud& c, const LasFrame& l, bool compressed, 
 void add_record(const PointCloud& c, const LasFrame& l, std::size_t i, std::string& b) {
   const Eigen::Vector3d p = to_file_frame(c, c.points[i].cast<double>());
   for (int k = 0; k < 3; ++k)
-    put(b, static_cast<std::int32_t>(std::llround((p[k] - l.offset[k]) / l.scale)));
-  put<std::uint16_t>(b, 0);  // intensity
-  b += '\x09';               // return 1 of 1
-  b.append(5, '\0');         // classification, scan angle, user data, point source
-  for (int k = 0; k < 3 && l.rgb; ++k) put(b, colour16(c.rgb[i][k]));
+    io::put_le(b, static_cast<std::int32_t>(std::llround((p[k] - l.offset[k]) / l.scale)));
+  io::put_le<std::uint16_t>(b, 0);  // intensity
+  b += '\x09';                      // return 1 of 1
+  b.append(5, '\0');                // classification, scan angle, user data, point source
+  for (int k = 0; k < 3 && l.rgb; ++k) io::put_le(b, colour16(c.rgb[i][k]));
 }
 
 void write_las(const PointCloud& c, std::FILE* f) {
