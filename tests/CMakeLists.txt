@@ -4,6 +4,7 @@ find_package(Python3 COMPONENTS Interpreter)
 add_executable(lsys_tests
   main.cpp
   grammar/grammar_test.cpp
+  grammar/expression_test.cpp
   grammar/tables_test.cpp
   compiler/diagnostics_test.cpp
   compiler/source_diagnostics_test.cpp
@@ -15,6 +16,7 @@ add_executable(lsys_tests
   turtle/turtle_test.cpp
   turtle/query_test.cpp
   mesh/mesh_test.cpp
+  mesh/polygon_test.cpp
   mesh/measure_test.cpp
   export/export_test.cpp
   export/export_malformed_test.cpp
