@@ -18,6 +18,7 @@ find_package(pegtl REQUIRED CONFIG PATHS /usr/share/pegtl/cmake)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(EXPAT REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 

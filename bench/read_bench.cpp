@@ -1,6 +1,6 @@
 // Cloud reading throughput: writes a cloud of N points (10 M by default) as XYZ text, binary
-// PLY, LAS 1.2 and LAZ into the temporary folder, reads each back with read_cloud and removes
-// it.
+// PLY, LAS 1.2, LAZ and E57 into the temporary folder, reads each back with read_cloud and
+// removes it.
 //
 // Usage: read_bench [MILLION_POINTS]
 // Prints, per format, the file size, the seconds, M points/s and the peak growth of the
@@ -16,6 +16,7 @@
 
 #include <fmt/format.h>
 
+#include "../tests/e57/e57_writer.hpp"
 #include "lsys/core/point_cloud.hpp"
 
 namespace {
@@ -140,4 +141,21 @@ int main(int argc, char** argv) {
   lsys::core::write_cloud(lsys::core::read_cloud(dir + "cloud.las"), dir + "cloud.laz");
   measure("las", dir + "cloud.las", n);
   measure("laz", dir + "cloud.laz", n);
+
+  // The same points as E57 (the tests' writer): millimetre scaled integers about the scan's
+  // pose, in packets of 8 kB a field, with the row index field beside them.
+  {
+    lsys::test::E57Scan scan;
+    scan.translation = {500000, 5200000, 250};
+    scan.minimum = -(1 << 20), scan.maximum = 1 << 20;
+    scan.stream_bytes = 8000;
+    scan.points.resize(n);
+    for (std::uint64_t i = 0; i < n; ++i) {
+      double p[3];
+      point(i, p);
+      scan.points[i] = {p[0] - 500000, p[1] - 5200000, p[2] - 250};
+    }
+    std::ofstream(dir + "cloud.e57", std::ios::binary) << lsys::test::e57_file({scan});
+  }
+  measure("e57", dir + "cloud.e57", n);
 }

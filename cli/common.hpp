@@ -103,8 +103,7 @@ std::optional<int> compile(const std::string& file, const CompileOptions& option
 // A path's extension in lower case, with its dot.
 std::string lower_extension(const std::string& path);
 
-// A path named as a point cloud: an extension core::read_cloud reads, or one it refuses with
-// a message saying how to convert it (.e57).
+// A path named as a point cloud: an extension core::read_cloud reads.
 bool is_cloud(const std::string& path);
 
 // Refuses an output file, given with `option`, that would overwrite one of the inputs

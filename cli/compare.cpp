@@ -42,7 +42,7 @@ Inputs inputs_of(const CompareCommand& c) {
                     c.first, c.second));
   throw UsageError(fmt::format(
       "compare {} {}: compare two skeletons (.csv), two point clouds (.xyz .txt .asc .pts .ptx "
-      ".ply .las .laz), or a point cloud and a .lsys grammar",
+      ".ply .las .laz .e57), or a point cloud and a .lsys grammar",
       c.first, c.second));
 }
 
@@ -165,7 +165,8 @@ std::function<int()> add_flags(CLI::App& app) {
   app.footer(
       "Two skeletons (.csv: node_id,parent_id,x,y,z,radius): length recall and precision,\n"
       "Chamfer, Hausdorff, radius and fork measures. Two point clouds (.xyz .txt .asc .pts .ptx\n"
-      ".ply .las .laz; a .csv is a skeleton here): each aligned at its stem foot, the height and\n"
+      ".ply .las .laz .e57; a .csv is a skeleton here): each aligned at its stem foot, the height "
+      "and\n"
       "crown width ratios (second / first), the 3-D voxel IoU (voxel: the first's height / 25),\n"
       "the front, side and top silhouette IoU and the height-profile correlation. A cloud and\n"
       "a grammar: the grammar grown with each seed, scanned by the virtual scanner (no noise,\n"

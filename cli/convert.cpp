@@ -17,7 +17,7 @@ int run_convert(const ConvertCommand& c) {
   if (!is_cloud(c.input))
     throw UsageError(
         fmt::format("convert {}: the input is a point cloud (.xyz .txt .csv .asc "
-                    ".pts .ptx .ply .las .laz)",
+                    ".pts .ptx .ply .las .laz .e57)",
                     c.input));
   const std::string ext = lower_extension(c.output);
   if (ext != ".xyz" && ext != ".ply" && ext != ".las" && ext != ".laz")
@@ -47,7 +47,8 @@ std::function<int()> add_flags(CLI::App& app) {
       "0..255 when the input has colours) to the micrometre, .ply as binary doubles, .las as\n"
       "LAS 1.2 (point format 0, or 2 with colours) scaled to 0.1 mm, .laz as that LAS\n"
       "compressed by LASzip's coder (chunks of 50 000 points). Reads LAZ of point formats "
-      "0-3.\n\n" +
+      "0-3,\nand E57: every scan of the file, its pose applied, points flagged invalid left "
+      "out.\n\n" +
       std::string(kExitStatus));
   return [c] { return run_convert(*c); };
 }

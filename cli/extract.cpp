@@ -222,7 +222,7 @@ int run_extract(const ExtractCommand& c) {
 Command make_extract() {
   return {"extract",
           "Extract a tree's skeleton, topology tables and L-system from a point cloud (.xyz .txt "
-          ".csv .asc .pts .ptx .ply .las .laz)",
+          ".csv .asc .pts .ptx .ply .las .laz .e57)",
           add_flags};
 }
 

@@ -168,11 +168,11 @@ int run_render(const RenderCommand& c) {
 }
 
 Command make_render() {
-  return {
-      "render",
-      "Render a .lsys file or a point cloud (.xyz .txt .csv .asc .pts .ptx .ply .las .laz) to PNG; "
-      "two inputs side by side",
-      add_flags};
+  return {"render",
+          "Render a .lsys file or a point cloud (.xyz .txt .csv .asc .pts .ptx .ply .las .laz "
+          ".e57) to PNG; "
+          "two inputs side by side",
+          add_flags};
 }
 
 }  // namespace lsys::cli

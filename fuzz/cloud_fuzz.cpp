@@ -37,7 +37,8 @@ void check(const lsys::core::PointCloud& cloud) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  static const char* const kExtensions[] = {".xyz", ".pts", ".ptx", ".ply", ".las", ".csv", ".laz"};
+  static const char* const kExtensions[] = {".xyz", ".pts", ".ptx", ".ply", ".las", ".csv", ".laz",
+                                            ".e57"};
   constexpr unsigned kFormats = std::size(kExtensions);
   const unsigned selector = data[0];
   const std::string path =

@@ -24,7 +24,7 @@ cloud_seed() {
   local file="$1" out="$2" index
   case "${file##*.}" in
     xyz|txt|asc) index=0 ;; pts) index=1 ;; ptx) index=2 ;; ply) index=3 ;; las) index=4 ;;
-    csv) index=5 ;; laz) index=6 ;; *) return 0 ;;
+    csv) index=5 ;; laz) index=6 ;; e57) index=7 ;; *) return 0 ;;
   esac
   { printf "\\x$(printf %02x "$index")"; head -c 65536 "$file"; } > "$out/$(basename "$file")"
 }

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   tao-pegtl-dev libfmt-dev libeigen3-dev libglm-dev libosmesa6-dev doctest-dev
-  libcli11-dev nlohmann-json3-dev libpng-dev libembree-dev
+  libcli11-dev nlohmann-json3-dev libexpat1-dev libpng-dev libembree-dev
   python3 valgrind
 )
 

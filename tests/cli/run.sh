@@ -296,6 +296,11 @@ expect "convert to an unknown format" 2 "$lsys" convert "$tmp/c.xyz" -o "$tmp/c.
 expect "convert a grammar" 2 "$lsys" convert "$tmp/p.lsys" -o "$tmp/p.xyz"
 expect "convert a bad cloud" 65 "$lsys" convert "$tmp/x.laz" -o "$tmp/unread.xyz"
 same "convert leaves no output on error" "$(ls "$tmp/unread.xyz" 2>/dev/null)" ""
+expect "convert e57" 0 "$lsys" convert "$src/fuzz/seeds/cloud/scans.e57" -o "$tmp/e57.xyz"
+contains "convert e57 reads both scans" "$tmp/err" "62 points"
+head -c 2048 "$src/fuzz/seeds/cloud/scans.e57" >"$tmp/cut.e57"
+expect "convert a cut e57" 65 "$lsys" convert "$tmp/cut.e57" -o "$tmp/cut.xyz"
+contains "convert a cut e57 says so" "$tmp/err" "cut.e57: header: the header says the file is 4096 bytes, but it is 2048 (cut short?)"
 
 for cmd in "" derive check fmt mesh render scan extract compare demo convert; do
   expect "help $cmd" 0 "$lsys" $cmd --help

@@ -317,8 +317,7 @@ TEST_CASE("read_cloud: refused formats and files that cannot be opened") {
   const std::string laz = dir.file("a.LAZ", "LASF");
   CHECK(error_of(laz) == laz + ": header: the file ends inside the header (4 bytes)");
   const std::string e57 = dir.file("a.e57", "ASTM-E57");
-  CHECK(error_of(e57).find(e57 + ": E57") == 0);
-  CHECK(error_of(e57).find("CloudCompare") != std::string::npos);
+  CHECK(error_of(e57) == e57 + ": header: the file ends inside its 48-byte header (8 bytes)");
   const std::string obj = dir.file("a.obj", "v 1 2 3\n");
   const std::string message = error_of(obj);
   CHECK(message.find(obj + ": unknown point cloud extension '.obj'") == 0);

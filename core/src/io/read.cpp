@@ -158,14 +158,11 @@ PointCloud read_cloud(const std::string& path, const ReadOptions& options) {
   } else if (ext == ".las" || ext == ".laz") {
     reader = io::read_las;
   } else if (ext == ".e57") {
-    io::fail(fmt::format(
-        "{}: E57 is not read directly; convert it to .ply or .las with CloudCompare (Debian "
-        "package cloudcompare): `CloudCompare -SILENT -O in.e57 -C_EXPORT_FMT PLY -SAVE_CLOUDS`",
-        path));
+    reader = io::read_e57;
   } else {
     io::fail(fmt::format(
         "{}: unknown point cloud extension '{}'; supported: .xyz .txt .csv .asc (x y z text), "
-        ".pts, .ptx, .ply, .las, .laz (.e57 must be converted first)",
+        ".pts, .ptx, .ply, .las, .laz, .e57",
         path, ext));
   }
   io::Sink sink(options);

@@ -1,6 +1,6 @@
 // What the cloud readers share: the file mapped into memory, the sink that turns file points
 // into the working frame, number parsing, and one reader per format (text.cpp: XYZ, PTS,
-// PTX; ply.cpp; las.cpp). Points in binary messages are counted from 1.
+// PTX; ply.cpp; las.cpp and laz.cpp; e57.cpp). Points in binary messages are counted from 1.
 #pragma once
 
 #include <algorithm>
@@ -105,5 +105,6 @@ void read_pts(MappedFile& file, Sink& sink);
 void read_ptx(MappedFile& file, Sink& sink);
 void read_ply(MappedFile& file, Sink& sink);
 void read_las(MappedFile& file, Sink& sink);
+void read_e57(MappedFile& file, Sink& sink);
 
 }  // namespace lsys::core::io

@@ -62,7 +62,7 @@ struct ReadOptions {
 std::uint64_t default_max_points();
 
 // Reads a cloud, choosing the format by extension (.xyz .txt .csv .asc .pts .ptx .ply .las
-// .laz; .e57 is refused with a message saying how to convert it). Throws CloudError.
+// .laz .e57). Throws CloudError.
 PointCloud read_cloud(const std::string& path, const ReadOptions& options = {});
 
 // Writes a cloud in its file's frame, by the extension of `path`: .xyz (x y z, and r g b in
