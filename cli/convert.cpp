@@ -2,6 +2,11 @@
 // that what lsys reads can be seen and handed to other tools.
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "commands.hpp"
 
@@ -26,11 +31,17 @@ int run_convert(const ConvertCommand& c) {
   core::ReadOptions o;
   o.skip_invalid = c.skip_invalid;
   o.colours = true;
+  o.attributes = true;
   const core::PointCloud cloud = core::read_cloud(c.input, o);
   core::write_cloud(cloud, c.output);
+  std::vector<std::string> kept;
+  if (!cloud.rgb.empty()) kept.emplace_back("colours");
+  if (!cloud.intensity.empty()) kept.emplace_back("intensity");
+  if (!cloud.return_number.empty()) kept.emplace_back("returns");
+  if (!cloud.classification.empty()) kept.emplace_back("classes");
   std::cerr << fmt::format(
       "{}: {} points{}{}\n", c.output, cloud.points.size(),
-      cloud.rgb.empty() ? "" : " with colours",
+      kept.empty() ? "" : fmt::format(" with {}", fmt::join(kept, ", ")),
       cloud.skipped ? fmt::format(" ({} invalid skipped)", cloud.skipped) : "");
   return kOk;
 }
@@ -46,7 +57,9 @@ std::function<int()> add_flags(CLI::App& app) {
       "Writes the points in the input's own frame and units: .xyz as x y z text (and r g b in\n"
       "0..255 when the input has colours) to the micrometre, .ply as binary doubles, .las as\n"
       "LAS 1.2 (point format 0, or 2 with colours) scaled to 0.1 mm, .laz as that LAS\n"
-      "compressed by LASzip's coder (chunks of 50 000 points). Reads LAZ of point formats "
+      "compressed by LASzip's coder (chunks of 50 000 points). PLY, LAS and LAZ keep the\n"
+      "points' intensity, return number, number of returns and classification where the input\n"
+      "has them (LAS, LAZ, PLY; E57 intensity). Reads LAZ of point formats "
       "0-3,\nand E57: every scan of the file, its pose applied, points flagged invalid left "
       "out.\n\n" +
       std::string(kExitStatus));

@@ -98,7 +98,9 @@ TEST_CASE("read_cloud: E57 scans with poses, spherical points and invalid points
   }
 }
 
-TEST_CASE("read_cloud: E57 colours by their limits, and a point whose colour is invalid") {
+TEST_CASE(
+    "read_cloud: E57 colours and intensity by their limits, and a point whose colour is "
+    "invalid") {
   TempDir dir("e57-colour");
   E57Scan s = scan_of(90, 3, 5, false);
   for (std::size_t i = 0; i < s.points.size(); ++i)
@@ -115,6 +117,19 @@ TEST_CASE("read_cloud: E57 colours by their limits, and a point whose colour is 
     CHECK(cloud.rgb[k][2] == doctest::Approx(s.rgb[i][2] / 255.0));
     ++k;
   }
+  s.intensity.clear();
+  for (std::size_t i = 0; i < s.points.size(); ++i) s.intensity.push_back(static_cast<int>(45 * i));
+  ReadOptions all = colours;
+  all.attributes = true;
+  const PointCloud lit = read_cloud(dir.file("intensity.e57", lsys::test::e57_file({s})), all);
+  REQUIRE(lit.intensity.size() == lit.points.size());
+  k = 0;
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    if (s.invalid[i] != 0) continue;
+    // Scaled by the limits, 0 to 2047.5, and clamped: the field's bounds are 0 to 4095.
+    CHECK(lit.intensity[k++] == doctest::Approx(std::min(1.0, 45.0 * static_cast<double>(i) / 2047.5)));
+  }
+  CHECK(lit.classification.empty());
   s.colour_invalid.assign(s.points.size(), 0);
   s.colour_invalid[40] = 1;
   const PointCloud some = read_cloud(dir.file("some.e57", lsys::test::e57_file({s})), colours);

@@ -26,6 +26,7 @@ struct E57Scan {
   std::vector<int> invalid;                       // a state a point (0 valid), or empty
   std::vector<std::array<int, 3>> rgb;            // 0..255, or empty
   std::vector<int> colour_invalid;                // isColorInvalid a point, or empty
+  std::vector<int> intensity;                     // 0..4095 (limits 0 to 2047.5), or empty
   std::array<double, 4> rotation = {1, 0, 0, 0};  // w x y z
   std::array<double, 3> translation = {0, 0, 0};
   std::size_t stream_bytes = 60;  // at most this many bytes of each field in a packet
@@ -124,6 +125,7 @@ inline std::string fields_xml(const E57Scan& s) {
          "<colorBlue type=\"Integer\" minimum=\"0\" maximum=\"255\"/>";
   if (!s.colour_invalid.empty())
     x += "<isColorInvalid type=\"Integer\" minimum=\"0\" maximum=\"1\"/>";
+  if (!s.intensity.empty()) x += "<intensity type=\"Integer\" minimum=\"0\" maximum=\"4095\"/>";
   x += "<rowIndex type=\"Integer\" minimum=\"0\" maximum=\"9\"/>";  // a field nobody reads
   return x;
 }
@@ -158,6 +160,7 @@ inline std::vector<std::string> streams(const E57Scan& s) {
     add(channel, 8);
   }
   if (!s.colour_invalid.empty()) add(s.colour_invalid, 1);
+  if (!s.intensity.empty()) add(s.intensity, 12);
   std::vector<int> rows;
   for (std::size_t i = 0; i < s.points.size(); ++i) rows.push_back(static_cast<int>(i % 10));
   add(rows, 4);
@@ -246,6 +249,11 @@ inline E57Logical e57_logical(const std::vector<E57Scan>& scans, const std::stri
           "type=\"Integer\">0</colorGreenMinimum><colorGreenMaximum type=\"Integer\">255"
           "</colorGreenMaximum><colorBlueMinimum type=\"Integer\">0</colorBlueMinimum>"
           "<colorBlueMaximum type=\"Integer\">255</colorBlueMaximum></colorLimits>";
+    if (!s.intensity.empty())
+      limits +=
+          "<intensityLimits type=\"Structure\"><intensityMinimum type=\"Float\">0"
+          "</intensityMinimum><intensityMaximum type=\"Float\">2047.5</intensityMaximum>"
+          "</intensityLimits>";
     const long long count =
         s.record_count >= 0 ? s.record_count : static_cast<long long>(s.points.size());
     scans_xml += fmt::format(

@@ -3,8 +3,9 @@
 # with node. Clouds made here are written as LAZ by `lsys convert` (point formats 0 and 2,
 # three chunks) and by MAKE_LAZ (formats 1 and 3 with GPS times, extra bytes, a variable chunk
 # table); laz-perf must decode them to the points written, and lsys must read them back, point
-# for point in file order, to 10 micrometres (colours exactly). The real LAZ files of
-# DATA_DIR, when present, must read as laz-perf decodes them. Broken files exit 65 naming the
+# for point in file order, to 10 micrometres (colours exactly), their intensity, returns and
+# classes kept exactly through `lsys convert` to LAS. The real LAZ files of DATA_DIR, when
+# present, must read as laz-perf decodes them. Broken files exit 65 naming the
 # file and what is wrong.
 # Usage: run.sh LSYS MAKE_LAZ NODE_MODULES [DATA_DIR]   (exit 77, skipped, without node or
 # laz-perf)
@@ -33,6 +34,16 @@ near() {
             for (i = 1; i <= NF; i++) { d = a[i] - $i; if (d < 0) d = -d; if (d > 1e-5) bad++ } }
           END { if (FNR != n) bad++; exit bad > 0 }' "$2" "$3"; then ok; else
     ko "$1: $2 and $3 differ"; diff "$2" "$3" | head -4 | sed 's/^/  | /'; fi
+}
+# attributes NAME FILE.laz: laz-perf's intensity, returns and classes of each point equal
+# those of the LAS that lsys converts it to (read from its records as they lie).
+attributes() {
+  if ! "$lsys" convert "$2" -o "$tmp/attributes.las" 2>"$tmp/err"; then ko "$1: convert"; return; fi
+  node "$here/attributes.js" "$2" >"$tmp/attributes-lazperf.txt" 2>"$tmp/node.err" &&
+    node "$here/attributes.js" "$tmp/attributes.las" >"$tmp/attributes-lsys.txt" 2>>"$tmp/node.err"
+  if cmp -s "$tmp/attributes-lazperf.txt" "$tmp/attributes-lsys.txt" && [ -s "$tmp/attributes-lsys.txt" ]; then ok; else
+    ko "$1: intensity, returns and classes differ"; diff "$tmp/attributes-lazperf.txt" "$tmp/attributes-lsys.txt" | head -4 | sed 's/^/  | /'
+    head -c 300 "$tmp/node.err" | sed 's/^/  | /'; fi
 }
 decode() {  # decode FILE.laz OUT.xyz: laz-perf's points
   if ! node "$here/lazperf-dump.js" "$1" >"$2" 2>"$tmp/node.err"; then
@@ -71,6 +82,7 @@ for name in gps extra; do
   near "laz-perf decodes $name.laz" "$tmp/$name.xyz" "$tmp/$name-lazperf.xyz"
   expect "read $name.laz" 0 "$lsys" convert "$tmp/$name.laz" -o "$tmp/$name-lsys.xyz"
   near "lsys reads $name.laz" "$tmp/$name.xyz" "$tmp/$name-lsys.xyz"
+  attributes "$name.laz's attributes" "$tmp/$name.laz"
 done
 if [ "$(wc -c <"$tmp/plain.laz")" -lt "$(wc -c <"$tmp/plain.xyz")" ]; then ok; else ko "LAZ smaller than the text"; fi
 
@@ -80,6 +92,7 @@ for f in "$data"/*.laz; do
   expect "read $name" 0 "$lsys" convert "$f" -o "$tmp/$name-lsys.xyz"
   decode "$f" "$tmp/$name-lazperf.xyz"
   near "$name as laz-perf decodes it" "$tmp/$name-lazperf.xyz" "$tmp/$name-lsys.xyz"
+  attributes "$name's attributes" "$f"
 done
 
 # Broken files: cut inside the points, a byte changed in the second chunk (its points no

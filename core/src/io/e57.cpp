@@ -3,12 +3,15 @@
 // Points are cartesianX/Y/Z, or sphericalRange/Azimuth/Elevation (x = r cos e cos a,
 // y = r cos e sin a, z = r sin e); a point whose cartesianInvalidState (or
 // sphericalInvalidState) is not 0 has no position and is passed over, as are points with no
-// return in other formats. colorRed/Green/Blue are scaled by the scan's colorLimits (else the
-// fields' bounds) to 0..1; a point whose isColorInvalid is set has no colour.
+// return in other formats. colorRed/Green/Blue and intensity are scaled to 0..1 by the scan's
+// colorLimits and intensityLimits (else the fields' bounds); a point whose isColorInvalid (or
+// isIntensityInvalid) is set has no colour (or intensity).
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -47,15 +50,33 @@ Pose pose_of(const XmlElement& scan, const std::string& what) {
 
 // Where each field a point needs lies in the record (nullopt when it has none).
 struct Roles {
-  std::optional<std::size_t> x, y, z, range, azimuth, elevation, invalid, colour[3], colour_invalid;
+  std::optional<std::size_t> x, y, z, range, azimuth, elevation, invalid, colour[3], colour_invalid,
+      intensity, intensity_invalid;
   bool spherical = false;
   double colour_min[3] = {0, 0, 0}, colour_span[3] = {1, 1, 1};
+  double intensity_min = 0, intensity_span = 1;
 };
 
 std::optional<std::size_t> find(const std::vector<E57Field>& fields, std::string_view name) {
   for (std::size_t i = 0; i < fields.size(); ++i)
     if (fields[i].name == name) return i;
   return std::nullopt;
+}
+
+// The bounds a field's values are scaled to 0..1 by: the scan's limits (`limits`, its children
+// `<name>Minimum` and `<name>Maximum`), else the field's own bounds (0..1 for a float with
+// none). Returns the minimum and the span.
+std::pair<double, double> scale_of(const E57Field& f, const XmlElement* limits,
+                                   const std::string& name, const std::string& what) {
+  const bool is_float = f.kind == E57Field::Kind::Float;
+  double lo = is_float ? f.float_minimum : static_cast<double>(f.minimum);
+  double hi = is_float ? f.float_maximum : static_cast<double>(f.maximum);
+  if (is_float && lo == hi) lo = 0, hi = 1;
+  if (limits != nullptr) {
+    lo = e57_child_number(*limits, name + "Minimum", lo, what);
+    hi = e57_child_number(*limits, name + "Maximum", hi, what);
+  }
+  return {lo, hi > lo ? hi - lo : 1};
 }
 
 Roles roles_of(const XmlElement& scan, const std::vector<E57Field>& fields,
@@ -78,22 +99,19 @@ Roles roles_of(const XmlElement& scan, const std::vector<E57Field>& fields,
     r.spherical = true;
     r.invalid = find(fields, "sphericalInvalidState");
   }
+  r.intensity = find(fields, "intensity");
+  if (r.intensity) {
+    std::tie(r.intensity_min, r.intensity_span) =
+        scale_of(fields[*r.intensity], scan.child("intensityLimits"), "intensity", what);
+    r.intensity_invalid = find(fields, "isIntensityInvalid");
+  }
   static constexpr const char* kColours[3] = {"Red", "Green", "Blue"};
-  const XmlElement* limits = scan.child("colorLimits");
   for (int c = 0; c < 3; ++c) {
-    r.colour[c] = find(fields, fmt::format("color{}", kColours[c]));
+    const std::string name = fmt::format("color{}", kColours[c]);
+    r.colour[c] = find(fields, name);
     if (!r.colour[c]) return r;
-    const E57Field& f = fields[*r.colour[c]];
-    const bool is_float = f.kind == E57Field::Kind::Float;
-    double lo = is_float ? f.float_minimum : static_cast<double>(f.minimum);
-    double hi = is_float ? f.float_maximum : static_cast<double>(f.maximum);
-    if (is_float && lo == hi) lo = 0, hi = 1;
-    if (limits != nullptr) {
-      lo = e57_child_number(*limits, fmt::format("color{}Minimum", kColours[c]), lo, what);
-      hi = e57_child_number(*limits, fmt::format("color{}Maximum", kColours[c]), hi, what);
-    }
-    r.colour_min[c] = lo;
-    r.colour_span[c] = hi > lo ? hi - lo : 1;
+    std::tie(r.colour_min[c], r.colour_span[c]) =
+        scale_of(fields[*r.colour[c]], scan.child("colorLimits"), name, what);
   }
   r.colour_invalid = find(fields, "isColorInvalid");
   return r;
@@ -135,7 +153,11 @@ void read_scan(E57Pages& pages, const XmlElement& scan, const std::string& what,
             for (int k = 0; k < 3; ++k)
               rgb[k] =
                   static_cast<float>((c[*r.colour[k]][i] - r.colour_min[k]) / r.colour_span[k]);
-          if (const char* why = sink.add(p, coloured ? &rgb : nullptr))
+          Sink::Attributes a;
+          if (r.intensity && !(r.intensity_invalid && c[*r.intensity_invalid][i] != 0))
+            a.intensity = static_cast<float>(
+                std::clamp((c[*r.intensity][i] - r.intensity_min) / r.intensity_span, 0.0, 1.0));
+          if (const char* why = sink.add(p, coloured ? &rgb : nullptr, a))
             fail(fmt::format("{}: {}, point {}: {}", pages.path(), what, record + 1, why));
         }
       });

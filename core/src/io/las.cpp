@@ -147,7 +147,16 @@ void add_record(const LasHeader& h, const unsigned char* rec, std::uint64_t n,
   Sink::Rgb rgb;
   for (int c = 0; c < 3 && colour_at > 0; ++c)
     rgb[c] = static_cast<float>(uint_at(rec + colour_at + 2 * c, 2));
-  if (const char* why = sink.add(q, colour_at > 0 ? &rgb : nullptr))
+  Sink::Attributes a;
+  a.intensity = static_cast<float>(uint_at(rec + 12, 2)) / 65535.0f;
+  if (h.format < 6) {
+    a.return_number = rec[14] & 7, a.return_count = (rec[14] >> 3) & 7;
+    a.classification = rec[15] & 31;
+  } else {
+    a.return_number = rec[14] & 15, a.return_count = rec[14] >> 4;
+    a.classification = rec[16];
+  }
+  if (const char* why = sink.add(q, colour_at > 0 ? &rgb : nullptr, a))
     fail(fmt::format("{}: point {}: {}", path, n + 1, why));
 }
 

@@ -1,5 +1,6 @@
 // The PLY reader: ascii, binary_little_endian and binary_big_endian, properties of any type.
-// x, y and z (and red, green and blue, see PointCloud::rgb) are taken by name from the first
+// x, y and z (and red, green and blue, intensity, returns and classification: see PointCloud)
+// are taken by name from the first
 // 'vertex' element; the elements before it are skipped row by row and those after it are not
 // read. Messages read `path: header: what` and
 // `path: point N: what`.
@@ -164,12 +165,15 @@ class Body {
 };
 
 // Where a vertex row's values go: property i into slot[i], 0-2 for x y z, 3-5 for red green
-// blue (which are left out unless all three are there); -1 for the others.
+// blue (which are left out unless all three are there), 6 intensity, 7 return_number, 8
+// number_of_returns, 9 classification; -1 for the others.
 struct Slots {
-  static constexpr int kValues = 6;
+  static constexpr int kValues = 10, kIntensity = 6, kAttributes = 4;
   std::vector<int> slot;
   std::array<Type, 3> colour_type{};
   bool coloured = false;
+  Type intensity_type{};
+  std::array<bool, kAttributes> has{};  // intensity, return_number, ...
 };
 
 // The first property of `v` that is no list and has one of `names`, or none.
@@ -198,10 +202,20 @@ Slots slots_of(const Element& v, const std::string& path) {
     s.slot[*colour[c]] = 3 + c;
     s.colour_type[c] = v.properties[*colour[c]].type;
   }
+  const std::optional<std::size_t> attribute[Slots::kAttributes] = {
+      find(v, {"intensity", "scalar_intensity"}), find(v, {"return_number"}),
+      find(v, {"number_of_returns"}), find(v, {"classification"})};
+  for (int a = 0; a < Slots::kAttributes; ++a) {
+    if (!attribute[a]) continue;
+    s.has[a] = true;
+    s.slot[*attribute[a]] = Slots::kIntensity + a;
+  }
+  if (attribute[0]) s.intensity_type = v.properties[*attribute[0]].type;
   return s;
 }
 
-// The full scale of a colour of type t: the largest value of an integer type, 1 for floats.
+// The full scale of a colour or intensity of type t: the largest value of an integer type, 1 for
+// floats.
 double full_scale(Type t) {
   switch (t) {
     case Type::I8: return std::numeric_limits<std::int8_t>::max();
@@ -224,6 +238,22 @@ bool colour_of(const Slots& s, const double* values, Sink::Rgb& rgb) {
     rgb[c] = static_cast<float>(std::clamp(v, 0.0, 1.0));
   }
   return true;
+}
+
+// The attributes of a vertex row's values: those it has, finite; a byte's out of 0..255 left
+// out.
+Sink::Attributes attributes_of(const Slots& s, const double* values) {
+  Sink::Attributes a;
+  if (s.has[0]) {
+    const double intensity = values[Slots::kIntensity] / full_scale(s.intensity_type);
+    if (std::isfinite(intensity)) a.intensity = static_cast<float>(std::clamp(intensity, 0.0, 1.0));
+  }
+  int* const bytes[3] = {&a.return_number, &a.return_count, &a.classification};
+  for (int k = 0; k < 3; ++k) {
+    const double v = values[Slots::kIntensity + 1 + k];
+    if (s.has[1 + k] && v >= 0 && v <= 255) *bytes[k] = static_cast<int>(v);
+  }
+  return a;
 }
 
 }  // namespace
@@ -261,7 +291,8 @@ void read_ply(MappedFile& file, Sink& sink) {
     body.row(v, slots.slot, r, values, point);
     Sink::Rgb rgb;
     const bool has_rgb = slots.coloured && colour_of(slots, values, rgb);
-    if (const char* why = sink.add({values[0], values[1], values[2]}, has_rgb ? &rgb : nullptr))
+    if (const char* why = sink.add({values[0], values[1], values[2]}, has_rgb ? &rgb : nullptr,
+                                   attributes_of(slots, values)))
       fail(fmt::format("{}: point {}: {}", path, r + 1, why));
   }
   if (vertex + 1 == h.elements.size() && body.more(row_size)) {

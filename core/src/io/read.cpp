@@ -77,6 +77,7 @@ Sink::Sink(const ReadOptions& options)
                             options.max_points ? "" : " sized to this machine's memory")) {
   cloud_.up = options.up;
   colours_ = options.colours;
+  intensity_ = return_number_ = return_count_ = classification_ = options.attributes;
 }
 
 void Sink::set_origin(const Eigen::Vector3d& origin) {
@@ -84,7 +85,7 @@ void Sink::set_origin(const Eigen::Vector3d& origin) {
   has_origin_ = true;
 }
 
-const char* Sink::add(const Eigen::Vector3d& p, const Rgb* rgb) {
+const char* Sink::add(const Eigen::Vector3d& p, const Rgb* rgb, const Attributes& a) {
   const char* why = nullptr;
   if (!p.allFinite()) {
     why = "coordinate is not finite";
@@ -99,6 +100,7 @@ const char* Sink::add(const Eigen::Vector3d& p, const Rgb* rgb) {
     if (cloud_.points.size() >= max_points_) return too_many_.c_str();
     cloud_.points.push_back(from_file_frame(cloud_, p).cast<float>());
     keep_colour(rgb);
+    keep_attributes(a);
   } else if (skip_invalid_) {
     ++cloud_.skipped;
     why = nullptr;
@@ -115,6 +117,33 @@ void Sink::keep_colour(const Rgb* rgb) {
   }
   if (cloud_.rgb.empty()) cloud_.rgb.reserve(cloud_.points.capacity());
   cloud_.rgb.push_back(*rgb);
+}
+
+namespace {
+
+// Appends the value to the column while `keep` holds; the first point without one (a
+// negative value) empties the column and ends it.
+template <class T, class V>
+void keep_column(bool& keep, std::vector<T>& column, V value, std::size_t capacity) {
+  if (!keep) return;
+  if (value < 0) {
+    keep = false;
+    std::vector<T>().swap(column);
+    return;
+  }
+  if (column.empty()) column.reserve(capacity);
+  column.push_back(static_cast<T>(value));
+}
+
+}  // namespace
+
+void Sink::keep_attributes(const Attributes& a) {
+  const std::size_t n = cloud_.points.capacity();
+  keep_column(intensity_, cloud_.intensity, a.intensity >= 0 ? std::min(a.intensity, 1.0f) : -1.0f,
+              n);
+  keep_column(return_number_, cloud_.return_number, a.return_number, n);
+  keep_column(return_count_, cloud_.return_count, a.return_count, n);
+  keep_column(classification_, cloud_.classification, a.classification, n);
 }
 
 float Sink::top_colour() const {
@@ -174,6 +203,10 @@ PointCloud read_cloud(const std::string& path, const ReadOptions& options) {
   if (cloud.points.capacity() - cloud.points.size() > cloud.points.size() / 4) {
     cloud.points.shrink_to_fit();
     cloud.rgb.shrink_to_fit();
+    cloud.intensity.shrink_to_fit();
+    cloud.return_number.shrink_to_fit();
+    cloud.return_count.shrink_to_fit();
+    cloud.classification.shrink_to_fit();
   }
   return cloud;
 }

@@ -48,11 +48,19 @@ class MappedFile {
 // `p` rounded to a metre, the origin of a cloud that has no other.
 Eigen::Vector3d nearest_metre(const Eigen::Vector3d& p);
 
+// A point's attributes besides its place and colour (PointCloud::intensity ...); a negative
+// value: it has none.
+struct PointAttributes {
+  float intensity = -1;
+  int return_number = -1, return_count = -1, classification = -1;
+};
+
 // Collects the points: fixes the origin (the first point rounded to a metre unless given one),
 // subtracts it and turns the result so that the file's up axis is +Z; and their colours.
 class Sink {
  public:
   using Rgb = std::array<float, 3>;
+  using Attributes = PointAttributes;
 
   explicit Sink(const ReadOptions& options);
 
@@ -65,9 +73,10 @@ class Sink {
   // then, unless invalid points are skipped, it returns what is wrong and the caller reports
   // where. Past ReadOptions::max_points every valid point is refused. Otherwise nullptr.
   const char* add(const Eigen::Vector3d& p) { return add(p, nullptr); }
-  // The same with the point's colour, or nullptr when it has none. The cloud keeps colours
-  // while every point added has one: a point without drops them all.
-  const char* add(const Eigen::Vector3d& p, const Rgb* rgb);
+  // The same with the point's colour, or nullptr when it has none, and its other attributes.
+  // The cloud keeps colours, and each attribute, while every point added has it: a point
+  // without drops it for all.
+  const char* add(const Eigen::Vector3d& p, const Rgb* rgb, const Attributes& a = {});
   static constexpr double kMaxReach = 1e7;
   // The largest colour value added (0 when there are none).
   float top_colour() const;
@@ -77,6 +86,7 @@ class Sink {
 
  private:
   void keep_colour(const Rgb* rgb);
+  void keep_attributes(const Attributes& a);
 
   PointCloud cloud_;
   bool skip_invalid_;
@@ -84,6 +94,8 @@ class Sink {
   std::string too_many_;
   bool has_origin_ = false;
   bool colours_;  // asked for, until a point comes without one
+  // Each attribute: asked for, until a point comes without it.
+  bool intensity_, return_number_, return_count_, classification_;
 };
 
 // The number at the start of [first, last) (a leading '+' allowed; out-of-range values become

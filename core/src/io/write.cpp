@@ -26,10 +26,10 @@ constexpr double kLasRange = 2e9;
 constexpr std::size_t kLasHeader = 227, kLasRecord = 20, kLasRgbRecord = 26;
 constexpr std::size_t kBlock = 1 << 16;
 
-std::uint16_t colour16(float v) {
+std::uint16_t unit16(float v) {
   return static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535));
 }
-unsigned colour8(float v) {
+unsigned unit8(float v) {
   return static_cast<unsigned>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255));
 }
 
@@ -44,26 +44,35 @@ void write_xyz(const PointCloud& c, std::FILE* f) {
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     const Eigen::Vector3d p = to_file_frame(c, c.points[i].cast<double>());
     fmt::print(f, "{:.6f} {:.6f} {:.6f}", p.x(), p.y(), p.z());
-    if (rgb)
-      fmt::print(f, " {} {} {}", colour8(c.rgb[i][0]), colour8(c.rgb[i][1]), colour8(c.rgb[i][2]));
+    if (rgb) fmt::print(f, " {} {} {}", unit8(c.rgb[i][0]), unit8(c.rgb[i][1]), unit8(c.rgb[i][2]));
     std::fputc('\n', f);
   }
 }
 
 void write_ply(const PointCloud& c, std::FILE* f) {
-  const bool rgb = !c.rgb.empty();
+  const bool rgb = !c.rgb.empty(), intensity = !c.intensity.empty();
+  const std::pair<const std::vector<std::uint8_t>*, const char*> bytes[3] = {
+      {&c.return_number, "return_number"},
+      {&c.return_count, "number_of_returns"},
+      {&c.classification, "classification"}};
+  std::string properties =
+      rgb ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "";
+  if (intensity) properties += "property ushort intensity\n";
+  for (const auto& [column, name] : bytes)
+    if (!column->empty()) properties += fmt::format("property uchar {}\n", name);
   fmt::print(f,
              "ply\nformat binary_little_endian 1.0\ncomment lsys convert\nelement vertex {}\n"
              "property double x\nproperty double y\nproperty double z\n{}end_header\n",
-             c.points.size(),
-             rgb ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "");
+             c.points.size(), properties);
   std::string b;
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     const Eigen::Vector3d p = to_file_frame(c, c.points[i].cast<double>());
     for (int k = 0; k < 3; ++k) io::put_le(b, p[k]);
-    for (int k = 0; k < 3 && rgb; ++k)
-      io::put_le(b, static_cast<std::uint8_t>(colour8(c.rgb[i][k])));
-    if (b.size() >= kBlock * 27) flush(f, b);
+    for (int k = 0; k < 3 && rgb; ++k) io::put_le(b, static_cast<std::uint8_t>(unit8(c.rgb[i][k])));
+    if (intensity) io::put_le(b, unit16(c.intensity[i]));
+    for (const auto& [column, name] : bytes)
+      if (!column->empty()) b += static_cast<char>((*column)[i]);
+    if (b.size() >= kBlock * 32) flush(f, b);
   }
   flush(f, b);
 }
@@ -123,10 +132,15 @@ void add_record(const PointCloud& c, const LasFrame& l, std::size_t i, std::stri
   const Eigen::Vector3d p = to_file_frame(c, c.points[i].cast<double>());
   for (int k = 0; k < 3; ++k)
     io::put_le(b, static_cast<std::int32_t>(std::llround((p[k] - l.offset[k]) / l.scale)));
-  io::put_le<std::uint16_t>(b, 0);  // intensity
-  b += '\x09';                      // return 1 of 1
-  b.append(5, '\0');                // classification, scan angle, user data, point source
-  for (int k = 0; k < 3 && l.rgb; ++k) io::put_le(b, colour16(c.rgb[i][k]));
+  io::put_le<std::uint16_t>(b, c.intensity.empty() ? 0 : unit16(c.intensity[i]));
+  const auto three_bits = [&](const std::vector<std::uint8_t>& v, unsigned otherwise) {
+    return v.empty() ? otherwise : std::min<unsigned>(v[i], 7);
+  };
+  b += static_cast<char>(three_bits(c.return_number, 1) | three_bits(c.return_count, 1) << 3);
+  b +=
+      static_cast<char>(c.classification.empty() ? 0 : std::min<unsigned>(c.classification[i], 31));
+  b.append(4, '\0');  // scan angle, user data, point source
+  for (int k = 0; k < 3 && l.rgb; ++k) io::put_le(b, unit16(c.rgb[i][k]));
 }
 
 void write_las(const PointCloud& c, std::FILE* f) {

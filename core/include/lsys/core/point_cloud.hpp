@@ -48,6 +48,15 @@ struct PointCloud {
   // maximum, floats taken as 0..1. LAS: the RGB of point formats 2 3 5 7 8 10, 16-bit, or 8-bit
   // when none is above 255. Every value is clamped to 0..1.
   std::vector<std::array<float, 3>> rgb;
+  // What the scanner says of each point besides its place and colour, kept when
+  // ReadOptions::attributes asks; each is empty unless every point read has it.
+  // intensity, 0..1: LAS and LAZ, the stored 16 bits over 65535; PLY, the property intensity
+  // (or scalar_intensity), integers over their type's maximum, floats as they are; E57, by
+  // the scan's intensityLimits (else the field's bounds). Clamped to 0..1.
+  std::vector<float> intensity;
+  // LAS and LAZ: the return number, the number of returns and the classification as stored;
+  // PLY: the properties return_number, number_of_returns and classification.
+  std::vector<std::uint8_t> return_number, return_count, classification;
   std::size_t skipped = 0;  // invalid points dropped by skip_invalid
 };
 
@@ -56,6 +65,8 @@ struct ReadOptions {
   bool skip_invalid = false;     // drop invalid points (see io::Sink::add; counted in skipped)
   std::uint64_t max_points = 0;  // an error past this many points; 0: default_max_points()
   bool colours = false;  // keep the points' colours (PointCloud::rgb); 12 bytes more a point
+  // Keep their intensity, returns and classification; 7 bytes more a point.
+  bool attributes = false;
 };
 
 // What fits in about a quarter of this machine's memory (a growing vector may double).
@@ -67,9 +78,13 @@ PointCloud read_cloud(const std::string& path, const ReadOptions& options = {});
 
 // Writes a cloud in its file's frame, by the extension of `path`: .xyz (x y z, and r g b in
 // 0..255 when it has colours, to the micrometre), .ply (binary, double x y z, uchar red green
-// blue) or .las (LAS 1.2, point format 0, or 2 with colours; offset the cloud's origin, scale
-// 0.1 mm or the power of ten its extent needs). Atomic: no partial file is left. Throws
-// CloudError for another extension, IoError when the file cannot be written.
+// blue, ushort intensity, uchar return_number, number_of_returns and classification, each
+// when the cloud has it), .las (LAS 1.2, point format 0, or 2 with colours; offset the
+// cloud's origin, scale 0.1 mm or the power of ten its extent needs; intensity in 16 bits,
+// return 1 of 1 and class 0 unless the cloud has them, returns above 7 and classes above 31
+// written as 7 and 31, all LAS 1.2 holds) or .laz (that LAS compressed). Atomic: no partial
+// file is left. Throws CloudError for another extension, IoError when the file cannot be
+// written.
 void write_cloud(const PointCloud& c, const std::string& path);
 
 // A point of the working frame (Z up, relative to the origin) in the file's frame, and back.
