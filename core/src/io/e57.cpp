@@ -166,7 +166,7 @@ void read_scan(E57Pages& pages, const XmlElement& scan, const std::string& what,
 }  // namespace
 
 void read_e57(MappedFile& file, Sink& sink) {
-  E57Pages pages(file.bytes(), file.path());
+  E57Pages pages(file);
   const E57Header& h = pages.header();
   if (h.xml_length > file.bytes().size())
     fail(fmt::format("{}: header: an XML section of {} bytes in a file of {}", file.path(),

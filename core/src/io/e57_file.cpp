@@ -53,8 +53,7 @@ std::uint32_t crc32c(std::string_view bytes) {
   return c ^ 0xffffffffu;
 }
 
-E57Pages::E57Pages(std::string_view bytes, std::string path)
-    : bytes_(bytes), path_(std::move(path)) {
+E57Pages::E57Pages(MappedFile& file) : file_(file), bytes_(file.bytes()), path_(file.path()) {
   const auto bad = [&](const std::string& why) { fail(fmt::format("{}: header: {}", path_, why)); };
   if (bytes_.substr(0, 8) != std::string_view(kSignature, 8))
     bad("not an E57 file (no ASTM-E57 signature)");

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "readers.hpp"
+
 namespace lsys::core::io {
 
 constexpr std::uint64_t kE57Page = 1024;
@@ -29,7 +31,7 @@ struct E57Header {
 // Messages read `path: header: why`, `path: page N: why` (pages counted from 1).
 class E57Pages {
  public:
-  E57Pages(std::string_view bytes, std::string path);
+  explicit E57Pages(MappedFile& file);
 
   const E57Header& header() const { return header_; }
   const std::string& path() const { return path_; }
@@ -38,10 +40,13 @@ class E57Pages {
   // Copies `n` logical bytes from `physical` into `out` and returns the physical offset after
   // them. `what` names the part being read in messages ("the XML section", "scan 2's points").
   std::uint64_t read(std::uint64_t physical, std::size_t n, char* out, std::string_view what);
+  // The reader is done with the bytes before `physical` (see MappedFile::passed).
+  void passed(std::uint64_t physical) { file_.passed(static_cast<std::size_t>(physical)); }
 
  private:
   void check_page(std::uint64_t page);
 
+  MappedFile& file_;
   std::string_view bytes_;
   std::string path_;
   E57Header header_;

@@ -217,6 +217,7 @@ void read_e57_records(E57Pages& pages, std::uint64_t offset, std::uint64_t recor
     packet.resize(size);
     pages.read(at, size, packet.data(), what);
     at = next;
+    pages.passed(at);
     if (type == kIndexPacket || type == kEmptyPacket) continue;
     if (type != kDataPacket) bad(fmt::format("{}: unknown packet type {}", where, type));
     const auto* p = reinterpret_cast<const unsigned char*>(packet.data());
