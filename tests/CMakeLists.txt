@@ -49,7 +49,13 @@ target_compile_definitions(lsys_tests PRIVATE
   LSYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LSYS_BINARY="$<TARGET_FILE:lsys>")
 add_dependencies(lsys_tests lsys)
-add_test(NAME unit COMMAND lsys_tests)
+# The suite in three parts of about the same time, so that ctest runs them side by side: the
+# extractor's skeletonisation, the rest of the extractor with the exporters, and the others.
+set(unit_skeletonize "*extractor/skeletonize_test.cpp")
+set(unit_extractor "*extractor/*,*export/*")
+add_test(NAME unit_skeletonize COMMAND lsys_tests -sf=${unit_skeletonize})
+add_test(NAME unit_extractor COMMAND lsys_tests -sf=${unit_extractor} -sfe=${unit_skeletonize})
+add_test(NAME unit COMMAND lsys_tests -sfe=${unit_skeletonize},${unit_extractor})
 
 if(Python3_FOUND)
   # The independent counter re-derives every golden count (and its own small tests).
