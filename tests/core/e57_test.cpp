@@ -7,6 +7,7 @@
 #include <random>
 
 #include "../../core/src/io/e57_file.hpp"
+#include "../../core/src/io/e57_xml.hpp"
 #include "../e57/e57_writer.hpp"
 #include "cloud_files.hpp"
 
@@ -98,6 +99,49 @@ TEST_CASE("read_cloud: E57 scans with poses, spherical points and invalid points
   }
 }
 
+TEST_CASE("read_cloud: E57 string fields are read past, short and long") {
+  TempDir dir("e57-strings");
+  E57Scan s = scan_of(60, 4, 6, false);
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    s.notes.push_back(std::string(i % 7 == 3 ? 300 : i % 5, static_cast<char>('a' + i % 26)));
+  s.stream_bytes = 50;  // the long notes span packets
+  const std::vector<E57Scan> scans = {s};
+  const PointCloud c = read_cloud(dir.file("notes.e57", lsys::test::e57_file(scans)));
+  REQUIRE(c.points.size() == expected(scans).size());
+  CHECK(largest_error(c, expected(scans)) < 1e-5);
+}
+
+TEST_CASE("parse_xml: E57's XML as expat reads it") {
+  using lsys::core::io::parse_xml;
+  const auto root = parse_xml(
+      "<?xml version='1.0'?>\n<!-- a comment -->\n<e57Root type='Structure'>"
+      "<a type=\"ScaledInteger\" scale=\"0.5\" offset=\"10\">7</a>"
+      "<b type=\"String\"><![CDATA[x < y]]> &amp; z</b><c type=\"Float\"/></e57Root>",
+      "t");
+  CHECK(root.name == "e57Root");
+  REQUIRE(root.children.size() == 3);
+  CHECK(lsys::core::io::e57_number(root.children[0], "t") == 13.5);
+  CHECK(root.children[1].text == "x < y & z");
+  CHECK(lsys::core::io::e57_number(root.children[2], "t") == 0);
+  CHECK(root.children[2].line == 3);
+  const auto message = [](const std::string& xml) {
+    try {
+      parse_xml(xml, "t");
+    } catch (const CloudError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(message("<a>\n<b></a>") == "t: XML line 2, column 6: mismatched tag");
+  std::string deep;
+  for (int i = 0; i < 100; ++i) deep += "<a>";
+  CHECK(message(deep).find("t: XML line 1, column") == 0);
+  CHECK(message(deep).find("elements nest deeper than 64") != std::string::npos);
+  const auto word = parse_xml("<a type='Float'>1e</a>", "t");
+  CHECK_THROWS_WITH_AS(lsys::core::io::e57_number(word, "t"),
+                       "t: element <a> (XML line 1): value '1e' is not a number", CloudError);
+}
+
 TEST_CASE(
     "read_cloud: E57 colours and intensity by their limits, and a point whose colour is "
     "invalid") {
@@ -127,7 +171,8 @@ TEST_CASE(
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     if (s.invalid[i] != 0) continue;
     // Scaled by the limits, 0 to 2047.5, and clamped: the field's bounds are 0 to 4095.
-    CHECK(lit.intensity[k++] == doctest::Approx(std::min(1.0, 45.0 * static_cast<double>(i) / 2047.5)));
+    CHECK(lit.intensity[k++] ==
+          doctest::Approx(std::min(1.0, 45.0 * static_cast<double>(i) / 2047.5)));
   }
   CHECK(lit.classification.empty());
   s.colour_invalid.assign(s.points.size(), 0);

@@ -27,6 +27,7 @@ struct E57Scan {
   std::vector<std::array<int, 3>> rgb;            // 0..255, or empty
   std::vector<int> colour_invalid;                // isColorInvalid a point, or empty
   std::vector<int> intensity;                     // 0..4095 (limits 0 to 2047.5), or empty
+  std::vector<std::string> notes;                 // a String field "note" a point, or empty
   std::array<double, 4> rotation = {1, 0, 0, 0};  // w x y z
   std::array<double, 3> translation = {0, 0, 0};
   std::size_t stream_bytes = 60;  // at most this many bytes of each field in a packet
@@ -126,6 +127,7 @@ inline std::string fields_xml(const E57Scan& s) {
   if (!s.colour_invalid.empty())
     x += "<isColorInvalid type=\"Integer\" minimum=\"0\" maximum=\"1\"/>";
   if (!s.intensity.empty()) x += "<intensity type=\"Integer\" minimum=\"0\" maximum=\"4095\"/>";
+  if (!s.notes.empty()) x += "<note type=\"String\"/>";
   x += "<rowIndex type=\"Integer\" minimum=\"0\" maximum=\"9\"/>";  // a field nobody reads
   return x;
 }
@@ -161,6 +163,16 @@ inline std::vector<std::string> streams(const E57Scan& s) {
   }
   if (!s.colour_invalid.empty()) add(s.colour_invalid, 1);
   if (!s.intensity.empty()) add(s.intensity, 12);
+  if (!s.notes.empty()) {  // a byte of 2 x length up to 127, else eight of 2 x length + 1
+    w.emplace_back();
+    for (const std::string& note : s.notes) {
+      if (note.size() < 128)
+        w.back().put(2 * note.size(), 8);
+      else
+        w.back().put(2 * note.size() + 1, 64);
+      for (char ch : note) w.back().put(static_cast<unsigned char>(ch), 8);
+    }
+  }
   std::vector<int> rows;
   for (std::size_t i = 0; i < s.points.size(); ++i) rows.push_back(static_cast<int>(i % 10));
   add(rows, 4);
