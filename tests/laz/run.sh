@@ -2,9 +2,10 @@
 # LAZ against an independent decoder: laz-perf (LASzip compiled to WebAssembly, from npm), run
 # with node. Clouds made here are written as LAZ by `lsys convert` (point formats 0 and 2,
 # three chunks) and by MAKE_LAZ (formats 1 and 3 with GPS times, extra bytes, a variable chunk
-# table); laz-perf must decode them to the points written, and lsys must read them back, point
-# for point in file order, to 10 micrometres (colours exactly), their intensity, returns and
-# classes kept exactly through `lsys convert` to LAS. The real LAZ files of DATA_DIR, when
+# table; the layered formats 6, 7 and 8 with four scanner channels, near infrared and extra
+# bytes); laz-perf must decode them to the points written, every record byte for byte, and lsys
+# must read them back, point for point in file order, to 10 micrometres (colours exactly),
+# their intensity, returns and classes kept exactly through `lsys convert` to PLY. The real LAZ files of DATA_DIR, when
 # present, must read as laz-perf decodes them. Broken files exit 65 naming the
 # file and what is wrong.
 # Usage: run.sh LSYS MAKE_LAZ NODE_MODULES [DATA_DIR]   (exit 77, skipped, without node or
@@ -36,11 +37,11 @@ near() {
     ko "$1: $2 and $3 differ"; diff "$2" "$3" | head -4 | sed 's/^/  | /'; fi
 }
 # attributes NAME FILE.laz: laz-perf's intensity, returns and classes of each point equal
-# those of the LAS that lsys converts it to (read from its records as they lie).
+# those of the PLY that lsys converts it to.
 attributes() {
-  if ! "$lsys" convert "$2" -o "$tmp/attributes.las" 2>"$tmp/err"; then ko "$1: convert"; return; fi
+  if ! "$lsys" convert "$2" -o "$tmp/attributes.ply" 2>"$tmp/err"; then ko "$1: convert"; return; fi
   node "$here/attributes.js" "$2" >"$tmp/attributes-lazperf.txt" 2>"$tmp/node.err" &&
-    node "$here/attributes.js" "$tmp/attributes.las" >"$tmp/attributes-lsys.txt" 2>>"$tmp/node.err"
+    node "$here/attributes.js" "$tmp/attributes.ply" >"$tmp/attributes-lsys.txt" 2>>"$tmp/node.err"
   if cmp -s "$tmp/attributes-lazperf.txt" "$tmp/attributes-lsys.txt" && [ -s "$tmp/attributes-lsys.txt" ]; then ok; else
     ko "$1: intensity, returns and classes differ"; diff "$tmp/attributes-lazperf.txt" "$tmp/attributes-lsys.txt" | head -4 | sed 's/^/  | /'
     head -c 300 "$tmp/node.err" | sed 's/^/  | /'; fi
@@ -77,9 +78,13 @@ for cloud in plain colour; do
   near "lsys reads its $cloud LAZ back" "$tmp/$cloud.xyz" "$tmp/$cloud-lsys.xyz"
 done
 "$make_laz" "$tmp" || ko "make_laz"
-for name in gps extra; do
+for name in gps extra f6 f7 f8; do
   decode "$tmp/$name.laz" "$tmp/$name-lazperf.xyz"
   near "laz-perf decodes $name.laz" "$tmp/$name.xyz" "$tmp/$name-lazperf.xyz"
+  node "$here/lazperf-dump.js" --hex "$tmp/$name.laz" >"$tmp/$name-lazperf.hex" 2>"$tmp/node.err"
+  if cmp -s "$tmp/$name.hex" "$tmp/$name-lazperf.hex"; then ok; else
+    ko "laz-perf decodes $name.laz's records to other bytes than were written"
+    diff "$tmp/$name.hex" "$tmp/$name-lazperf.hex" | head -4 | sed 's/^/  | /'; fi
   expect "read $name.laz" 0 "$lsys" convert "$tmp/$name.laz" -o "$tmp/$name-lsys.xyz"
   near "lsys reads $name.laz" "$tmp/$name.xyz" "$tmp/$name-lsys.xyz"
   attributes "$name.laz's attributes" "$tmp/$name.laz"
@@ -110,6 +115,15 @@ cp "$tmp/plain.laz" "$tmp/items.laz"
 printf '\x09' | dd of="$tmp/items.laz" bs=1 seek=$((227 + 54 + 34)) conv=notrunc 2>/dev/null
 expect "an unknown LASzip item" 65 "$lsys" convert "$tmp/items.laz" -o "$tmp/items.xyz"
 says "an unknown LASzip item is named" "items.laz: header: LASzip item 1 (type 9"
+
+# A layered chunk with a byte changed inside its layers, and one cut short.
+size=$(wc -c <"$tmp/f8.laz")
+cp "$tmp/f8.laz" "$tmp/f8-flipped.laz"
+printf '\x5a' | dd of="$tmp/f8-flipped.laz" bs=1 seek=$((size / 2)) conv=notrunc 2>/dev/null
+expect "a corrupt layered chunk" 65 "$lsys" convert "$tmp/f8-flipped.laz" -o "$tmp/f8-flipped.xyz"
+says "a corrupt layered chunk is named" "f8-flipped.laz: chunk "
+head -c $((size - 3000)) "$tmp/f8.laz" >"$tmp/f8-cut.laz"
+expect "a cut layered file" 65 "$lsys" convert "$tmp/f8-cut.laz" -o "$tmp/f8-cut.xyz"
 
 echo "laz: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

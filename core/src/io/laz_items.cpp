@@ -54,16 +54,16 @@ std::uint32_t clamp_byte(std::int32_t v) {
   return static_cast<std::uint32_t>(std::clamp(v, 0, 255));
 }
 
-// GPS time codes: multiples of the last difference from -10 to 500, unchanged, a full time,
-// and the switch to one of the other three sequences.
+// GPS time codes: multiples of the last difference from -10 to 500; then (version 2) unchanged,
+// a full time, and the switch to one of the other three sequences (GpsTimeState).
 constexpr std::int32_t kMulti = 500, kMultiMinus = -10;
-constexpr std::uint32_t kUnchanged = kMulti - kMultiMinus + 1, kCodeFull = kUnchanged + 1;
+constexpr std::uint32_t kMultiples = kMulti - kMultiMinus + 1;
 // A sequence's difference is replaced after 3 extreme multiples in a row.
 constexpr std::int32_t kExtremes = 3;
 
 }  // namespace
 
-void Point10State::Median5::add(std::int32_t x) {
+void Median5::add(std::int32_t x) {
   if (high) {
     if (x < v[2]) {
       v[4] = v[3], v[3] = v[2];
@@ -222,14 +222,14 @@ void GpsTimeDecoder::read(ArithmeticDecoder& d, unsigned char* out) {
   for (;;) {
     if (diff_[last_] == 0) {
       const std::uint32_t multi = d.decode_symbol(zero_diff_);
-      if (multi == 1) {
+      if (multi == zero_offset_) {
         diff_[last_] = time_.decompress(d, 0, 0);
         add(diff_[last_]);
         extreme_[last_] = 0;
-      } else if (multi == 2) {
+      } else if (multi == zero_offset_ + 1) {
         full(d);
-      } else if (multi > 2) {
-        last_ = (last_ + multi - 2) & 3;
+      } else if (multi > zero_offset_ + 1) {
+        last_ = (last_ + multi - zero_offset_ - 1) & 3;
         continue;
       }
       break;
@@ -238,7 +238,7 @@ void GpsTimeDecoder::read(ArithmeticDecoder& d, unsigned char* out) {
     if (multi == 1) {
       add(time_.decompress(d, diff_[last_], 1));
       extreme_[last_] = 0;
-    } else if (multi < kUnchanged) {
+    } else if (multi < kMultiples) {
       std::int32_t diff;
       const auto k = static_cast<std::int32_t>(multi);
       if (multi == 0) {
@@ -256,10 +256,10 @@ void GpsTimeDecoder::read(ArithmeticDecoder& d, unsigned char* out) {
         extreme(diff);
       }
       add(diff);
-    } else if (multi == kCodeFull) {
+    } else if (multi == full_code_) {
       full(d);
-    } else if (multi > kCodeFull) {
-      last_ = (last_ + multi - kCodeFull) & 3;
+    } else if (multi > full_code_) {
+      last_ = (last_ + multi - full_code_) & 3;
       continue;
     }
     break;
@@ -274,7 +274,7 @@ void GpsTimeEncoder::write(ArithmeticEncoder& e, const unsigned char* rec) {
   if (diff >= INT32_MIN && diff <= INT32_MAX) {
     const auto d = static_cast<std::int32_t>(diff);
     if (diff_[last_] == 0) {
-      e.encode_symbol(zero_diff_, 1);
+      e.encode_symbol(zero_diff_, zero_offset_);
       time_.compress(e, 0, d, 0);
       diff_[last_] = d;
     } else {
@@ -285,7 +285,8 @@ void GpsTimeEncoder::write(ArithmeticEncoder& e, const unsigned char* rec) {
     extreme_[last_] = 0;
     return;
   }
-  e.encode_symbol(diff_[last_] == 0 ? zero_diff_ : multi_, diff_[last_] == 0 ? 2 : kCodeFull);
+  e.encode_symbol(diff_[last_] == 0 ? zero_diff_ : multi_,
+                  diff_[last_] == 0 ? zero_offset_ + 1 : full_code_);
   next_ = (next_ + 1) & 3;
   time_.compress(e, static_cast<std::int32_t>(time_bits_[last_] >> 32),
                  static_cast<std::int32_t>(t >> 32), 8);
@@ -300,6 +301,10 @@ void RgbState::start(const unsigned char* raw) {
   used_.reset();
   for (SymbolModel& m : diff_) m.reset();
   for (int c = 0; c < 3; ++c) last_[c] = uint16_at(raw + 2 * c);
+}
+
+void RgbState::last(unsigned char* out) const {
+  for (int c = 0; c < 3; ++c) put_uint16(out + 2 * c, last_[c]);
 }
 
 void RgbDecoder::read(ArithmeticDecoder& d, unsigned char* out) {

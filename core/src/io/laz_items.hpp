@@ -14,6 +14,15 @@
 
 namespace lsys::core::io {
 
+// The median of the last five values, kept as LASzip keeps it (the middle of five sorted
+// slots, each new value replacing one end in turn).
+struct Median5 {
+  std::array<std::int32_t, 5> v{};
+  bool high = true;
+  void add(std::int32_t x);
+  std::int32_t get() const { return v[2]; }
+};
+
 // The x, y, z integers, intensity and the rest of a point's first 20 bytes: what their
 // decoder and encoder keep of the points before.
 class Point10State {
@@ -22,14 +31,6 @@ class Point10State {
   void start(const unsigned char* raw);
 
  protected:
-  // The median of the last five values, kept as LASzip keeps it (the middle of five sorted
-  // slots, each new value replacing one end in turn).
-  struct Median5 {
-    std::array<std::int32_t, 5> v{};
-    bool high = true;
-    void add(std::int32_t x);
-    std::int32_t get() const { return v[2]; }
-  };
   SymbolModel& model(std::vector<std::optional<SymbolModel>>& bank, unsigned char key);
 
   std::array<unsigned char, 20> last_{};
@@ -55,12 +56,22 @@ class Point10Encoder : public Point10State {
   void write(ArithmeticEncoder& e, const unsigned char* rec);
 };
 
+// The GPS time coder of GPSTIME11 (version 2) and of POINT14 (version 3, whose times change
+// only where the point says so: no code for an unchanged time).
 class GpsTimeState {
  public:
+  explicit GpsTimeState(unsigned version = 2)
+      : zero_offset_(version == 2 ? 1 : 0),
+        full_code_(version == 2 ? 512 : 511),
+        multi_(version == 2 ? 516 : 515),
+        zero_diff_(version == 2 ? 6 : 5) {}
   void start(const unsigned char* raw);
 
  protected:
-  SymbolModel multi_{516}, zero_diff_{6};
+  // After a zero difference: the code of a 32-bit difference (a full time and the sequence
+  // switches follow it); after another: the code of a full time (the switches follow it).
+  std::uint32_t zero_offset_, full_code_;
+  SymbolModel multi_, zero_diff_;
   IntegerCoder time_{32, 9};
   // Four interleaved sequences of times, each with its last difference.
   std::uint32_t last_ = 0, next_ = 0;
@@ -70,6 +81,7 @@ class GpsTimeState {
 
 class GpsTimeDecoder : public GpsTimeState {
  public:
+  using GpsTimeState::GpsTimeState;
   void read(ArithmeticDecoder& d, unsigned char* out);
 
  private:
@@ -80,12 +92,17 @@ class GpsTimeDecoder : public GpsTimeState {
 // whole (in a new sequence); never the decoder's multiples or sequence switches.
 class GpsTimeEncoder : public GpsTimeState {
  public:
+  using GpsTimeState::GpsTimeState;
   void write(ArithmeticEncoder& e, const unsigned char* rec);
 };
 
 class RgbState {
  public:
   void start(const unsigned char* raw);
+  // The last colour, as its record holds it; and the colour predictions start from.
+  void last(unsigned char* out) const;
+  const std::array<std::uint16_t, 3>& colour() const { return last_; }
+  void set_colour(const std::array<std::uint16_t, 3>& c) { last_ = c; }
 
  protected:
   SymbolModel used_{128};

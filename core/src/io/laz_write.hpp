@@ -1,5 +1,6 @@
 // LAZ writing: LAS point formats 0 to 3 (and extra bytes) compressed as LASzip does, with the
-// items of version 2, in chunks of a fixed size or of sizes listed in the chunk table.
+// items of version 2, and formats 6 to 8 with the layered items of version 3, in chunks of a
+// fixed size or of sizes listed in the chunk table.
 #pragma once
 
 #include <cstddef>
