@@ -18,6 +18,8 @@ target_compile_definitions(scan_bench PRIVATE LSYS_EXAMPLES_DIR="${PROJECT_SOURC
 
 add_executable(read_bench read_bench.cpp)
 target_link_libraries(read_bench PRIVATE lsys::core fmt::fmt lsys_warnings)
+# The LAS 1.4 LAZ row is written with core's LASzip coder (its private headers).
+target_include_directories(read_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src/io)
 
 add_executable(measure_bench measure_bench.cpp)
 target_link_libraries(measure_bench PRIVATE lsys::extractor lsys::scan lsys::mesh lsys::compiler

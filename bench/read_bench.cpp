@@ -1,6 +1,6 @@
 // Cloud reading throughput: writes a cloud of N points (10 M by default) as XYZ text, binary
-// PLY, LAS 1.2, LAZ and E57 into the temporary folder, reads each back with read_cloud and
-// removes it.
+// PLY, LAS 1.2, LAZ (point format 0, and LAS 1.4's format 6 in layered chunks) and E57 into the
+// temporary folder, reads each back with read_cloud and removes it.
 //
 // Usage: read_bench [MILLION_POINTS]
 // Prints, per format, the file size, the seconds, M points/s and the peak growth of the
@@ -17,6 +17,8 @@
 #include <fmt/format.h>
 
 #include "../tests/e57/e57_writer.hpp"
+#include "las.hpp"
+#include "laz_write.hpp"
 #include "lsys/core/point_cloud.hpp"
 
 namespace {
@@ -61,19 +63,24 @@ void write(const std::string& path, const std::string& header, std::uint64_t n, 
   std::fclose(f);
 }
 
-std::string las_header(std::uint64_t n) {
-  std::string h(227, '\0');
+// A LAS header: 1.2 of point format 0, or (`layered`) 1.4 of format 6 compressed, with the
+// LASzip record of `vlr` bytes after it.
+std::string las_header(std::uint64_t n, bool layered = false, std::size_t vlr = 0) {
+  const std::uint16_t size = layered ? 375 : 227;
+  std::string h(size, '\0');
   h.replace(0, 4, "LASF");
   h[24] = 1;
-  h[25] = 2;
+  h[25] = layered ? 4 : 2;
   auto set = [&](std::size_t at, const auto& v) {
     h.replace(at, sizeof v, reinterpret_cast<const char*>(&v), sizeof v);
   };
-  set(94, std::uint16_t{227});
-  set(96, std::uint32_t{227});
-  set(104, std::uint8_t{0});
-  set(105, std::uint16_t{20});
-  set(107, static_cast<std::uint32_t>(n));
+  set(94, size);
+  set(96, static_cast<std::uint32_t>(size + vlr));
+  set(100, std::uint32_t{layered ? 1u : 0u});
+  set(104, static_cast<std::uint8_t>(layered ? 6 | 0x80 : 0));
+  set(105, static_cast<std::uint16_t>(layered ? 30 : 20));
+  set(107, static_cast<std::uint32_t>(layered ? 0 : n));
+  if (layered) set(247, n);
   const double scale[3] = {0.001, 0.001, 0.001}, offset[3] = {500000, 5200000, 0};
   for (int i = 0; i < 3; ++i) {
     set(131 + 8 * i, scale[i]);
@@ -95,7 +102,7 @@ void measure(const std::string& name, const std::string& path, std::uint64_t n) 
   const double packed = 12.0 * static_cast<double>(n);
   if (c.points.size() != n) throw std::runtime_error(name + " read the wrong number of points");
   fmt::print(
-      "{:<5} {:>6.0f} MB  {:6.3f} s  {:6.2f} M points/s  peak RSS +{:.0f} MB = {:.2f} x 12 "
+      "{:<6} {:>6.0f} MB  {:6.3f} s  {:6.2f} M points/s  peak RSS +{:.0f} MB = {:.2f} x 12 "
       "B/point\n",
       name, static_cast<double>(std::filesystem::file_size(path)) / 1e6, seconds,
       static_cast<double>(n) / seconds / 1e6, growth / 1e6, growth / packed);
@@ -141,6 +148,35 @@ int main(int argc, char** argv) {
   lsys::core::write_cloud(lsys::core::read_cloud(dir + "cloud.las"), dir + "cloud.laz");
   measure("las", dir + "cloud.las", n);
   measure("laz", dir + "cloud.laz", n);
+
+  // The same points as LAS 1.4 point format 6 (returns, a class, GPS times) in LASzip's layers.
+  {
+    std::string records;
+    records.reserve(n * 30);
+    for (std::uint64_t i = 0; i < n; ++i) {
+      double p[3];
+      point(i, p);
+      const std::int32_t x[3] = {static_cast<std::int32_t>(std::lround((p[0] - 500000) * 1000)),
+                                 static_cast<std::int32_t>(std::lround((p[1] - 5200000) * 1000)),
+                                 static_cast<std::int32_t>(std::lround(p[2] * 1000))};
+      put(records, x, sizeof x);
+      const std::uint16_t intensity = static_cast<std::uint16_t>(i % 4096);
+      put(records, &intensity, 2);
+      records += static_cast<char>(1 | (1 + i % 3) << 4);  // return 1 of 1 to 3
+      records += '\0';
+      records += static_cast<char>(i % 7 == 0 ? 2 : 5);  // ground or vegetation
+      records.append(5, '\0');                           // user data, angle, source
+      const double gps = 1e-5 * static_cast<double>(i);
+      put(records, &gps, 8);
+    }
+    lsys::core::io::LazItems items;
+    items.point14 = true;
+    const std::string vlr = lsys::core::io::laszip_record(items);
+    std::string file = las_header(n, true, vlr.size()) + vlr;
+    file += lsys::core::io::laz_points(records, items, file.size());
+    std::ofstream(dir + "cloud14.laz", std::ios::binary) << file;
+  }
+  measure("laz14", dir + "cloud14.laz", n);
 
   // The same points as E57 (the tests' writer): millimetre scaled integers about the scan's
   // pose, in packets of 8 kB a field, with the row index field beside them.
