@@ -57,7 +57,9 @@ inline void put_u(std::string& b, std::uint64_t v, int n) {
 
 inline unsigned bits_needed(long long lo, long long hi) {
   unsigned n = 0;
-  for (std::uint64_t r = static_cast<std::uint64_t>(hi - lo); r > 0; r >>= 1) ++n;
+  for (std::uint64_t r = static_cast<std::uint64_t>(hi) - static_cast<std::uint64_t>(lo); r > 0;
+       r >>= 1)
+    ++n;
   return n;
 }
 
