@@ -59,7 +59,7 @@ std::function<int()> add_flags(CLI::App& app) {
       "LAS 1.2 (point format 0, or 2 with colours) scaled to 0.1 mm, .laz as that LAS\n"
       "compressed by LASzip's coder (chunks of 50 000 points). PLY, LAS and LAZ keep the\n"
       "points' intensity, return number, number of returns and classification where the input\n"
-      "has them (LAS, LAZ, PLY; E57 intensity). Reads LAZ of point formats 0-3 and 6-8,\n"
+      "has them (LAS, LAZ, PLY; E57, PTS, PTX intensity). Reads LAZ of point formats 0-3 and 6-8,\n"
       "and E57: every scan of the file, its pose applied, points flagged invalid left out.\n\n" +
       std::string(kExitStatus));
   return [c] { return run_convert(*c); };

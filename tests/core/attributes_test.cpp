@@ -98,3 +98,22 @@ TEST_CASE("read_cloud: PLY intensity by its type, and a point without one drops 
   CHECK(f.points.size() == 2);
   CHECK(f.intensity.empty());
 }
+
+TEST_CASE("read_cloud: PTS and PTX intensity columns") {
+  TempDir dir("attributes-text");
+  // PTS intensities run from -2048 to 2047; the second block's point has none, which drops
+  // them all.
+  const std::string pts = dir.file("a.pts", "3\n1 2 3 -2048\n4 5 6 2047\n7 8 9 -0.5\n");
+  const PointCloud p = read_cloud(pts, with_attributes());
+  REQUIRE(p.intensity.size() == 3);
+  CHECK(p.intensity[0] == 0.0f);
+  CHECK(p.intensity[1] == 1.0f);
+  CHECK(p.intensity[2] == doctest::Approx(2047.5 / 4095));
+  CHECK(read_cloud(dir.file("b.pts", "2\n1 2 3 5\n4 5 6\n"), with_attributes()).intensity.empty());
+  // PTX: 0 to 1 as they are; the no-return point (0 0 0) is left out with its intensity.
+  const std::string header =
+      "3\n1\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
+  const PointCloud x = read_cloud(dir.file("a.ptx", header + "1 1 1 0.25\n0 0 0 0.5\n2 2 2 0.75\n"),
+                                  with_attributes());
+  CHECK(x.intensity == std::vector<float>{0.25f, 0.75f});
+}

@@ -168,7 +168,7 @@ void read_pts(MappedFile& file, Sink& sink) {
   std::uint64_t seen = 0;   // and of those, read
   std::size_t count_at = 0;
   std::size_t total = 0;
-  double v[3];
+  double v[4];
   while (lines.next_content(line)) {
     if (seen == count) {
       // A file may hold several blocks, each with its count.
@@ -188,13 +188,18 @@ void read_pts(MappedFile& file, Sink& sink) {
       }
       lines.fail_here(fmt::format("expected a point count, found {}", quoted(line)));
     }
-    if (leading_numbers(line, v, 3).count < 3) {
+    const int read = leading_numbers(line, v, 4).count;
+    if (read < 3) {
       lines.fail_here(fmt::format("expected point {} of {} (x y z ...), found {}", seen + 1, count,
                                   quoted(line)));
     }
     ++seen;
     ++total;
-    if (const char* why = sink.add({v[0], v[1], v[2]})) lines.fail_here(why);
+    // The intensity column of Leica's PTS, -2048 to 2047.
+    Sink::Attributes a;
+    if (read == 4 && std::isfinite(v[3]))
+      a.intensity = static_cast<float>(std::clamp((v[3] + 2048) / 4095, 0.0, 1.0));
+    if (const char* why = sink.add({v[0], v[1], v[2]}, nullptr, a)) lines.fail_here(why);
   }
   if (seen < count) {
     lines.fail_here(fmt::format("the file ends after {} of the {} points that line {} announces",
@@ -237,13 +242,14 @@ void read_ptx(MappedFile& file, Sink& sink) {
     }
     const std::uint64_t points = columns * rows;
     reserve_for(sink, points, lines, total);
-    double v[3];
+    double v[4];
     for (std::uint64_t k = 0; k < points; ++k) {
       if (!lines.next_content(line)) {
         lines.fail_here(
             fmt::format("the file ends after {} of the {} points of scan {}", k, points, scan));
       }
-      if (leading_numbers(line, v, 3).count < 3) {
+      const int read = leading_numbers(line, v, 4).count;
+      if (read < 3) {
         lines.fail_here(
             fmt::format("expected point {} of {} of scan {} (x y z intensity), found {}", k + 1,
                         points, scan, quoted(line)));
@@ -253,7 +259,10 @@ void read_ptx(MappedFile& file, Sink& sink) {
       for (int c = 0; c < 3; ++c)
         p[c] = v[0] * m[c] + v[1] * m[4 + c] + v[2] * m[8 + c] + m[12 + c];
       ++total;
-      if (const char* why = sink.add(p)) lines.fail_here(why);
+      Sink::Attributes a;  // PTX intensities are 0 to 1
+      if (read == 4 && std::isfinite(v[3]))
+        a.intensity = static_cast<float>(std::clamp(v[3], 0.0, 1.0));
+      if (const char* why = sink.add(p, nullptr, a)) lines.fail_here(why);
     }
   }
 }

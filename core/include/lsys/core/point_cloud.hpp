@@ -52,7 +52,8 @@ struct PointCloud {
   // ReadOptions::attributes asks; each is empty unless every point read has it.
   // intensity, 0..1: LAS and LAZ, the stored 16 bits over 65535; PLY, the property intensity
   // (or scalar_intensity), integers over their type's maximum, floats as they are; E57, by
-  // the scan's intensityLimits (else the field's bounds). Clamped to 0..1.
+  // the scan's intensityLimits (else the field's bounds); PTS, the fourth column from -2048 to
+  // 2047; PTX, the fourth column as it is. Clamped to 0..1.
   std::vector<float> intensity;
   // LAS and LAZ: the return number, the number of returns and the classification as stored;
   // PLY: the properties return_number, number_of_returns and classification.
