@@ -29,6 +29,7 @@ add_executable(lsys_tests
   core/io_test.cpp
   core/e57_test.cpp
   core/attributes_test.cpp
+  core/laz14_test.cpp
   core/colour_test.cpp
   core/files_test.cpp
   extractor/topology_test.cpp
