@@ -47,6 +47,16 @@ void put(std::string& out, const void* value, std::size_t n) {
   out.append(static_cast<const char*>(value), n);
 }
 
+// Point i as a LAS record's x y z integers (millimetres from 500000 5200000 0), appended.
+void put_integers(std::uint64_t i, std::string& out) {
+  double p[3];
+  point(i, p);
+  const std::int32_t x[3] = {static_cast<std::int32_t>(std::lround((p[0] - 500000) * 1000)),
+                             static_cast<std::int32_t>(std::lround((p[1] - 5200000) * 1000)),
+                             static_cast<std::int32_t>(std::lround(p[2] * 1000))};
+  put(out, x, sizeof x);
+}
+
 // Writes the file in pieces of a few megabytes, `row(i, out)` appending point i.
 template <typename Row>
 void write(const std::string& path, const std::string& header, std::uint64_t n, Row row) {
@@ -136,12 +146,7 @@ int main(int argc, char** argv) {
   measure("ply", dir + "cloud.ply", n);
 
   write(dir + "cloud.las", las_header(n), n, [](std::uint64_t i, std::string& out) {
-    double p[3];
-    point(i, p);
-    const std::int32_t x[3] = {static_cast<std::int32_t>(std::lround((p[0] - 500000) * 1000)),
-                               static_cast<std::int32_t>(std::lround((p[1] - 5200000) * 1000)),
-                               static_cast<std::int32_t>(std::lround(p[2] * 1000))};
-    put(out, x, sizeof x);
+    put_integers(i, out);
     out.append(8, '\0');  // intensity, return bits, class, angle, user data, source id
   });
   // The same points as LAZ, written by lsys's own LASzip coder.
@@ -154,12 +159,7 @@ int main(int argc, char** argv) {
     std::string records;
     records.reserve(n * 30);
     for (std::uint64_t i = 0; i < n; ++i) {
-      double p[3];
-      point(i, p);
-      const std::int32_t x[3] = {static_cast<std::int32_t>(std::lround((p[0] - 500000) * 1000)),
-                                 static_cast<std::int32_t>(std::lround((p[1] - 5200000) * 1000)),
-                                 static_cast<std::int32_t>(std::lround(p[2] * 1000))};
-      put(records, x, sizeof x);
+      put_integers(i, records);
       const std::uint16_t intensity = static_cast<std::uint16_t>(i % 4096);
       put(records, &intensity, 2);
       records += static_cast<char>(1 | (1 + i % 3) << 4);  // return 1 of 1 to 3

@@ -17,7 +17,7 @@ namespace {
 
 using lsys::test::E57Scan;
 
-// A scan of `n` points in a box of `size` metres about `centre`, some of them invalid.
+// A scan of `n` points within `size` metres of the scanner, some of them invalid.
 E57Scan scan_of(std::size_t n, double size, std::uint32_t seed, bool spherical) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-size, size);

@@ -53,13 +53,15 @@ std::uint32_t crc32c(std::string_view bytes) {
   return c ^ 0xffffffffu;
 }
 
-E57Pages::E57Pages(MappedFile& file) : file_(file), bytes_(file.bytes()), path_(file.path()) {
-  const auto bad = [&](const std::string& why) { fail(fmt::format("{}: header: {}", path_, why)); };
-  if (bytes_.substr(0, 8) != std::string_view(kSignature, 8))
+E57Pages::E57Pages(MappedFile& file) : file_(file) {
+  const auto bad = [&](const std::string& why) {
+    fail(fmt::format("{}: header: {}", path(), why));
+  };
+  if (bytes().substr(0, 8) != std::string_view(kSignature, 8))
     bad("not an E57 file (no ASTM-E57 signature)");
-  if (bytes_.size() < kHeaderBytes)
-    bad(fmt::format("the file ends inside its 48-byte header ({} bytes)", bytes_.size()));
-  const auto* b = reinterpret_cast<const unsigned char*>(bytes_.data());
+  if (bytes().size() < kHeaderBytes)
+    bad(fmt::format("the file ends inside its 48-byte header ({} bytes)", bytes().size()));
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes().data());
   header_.major = static_cast<std::uint32_t>(uint_at(b + 8, 4));
   header_.minor = static_cast<std::uint32_t>(uint_at(b + 12, 4));
   header_.physical_length = uint_at(b + 16, 8);
@@ -69,26 +71,27 @@ E57Pages::E57Pages(MappedFile& file) : file_(file), bytes_(file.bytes()), path_(
   if (header_.major != 1)
     bad(fmt::format("E57 version {}.{} is not read (only 1.x)", header_.major, header_.minor));
   if (page_size != kE57Page) bad(fmt::format("page size {} (E57 pages are 1024 bytes)", page_size));
-  if (header_.physical_length != bytes_.size())
+  if (header_.physical_length != bytes().size())
     bad(fmt::format("the header says the file is {} bytes, but it is {}{}", header_.physical_length,
-                    bytes_.size(), header_.physical_length > bytes_.size() ? " (cut short?)" : ""));
-  if (bytes_.size() % kE57Page != 0)
-    bad(fmt::format("{} bytes is not a whole number of 1024-byte pages", bytes_.size()));
-  checked_.assign(bytes_.size() / kE57Page, false);
+                    bytes().size(),
+                    header_.physical_length > bytes().size() ? " (cut short?)" : ""));
+  if (bytes().size() % kE57Page != 0)
+    bad(fmt::format("{} bytes is not a whole number of 1024-byte pages", bytes().size()));
+  checked_.assign(bytes().size() / kE57Page, false);
 }
 
 std::uint64_t E57Pages::advance(std::uint64_t physical, std::uint64_t logical,
                                 std::string_view what) const {
   const std::uint64_t page = physical / kE57Page, in_page = physical % kE57Page;
-  if (in_page >= kE57PageData || physical >= bytes_.size())
+  if (in_page >= kE57PageData || physical >= bytes().size())
     fail(fmt::format(
-        "{}: {} starts at byte {}, {}", path_, what, physical,
-        physical >= bytes_.size() ? "past the end of the file" : "inside a page's checksum"));
-  const std::uint64_t pages = bytes_.size() / kE57Page;
+        "{}: {} starts at byte {}, {}", path(), what, physical,
+        physical >= bytes().size() ? "past the end of the file" : "inside a page's checksum"));
+  const std::uint64_t pages = bytes().size() / kE57Page;
   const std::uint64_t end = in_page + logical;  // logical, from the start of `page`
   if (end / kE57PageData > pages - page ||
       (end / kE57PageData == pages - page && end % kE57PageData))
-    fail(fmt::format("{}: {} runs past the end of the file", path_, what));
+    fail(fmt::format("{}: {} runs past the end of the file", path(), what));
   return (page + end / kE57PageData) * kE57Page + end % kE57PageData;
 }
 
@@ -100,7 +103,7 @@ std::uint64_t E57Pages::read(std::uint64_t physical, std::size_t n, char* out,
     check_page(page);
     const std::size_t take =
         static_cast<std::size_t>(std::min<std::uint64_t>(n, kE57PageData - in_page));
-    std::memcpy(out, bytes_.data() + physical, take);
+    std::memcpy(out, bytes().data() + physical, take);
     out += take;
     n -= take;
     physical = (page + 1) * kE57Page;
@@ -110,7 +113,7 @@ std::uint64_t E57Pages::read(std::uint64_t physical, std::size_t n, char* out,
 
 void E57Pages::check_page(std::uint64_t page) {
   if (checked_[page]) return;
-  const std::string_view data = bytes_.substr(page * kE57Page, kE57PageData);
+  const std::string_view data = bytes().substr(page * kE57Page, kE57PageData);
   const auto* stored_at = reinterpret_cast<const unsigned char*>(data.data() + kE57PageData);
   const std::uint32_t stored = static_cast<std::uint32_t>(stored_at[0]) << 24 |
                                static_cast<std::uint32_t>(stored_at[1]) << 16 |
@@ -120,7 +123,7 @@ void E57Pages::check_page(std::uint64_t page) {
     fail(fmt::format(
         "{}: page {} (bytes {} to {}): checksum mismatch (stored {:08x}, computed "
         "{:08x}): the file is corrupt",
-        path_, page + 1, page * kE57Page, page * kE57Page + kE57Page - 1, stored, computed));
+        path(), page + 1, page * kE57Page, page * kE57Page + kE57Page - 1, stored, computed));
   checked_[page] = true;
 }
 

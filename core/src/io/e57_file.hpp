@@ -34,7 +34,7 @@ class E57Pages {
   explicit E57Pages(MappedFile& file);
 
   const E57Header& header() const { return header_; }
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return file_.path(); }
   // The physical offset `logical` bytes after `physical` (which must lie in a page's data).
   std::uint64_t advance(std::uint64_t physical, std::uint64_t logical, std::string_view what) const;
   // Copies `n` logical bytes from `physical` into `out` and returns the physical offset after
@@ -46,9 +46,9 @@ class E57Pages {
  private:
   void check_page(std::uint64_t page);
 
+  std::string_view bytes() const { return file_.bytes(); }
+
   MappedFile& file_;
-  std::string_view bytes_;
-  std::string path_;
   E57Header header_;
   std::vector<bool> checked_;
 };

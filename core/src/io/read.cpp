@@ -108,42 +108,41 @@ const char* Sink::add(const Eigen::Vector3d& p, const Rgb* rgb, const Attributes
   return why;
 }
 
-void Sink::keep_colour(const Rgb* rgb) {
-  if (!colours_) return;
-  if (rgb == nullptr) {
-    colours_ = false;
-    std::vector<Rgb>().swap(cloud_.rgb);
-    return;
-  }
-  if (cloud_.rgb.empty()) cloud_.rgb.reserve(cloud_.points.capacity());
-  cloud_.rgb.push_back(*rgb);
-}
-
 namespace {
 
-// Appends the value to the column while `keep` holds; the first point without one (a
-// negative value) empties the column and ends it.
-template <class T, class V>
-void keep_column(bool& keep, std::vector<T>& column, V value, std::size_t capacity) {
+// Appends the point's value to the column while `keep` holds; the first point without one
+// (`has` false) empties the column and ends it.
+template <class T>
+void keep_column(bool& keep, std::vector<T>& column, bool has, const T& value,
+                 std::size_t capacity) {
   if (!keep) return;
-  if (value < 0) {
+  if (!has) {
     keep = false;
     std::vector<T>().swap(column);
     return;
   }
   if (column.empty()) column.reserve(capacity);
-  column.push_back(static_cast<T>(value));
+  column.push_back(value);
+}
+
+std::uint8_t byte_of(int v) {
+  return static_cast<std::uint8_t>(v);
 }
 
 }  // namespace
 
+void Sink::keep_colour(const Rgb* rgb) {
+  keep_column(colours_, cloud_.rgb, rgb != nullptr, rgb ? *rgb : Rgb{}, cloud_.points.capacity());
+}
+
 void Sink::keep_attributes(const Attributes& a) {
   const std::size_t n = cloud_.points.capacity();
-  keep_column(intensity_, cloud_.intensity, a.intensity >= 0 ? std::min(a.intensity, 1.0f) : -1.0f,
+  keep_column(intensity_, cloud_.intensity, a.intensity >= 0, std::min(a.intensity, 1.0f), n);
+  keep_column(return_number_, cloud_.return_number, a.return_number >= 0, byte_of(a.return_number),
               n);
-  keep_column(return_number_, cloud_.return_number, a.return_number, n);
-  keep_column(return_count_, cloud_.return_count, a.return_count, n);
-  keep_column(classification_, cloud_.classification, a.classification, n);
+  keep_column(return_count_, cloud_.return_count, a.return_count >= 0, byte_of(a.return_count), n);
+  keep_column(classification_, cloud_.classification, a.classification >= 0,
+              byte_of(a.classification), n);
 }
 
 float Sink::top_colour() const {
