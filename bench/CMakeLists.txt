@@ -25,3 +25,6 @@ add_executable(measure_bench measure_bench.cpp)
 target_link_libraries(measure_bench PRIVATE lsys::extractor lsys::scan lsys::mesh lsys::compiler
   lsys::grow lsys::core fmt::fmt lsys_warnings)
 target_compile_definitions(measure_bench PRIVATE LSYS_TREES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/trees")
+
+add_executable(cpfg_conformance cpfg/conformance.cpp)
+target_link_libraries(cpfg_conformance PRIVATE lsys::compiler lsys::grow fmt::fmt lsys_warnings)

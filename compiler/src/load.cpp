@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "cpfg/read.hpp"
 #include "lsys/compiler/compile.hpp"
 #include "lsys/core/files.hpp"
 #include "passes.hpp"
@@ -150,6 +151,24 @@ class Loader {
   std::string main_;
 };
 
+// A cpfg file read into the AST: the command line's defines are its preprocessor's, and those
+// the file never #defines are unknown.
+struct CpfgFile {
+  ast::File file;
+  std::vector<std::string> unknown_defines;
+};
+
+CpfgFile read_cpfg(const std::string& path, std::string text, SourceSet& sources,
+                   Diagnostics& diagnostics, const CompileOptions& options) {
+  const std::uint32_t id = sources.add(path, std::move(text));
+  cpfg::PreprocessOptions o{options.defines, options.library_paths};
+  cpfg::Preprocessed pre = cpfg::preprocess(id, sources, diagnostics, o);
+  CpfgFile out{cpfg::read(pre.text, diagnostics), {}};
+  for (const auto& [name, value] : options.defines)
+    if (pre.defined.count(name) == 0) out.unknown_defines.push_back(name);
+  return out;
+}
+
 Compilation compile(const std::string& path, Text text, const CompileOptions& options) {
   Compilation c;
   if (!text.text) {
@@ -157,15 +176,28 @@ Compilation compile(const std::string& path, Text text, const CompileOptions& op
     return c;
   }
   Loader loader(c.sources, c.diagnostics, options);
-  loader.load_main(path, std::move(*text.text));
-  passes::Context ctx(c.diagnostics, options);
-  loader.flatten(ctx.statements);
+  CpfgFile cpfg_file;
+  CompileOptions cpfg_options = options;
+  const bool cpfg = is_cpfg(path, options.dialect);
+  if (cpfg) {
+    cpfg_file = read_cpfg(path, std::move(*text.text), c.sources, c.diagnostics, options);
+    cpfg_options.defines.clear();
+  } else {
+    loader.load_main(path, std::move(*text.text));
+  }
+  passes::Context ctx(c.diagnostics, cpfg ? cpfg_options : options);
+  ctx.cpfg = cpfg;
+  if (cpfg) {
+    for (const ast::Statement& st : cpfg_file.file.statements) ctx.statements.push_back(&st);
+  } else {
+    loader.flatten(ctx.statements);
+  }
   // After syntax errors the checks still run over the statements that parsed, so that one
   // run reports every error; what a broken statement would have defined is not missed again.
   ctx.syntax_errors = c.diagnostics.has_errors();
   ctx.unresolved = loader.failed_defines();
   passes::settings(ctx);
-  c.unknown_defines = ctx.unknown_defines;
+  c.unknown_defines = cpfg ? cpfg_file.unknown_defines : ctx.unknown_defines;
   passes::modules(ctx);
   passes::names(ctx);
   passes::probabilities(ctx);
@@ -181,6 +213,10 @@ ParsedSource parse(const std::string& path, Text text, const CompileOptions& opt
   ParsedSource p;
   if (!text.text) {
     p.unreadable = text.error;
+    return p;
+  }
+  if (is_cpfg(path, options.dialect)) {
+    p.file = read_cpfg(path, std::move(*text.text), p.sources, p.diagnostics, options).file;
     return p;
   }
   Loader loader(p.sources, p.diagnostics, options);
@@ -208,6 +244,12 @@ ParsedSource parse_file(const std::string& path, const CompileOptions& options) 
 ParsedSource parse_source(const std::string& name, std::string text,
                           const CompileOptions& options) {
   return parse(name, Text{std::move(text), {}}, options);
+}
+
+bool is_cpfg(const std::string& path, Dialect dialect) {
+  if (dialect != Dialect::Auto) return dialect == Dialect::Cpfg;
+  std::string e = fs::path(path).extension().string();
+  return e == ".l" || e == ".L";
 }
 
 std::vector<std::string> default_library_paths() {

@@ -53,7 +53,7 @@ class ModuleCheck {
                               ir::kQueryArity, arity));
       return;
     }
-    if (ir::is_turtle_name(name)) return;
+    if (ir::is_turtle_name(name) || ctx_.cpfg) return;
     auto [it, inserted] = ctx_.arities.emplace(name, Context::Arity{arity, span, false});
     if (inserted || it->second.arity == arity) return;
     ctx_.diagnostics.error(

@@ -26,6 +26,10 @@ struct Context {
   Diagnostics& diagnostics;
   const CompileOptions& options;
 
+  // cpfg's files: a module name may be used with different numbers of parameters, each
+  // count its own module.
+  bool cpfg = false;
+
   // load: the statements of the file with includes expanded in place (each file once).
   std::vector<const ast::Statement*> statements;
   bool syntax_errors = false;  // some statements did not parse and are missing

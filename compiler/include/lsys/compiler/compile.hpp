@@ -20,12 +20,18 @@ namespace lsys {
 // The library folder that ships with lsys (stdlib/), from LSYS_STDLIB or the build.
 std::vector<std::string> default_library_paths();
 
+// The language of a source: .lsys, or cpfg's .l files (read as cpfg reads them and lowered to
+// the same program). Auto reads files named *.l as cpfg.
+enum class Dialect : std::uint8_t { Auto, Lsys, Cpfg };
+bool is_cpfg(const std::string& path, Dialect dialect);
+
 struct CompileOptions {
   std::vector<std::pair<std::string, double>> defines;  // -D NAME=VALUE
   std::optional<std::uint32_t> derivation_length;       // -n
   std::optional<std::uint64_t> seed;                    // --seed
   // Searched by include after the including file's folder.
   std::vector<std::string> library_paths = default_library_paths();
+  Dialect dialect = Dialect::Auto;
 };
 
 struct Compilation {
@@ -45,7 +51,7 @@ struct ParsedSource {
   SourceSet sources;
   Diagnostics diagnostics;
   ast::File file;
-  DeclaredNames names;  // declared in the file and in what it includes
+  DeclaredNames names;     // declared in the file and in what it includes
   std::string unreadable;  // as Compilation::unreadable
 };
 ParsedSource parse_file(const std::string& path, const CompileOptions& options = {});

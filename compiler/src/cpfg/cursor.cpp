@@ -1,0 +1,344 @@
+#include "cursor.hpp"
+
+#include <cctype>
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+namespace lsys::cpfg {
+
+namespace {
+
+// As the .lsys builder's bound: no pass recurses deeper than this over an expression.
+constexpr int kMaxDepth = 1000;
+
+bool alpha(char c) {
+  return std::isalpha(static_cast<unsigned char>(c)) != 0;
+}
+bool digit(char c) {
+  return std::isdigit(static_cast<unsigned char>(c)) != 0;
+}
+bool word_char(char c) {
+  return alpha(c) || digit(c) || c == '_';
+}
+
+// What cpfg reads in a module string as something other than a module.
+bool module_char(char c) {
+  return c != '\0' && c != '<' && c != '>' && c != ':' && c != '*' && c != ' ' && c != '\t' &&
+         c != '\n' && c != '\r' && c != '(' && c != ')';
+}
+
+// cpfg's turtle reads `@` and a function letter as one command, and a second letter after
+// these function letters when the first carries no parameters (`@Gs`, `@Tf`, `@PS`).
+bool takes_sub_letter(char c) {
+  return std::string_view("PTGmDb").find(c) != std::string_view::npos;
+}
+
+ast::Expr number(double v, Span at) {
+  return ast::Expr::make_number(v, at);
+}
+
+ast::Expr op(std::string name, ast::Expr a, ast::Expr b, Span at) {
+  ast::Expr e = ast::Expr::make_binary(std::move(name), std::move(a), std::move(b));
+  e.span = at;
+  return e;
+}
+
+ast::Expr call_of(std::string name, std::vector<ast::Expr> args, Span at) {
+  ast::Expr e;
+  e.kind = ast::Expr::Kind::Call;
+  e.text = std::move(name);
+  e.span = at;
+  e.args = std::move(args);
+  return e;
+}
+
+// Degrees to radians and back, as cpfg's trigonometry works in degrees.
+ast::Expr radians(ast::Expr x, Span at) {
+  return op("*", std::move(x), op("/", ast::Expr::make_variable("pi", at), number(180, at), at),
+            at);
+}
+
+// cpfg's functions that lsys does not evaluate yet, with what they need.
+constexpr std::string_view kUnsupported[] = {"func",
+                                             "tfunc",
+                                             "curveX",
+                                             "curveY",
+                                             "curveZ",
+                                             "curveGAL",
+                                             "srand",
+                                             "bran",
+                                             "biran",
+                                             "printf",
+                                             "fprintf",
+                                             "fopen",
+                                             "fclose",
+                                             "fflush",
+                                             "fscanf",
+                                             "inblob",
+                                             "stop",
+                                             "play",
+                                             "Display",
+                                             "SetDerivationLength",
+                                             "GetDerivationLength",
+                                             "vvXmin",
+                                             "vvXmax",
+                                             "vvYmin",
+                                             "vvYmax",
+                                             "vvZmin",
+                                             "vvZmax",
+                                             "vvScale",
+                                             "atan2"};
+
+}  // namespace
+
+Span Cursor::span(std::size_t begin, std::size_t end) const {
+  if (line_.origin.empty()) return Span{};
+  begin = std::min(begin, line_.origin.size() - 1);
+  end = std::min(std::max(end, begin + 1), line_.origin.size());
+  Span s = line_.origin[begin];
+  const Span& last = line_.origin[end - 1];
+  if (last.file == s.file && last.line == s.line && last.column >= s.column)
+    s.length = last.column - s.column + 1;
+  return s;
+}
+
+void Cursor::error(Span at, std::string message) {
+  if (failed_) return;
+  failed_ = true;
+  d_.error(at, std::move(message));
+}
+
+std::optional<std::pair<std::string, Span>> Cursor::module_name() {
+  skip_blanks();
+  const std::size_t b = pos_;
+  const char c = peek();
+  if (!module_char(c) || rest().substr(0, 3) == "-->" || rest().substr(0, 3) == "-o>")
+    return std::nullopt;
+  std::size_t n = 1;
+  if (c == '@' && module_char(peek(1))) {
+    n = 2;
+    if (takes_sub_letter(peek(1)) && alpha(peek(2))) n = 3;
+  } else if ((c == '?' || c == '~') && alpha(peek(1))) {
+    n = 2;
+  }
+  pos_ += n;
+  return std::pair{line_.text.substr(b, n), span(b, b + n)};
+}
+
+std::optional<ast::Module> Cursor::module() {
+  auto name = module_name();
+  if (!name) return std::nullopt;
+  ast::Module m{std::move(name->first), name->second, {}};
+  skip_blanks();
+  if (peek() != '(') return m;
+  ++pos_;
+  if (eat(")")) {
+    error(m.span, fmt::format("'{}()': cpfg needs a parameter inside the parentheses", m.name));
+    return m;
+  }
+  do {
+    m.args.push_back(expression("a parameter"));
+  } while (!failed_ && eat(","));
+  if (!failed_ && !eat(")")) error(here(), "expected ',' or ')' after a parameter");
+  return m;
+}
+
+std::optional<ast::Pattern> Cursor::pattern() {
+  auto name = module_name();
+  if (!name) return std::nullopt;
+  ast::Pattern p{std::move(name->first), name->second, {}};
+  skip_blanks();
+  if (peek() != '(') return p;
+  ++pos_;
+  do {
+    skip_blanks();
+    const std::size_t b = pos_;
+    while (word_char(peek())) ++pos_;
+    if (pos_ == b || !alpha(line_.text[b])) {
+      error(here(), "expected a parameter name");
+      return p;
+    }
+    p.formals.push_back(ast::Formal{line_.text.substr(b, pos_ - b), span(b, pos_)});
+  } while (eat(","));
+  if (!eat(")")) error(here(), "expected ',' or ')' after a parameter name");
+  return p;
+}
+
+ast::Expr Cursor::expression(std::string_view what) {
+  skip_blanks();
+  if (pos_ >= line_.text.size() || looking_at("-->")) {
+    error(here(), fmt::format("expected {}", what));
+    return number(0, here());
+  }
+  depth_ = 0;
+  return ternary();
+}
+
+ast::Expr Cursor::ternary() {
+  ast::Expr c = binary(0);
+  if (failed_ || !eat("?")) return c;
+  ast::Expr a = ternary();
+  if (!failed_ && !eat(":")) error(here(), "expected ':' of '?:'");
+  ast::Expr b = ternary();
+  ast::Expr e;
+  e.kind = ast::Expr::Kind::Conditional;
+  e.span = c.span;
+  e.args = {std::move(c), std::move(a), std::move(b)};
+  return e;
+}
+
+ast::Expr Cursor::binary(int level) {
+  // cpfg's levels from `||` to `* / %`; `<>` is its other spelling of `!=`.
+  static constexpr std::string_view kLevels[][4] = {
+      {"||"}, {"&&"}, {"==", "!=", "<>"}, {"<=", ">=", "<", ">"}, {"+", "-"}, {"*", "/", "%"}};
+  if (level == static_cast<int>(std::size(kLevels))) return power();
+  ast::Expr lhs = binary(level + 1);
+  while (!failed_) {
+    std::string_view found;
+    skip_blanks();
+    for (std::string_view candidate : kLevels[level]) {
+      if (candidate.empty() || !looking_at(candidate)) continue;
+      // An arrow ends the expression: "-->" is not minus.
+      if (candidate == "-" && (rest().substr(0, 3) == "-->" || rest().substr(0, 3) == "-o>"))
+        continue;
+      if (candidate == "<" && peek(1) == '>') continue;
+      found = candidate;
+      break;
+    }
+    if (found.empty()) break;
+    const Span at = here();
+    pos_ += found.size();
+    if (++depth_ > kMaxDepth) {
+      error(at, fmt::format("expression too long (more than {} operators)", kMaxDepth));
+      break;
+    }
+    ast::Expr rhs = binary(level + 1);
+    lhs = op(found == "<>" ? "!=" : std::string(found), std::move(lhs), std::move(rhs), at);
+  }
+  return lhs;
+}
+
+// `^` is power, left-associative, and binds less tightly than unary minus: -2^2 is 4.
+ast::Expr Cursor::power() {
+  ast::Expr lhs = unary();
+  while (!failed_ && eat("^")) {
+    const Span at = span(pos_ - 1, pos_);
+    if (++depth_ > kMaxDepth) {
+      error(at, fmt::format("expression too long (more than {} operators)", kMaxDepth));
+      break;
+    }
+    lhs = op("^", std::move(lhs), unary(), at);
+  }
+  return lhs;
+}
+
+ast::Expr Cursor::unary() {
+  skip_blanks();
+  const char c = peek();
+  if ((c == '-' && rest().substr(0, 3) != "-->") || (c == '!' && peek(1) != '=')) {
+    const Span at = here();
+    ++pos_;
+    if (++depth_ > kMaxDepth) {
+      error(at, fmt::format("expression nested too deeply (more than {} levels)", kMaxDepth));
+      return number(0, at);
+    }
+    ast::Expr e;
+    e.kind = ast::Expr::Kind::Unary;
+    e.text.assign(1, c);
+    e.span = at;
+    e.args.push_back(unary());
+    return e;
+  }
+  return primary();
+}
+
+ast::Expr Cursor::primary() {
+  skip_blanks();
+  const std::size_t b = pos_;
+  const char c = peek();
+  if (digit(c) || (c == '.' && digit(peek(1)))) {
+    while (digit(peek())) ++pos_;
+    if (peek() == '.') {
+      ++pos_;
+      while (digit(peek())) ++pos_;
+    }
+    if ((peek() == 'e' || peek() == 'E') &&
+        (digit(peek(1)) || ((peek(1) == '+' || peek(1) == '-') && digit(peek(2))))) {
+      pos_ += 2;
+      while (digit(peek())) ++pos_;
+    }
+    ast::Expr e =
+        number(std::strtod(line_.text.substr(b, pos_ - b).c_str(), nullptr), span(b, pos_));
+    e.text = line_.text.substr(b, pos_ - b);
+    return e;
+  }
+  if (c == '(') {
+    ++pos_;
+    if (++depth_ > kMaxDepth) {
+      error(here(), fmt::format("expression nested too deeply (more than {} levels)", kMaxDepth));
+      return number(0, here());
+    }
+    ast::Expr e = ternary();
+    if (!failed_ && !eat(")")) error(here(), "expected ')'");
+    return e;
+  }
+  if (c == '"') {
+    error(here(),
+          "strings are read only by cpfg's printf and file functions, which lsys does "
+          "not run yet");
+    return number(0, here());
+  }
+  if (alpha(c)) {
+    while (word_char(peek())) ++pos_;
+    std::string name = line_.text.substr(b, pos_ - b);
+    const Span at = span(b, pos_);
+    if (peek() == '[') {
+      error(at, fmt::format("'{}[...]': cpfg's arrays are not supported yet", name));
+      return number(0, at);
+    }
+    if (peek() != '(') return ast::Expr::make_variable(std::move(name), at);
+    ++pos_;
+    std::vector<ast::Expr> args;
+    if (!eat(")")) {
+      do {
+        args.push_back(ternary());
+      } while (!failed_ && eat(","));
+      if (!failed_ && !eat(")")) error(here(), "expected ',' or ')' after an argument");
+    }
+    return call(std::move(name), at, std::move(args));
+  }
+  error(here(), c == '\0' ? std::string("the expression ends early")
+                          : fmt::format("unexpected '{}' in an expression", c));
+  return number(0, here());
+}
+
+ast::Expr Cursor::call(std::string name, Span at, std::vector<ast::Expr> args) {
+  for (std::string_view u : kUnsupported)
+    if (name == u) {
+      error(at, fmt::format("cpfg's function '{}' is not supported yet", name));
+      return number(0, at);
+    }
+  const bool one = args.size() == 1;
+  if (one && (name == "sin" || name == "cos" || name == "tan"))
+    return call_of(name, {radians(std::move(args[0]), at)}, at);
+  if (one && (name == "asin" || name == "acos" || name == "atan"))
+    return op("*", call_of(name, std::move(args), at),
+              op("/", number(180, at), ast::Expr::make_variable("pi", at), at), at);
+  if (one && name == "fabs") return call_of("abs", std::move(args), at);
+  // cpfg's trunc rounds: floor(x + 0.5).
+  if (one && name == "trunc")
+    return call_of("floor", {op("+", std::move(args[0]), number(0.5, at), at)}, at);
+  if (one && name == "sign") {
+    ast::Expr x = args[0];
+    return op("-", op(">", std::move(x), number(0, at), at),
+              op("<", std::move(args[0]), number(0, at), at), at);
+  }
+  // ran(a) is uniform in [0, a), nran(mean, deviation) normal: lsys's own generator draws
+  // them (not cpfg's sequence).
+  if (one && name == "ran") return call_of("rand", {number(0, at), std::move(args[0])}, at);
+  if (args.size() == 2 && name == "nran") return call_of("nrand", std::move(args), at);
+  return call_of(std::move(name), std::move(args), at);
+}
+
+}  // namespace lsys::cpfg

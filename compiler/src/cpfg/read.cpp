@@ -1,0 +1,425 @@
+#include "read.hpp"
+
+#include <fmt/format.h>
+
+#include "cursor.hpp"
+
+namespace lsys::cpfg {
+
+namespace {
+
+bool blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
+}
+
+std::string_view trimmed(std::string_view s) {
+  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+// The keywords after which cpfg reads modules, not an expression: their colon does not start
+// one.
+bool symbol_keyword(std::string_view word) {
+  for (std::string_view k :
+       {"axiom", "Axiom", "ignore", "Ignore", "consider", "Consider", "lsystem", "Lsystem"})
+    if (word == k) return true;
+  return false;
+}
+
+// A keyword at the start of a line, as cpfg's scanner spells it: the first letter of each word
+// in either case, an optional single space between two words where cpfg allows one.
+struct Keyword {
+  std::string_view words;  // lower case, words separated by ' '
+  bool space_optional;     // the space between the words may be left out
+  bool colon;              // a ':' must follow (else it may)
+};
+
+constexpr Keyword kDerivationLength{"derivation length", true, true};
+constexpr Keyword kMaximumDepth{"maximum depth", false, true};
+constexpr Keyword kStartEach{"start each", true, true};
+constexpr Keyword kEndEach{"end each", true, true};
+constexpr Keyword kRing{"ring lsystem", false, false};
+
+// The length of `k` at the start of `s`, or 0.
+std::size_t keyword_length(std::string_view s, const Keyword& k) {
+  std::size_t i = 0, w = 0;
+  bool word_start = true;
+  while (w < k.words.size()) {
+    const char want = k.words[w];
+    if (want == ' ') {
+      if (i < s.size() && s[i] == ' ')
+        ++i;
+      else if (!k.space_optional)
+        return 0;
+      ++w;
+      word_start = true;
+      continue;
+    }
+    if (i >= s.size()) return 0;
+    const char got = s[i];
+    const bool same = got == want || (word_start && got == want - 'a' + 'A');
+    if (!same) return 0;
+    ++i;
+    ++w;
+    word_start = false;
+  }
+  if (k.colon) return i < s.size() && s[i] == ':' ? i + 1 : 0;
+  if (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_')) return 0;
+  return i;
+}
+
+std::size_t word_keyword(std::string_view s, std::string_view lower, bool colon) {
+  return keyword_length(s, Keyword{lower, false, colon});
+}
+
+class Reader {
+ public:
+  explicit Reader(Diagnostics& d) : d_(d) {}
+
+  void line(const MappedText& text) {
+    const std::string_view t = text.text;
+    std::size_t first = 0;
+    while (first < t.size() && blank(t[first])) ++first;
+    if (first == t.size()) return;
+    Cursor c(text, d_);
+    c.advance(first);
+    const Span at = c.here();
+    const std::string_view s = t.substr(first);
+    if (ended_) return after_end(c, s, at);
+    if (!named_) {
+      const std::size_t n = std::max(word_keyword(s, "lsystem", true), std::size_t{0});
+      if (n == 0) {
+        error_once(at, "a cpfg file starts with 'Lsystem: NAME'");
+        return;
+      }
+      named_ = true;
+      std::string name(trimmed(s.substr(n)));
+      bool plain = !name.empty();
+      for (char ch : name)
+        plain = plain && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
+      if (plain) add(ast::LsystemName{name}, at);
+      return;
+    }
+    if (std::size_t n = word_keyword(s, "endlsystem", false); n > 0) {
+      ended_ = true;
+      add(ast::EndLsystem{}, at);
+      return;
+    }
+    if (header(c, s, at)) return;
+    if (section(c, s, at)) return;
+    if (!axiom_) {
+      d_.error(at,
+               "expected 'Axiom:' before the productions (cpfg reads the header up to the "
+               "axiom)");
+      return;
+    }
+    production(c, at);
+  }
+
+  void finish(const MappedText& text) {
+    Span end = text.origin.empty() ? Span{} : text.origin.back();
+    if (!named_) {
+      error_once(end, "a cpfg file starts with 'Lsystem: NAME'");
+    } else if (!axiom_) {
+      d_.error(end, "the L-system has no 'Axiom:'");
+    } else if (!ended_) {
+      d_.error(end, "the L-system has no 'endlsystem'");
+    }
+  }
+
+  ast::File file() && { return std::move(file_); }
+
+ private:
+  template <typename Body>
+  void add(Body body, Span at) {
+    file_.statements.push_back(ast::Statement{std::move(body), at, {}, {}});
+  }
+
+  void error_once(Span at, std::string message) {
+    if (reported_start_) return;
+    reported_start_ = true;
+    d_.error(at, std::move(message));
+  }
+
+  void after_end(Cursor& c, std::string_view s, Span at) {
+    (void)c;
+    if (word_keyword(s, "lsystem", true) > 0) {
+      if (!reported_sub_)
+        d_.error(at, "a second L-system in the file (cpfg's sub-L-systems) is not supported yet");
+      reported_sub_ = true;
+      return;
+    }
+    if (!reported_sub_) d_.error(at, "text after 'endlsystem'");
+    reported_sub_ = true;
+  }
+
+  // Header statements (before the axiom); true when the line is one.
+  bool header(Cursor& c, std::string_view s, Span at) {
+    if (std::size_t n = keyword_length(s, kDerivationLength); n > 0) {
+      c.advance(n);
+      ast::Expr e = c.expression("the derivation length");
+      if (end_of_line(c)) add(ast::DerivationLength{std::move(e)}, at);
+      return true;
+    }
+    if (std::size_t n = word_keyword(s, "seed", true); n > 0) {
+      c.advance(n);
+      ast::Expr e = c.expression("a seed");
+      if (!end_of_line(c)) return true;
+      if (section_ == ast::Section::Interpretation) {
+        d_.warning(at,
+                   "the homomorphism's own seed is ignored: lsys draws every random value "
+                   "from the L-system's seed");
+        return true;
+      }
+      stochastic_ = true;
+      add(ast::Seed{std::move(e)}, at);
+      return true;
+    }
+    if (std::size_t n = keyword_length(s, kMaximumDepth); n > 0) {
+      if (section_ == ast::Section::Productions) {
+        d_.error(at, "'maximum depth:' belongs right after 'homomorphism' or 'decomposition'");
+        return true;
+      }
+      c.advance(n);
+      ast::Expr e = c.expression("a maximum depth");
+      if (end_of_line(c)) add(ast::MaximumDepth{std::move(e)}, at);
+      return true;
+    }
+    const bool consider = word_keyword(s, "consider", true) > 0;
+    if (std::size_t n =
+            std::max(word_keyword(s, "ignore", true), word_keyword(s, "consider", true));
+        n > 0) {
+      c.advance(n);
+      ast::SymbolList list;
+      list.consider = consider;
+      while (!c.at_end()) {
+        std::optional<ast::Pattern> p = c.pattern();
+        if (!p || !p->formals.empty()) {
+          c.error(c.here(), fmt::format("'{}' cannot be listed in '{}:'", c.peek(),
+                                        consider ? "consider" : "ignore"));
+          return true;
+        }
+        // Brackets are never ignored when matching: listing them changes nothing.
+        if (p->name != "[" && p->name != "]") list.symbols.push_back(std::move(*p));
+      }
+      add(std::move(list), at);
+      return true;
+    }
+    if (std::size_t n = word_keyword(s, "axiom", true); n > 0) {
+      if (axiom_) {
+        d_.error(at, "a second 'Axiom:'");
+        return true;
+      }
+      axiom_ = true;
+      c.advance(n);
+      ast::Axiom a;
+      while (!c.failed() && !c.at_end()) {
+        std::optional<ast::Module> m = c.module();
+        if (!m) {
+          c.error(c.here(), fmt::format("'{}' cannot be a module of the axiom", c.peek()));
+          break;
+        }
+        a.modules.push_back(std::move(*m));
+      }
+      if (!c.failed() && a.modules.empty()) c.error(at, "the axiom is empty");
+      if (!c.failed()) add(std::move(a), at);
+      return true;
+    }
+    for (const Keyword& k : {kStartEach, kEndEach}) {
+      if (keyword_length(s, k) > 0) return blocks(at, k.words);
+    }
+    for (std::string_view word : {"start", "end", "define"})
+      if (word_keyword(s, word, true) > 0) return blocks(at, word);
+    if (keyword_length(s, kRing) > 0) {
+      d_.error(at, "'ring lsystem' (contexts that wrap around the string) is not supported yet");
+      return true;
+    }
+    return false;
+  }
+
+  bool blocks(Span at, std::string_view what) {
+    d_.error(at, fmt::format("cpfg's statement blocks ('{}:') and global variables are not "
+                             "supported yet",
+                             what));
+    return true;
+  }
+
+  // `homomorphism` and `decomposition` lines; true when the line is one.
+  bool section(Cursor& c, std::string_view s, Span at) {
+    ast::Section which;
+    std::size_t n = word_keyword(s, "homomorphism", false);
+    if (n > 0) {
+      which = ast::Section::Interpretation;
+    } else if ((n = word_keyword(s, "decomposition", false)) > 0) {
+      which = ast::Section::Decomposition;
+    } else {
+      return false;
+    }
+    c.advance(n);
+    c.eat(":");
+    if (!c.eat("no warnings")) c.eat("warnings");
+    if (!c.at_end()) {
+      c.error(c.here(), "expected the end of the line (or 'warnings', 'no warnings')");
+      return true;
+    }
+    if (!axiom_) {
+      d_.error(at, "expected 'Axiom:' before this section");
+      return true;
+    }
+    if (which == ast::Section::Decomposition && section_ == ast::Section::Interpretation) {
+      d_.error(at, "cpfg needs the decomposition before the homomorphism");
+      return true;
+    }
+    section_ = which;
+    add(ast::SectionStart{which}, at);
+    return true;
+  }
+
+  bool end_of_line(Cursor& c) {
+    if (!c.failed() && !c.at_end()) c.error(c.here(), fmt::format("unexpected '{}'", c.peek()));
+    return !c.failed();
+  }
+
+  // Formal modules up to `<`, `>`, `:` or the arrow; `*` is none.
+  std::vector<ast::Pattern> patterns(Cursor& c) {
+    std::vector<ast::Pattern> out;
+    if (c.eat("*")) return out;
+    while (!c.failed()) {
+      std::optional<ast::Pattern> p = c.pattern();
+      if (!p) break;
+      out.push_back(std::move(*p));
+    }
+    return out;
+  }
+
+  void production(Cursor& c, Span at) {
+    ast::Production p;
+    std::vector<ast::Pattern> first = patterns(c);
+    std::vector<ast::Pattern> strict = first;
+    if (!c.failed() && c.eat("<")) {
+      p.left = std::move(first);
+      strict = patterns(c);
+    }
+    if (!c.failed() && c.eat(">")) p.right = patterns(c);
+    if (!c.failed() && c.eat(":")) {
+      if (c.looking_at("{")) return unsupported_block(c);
+      if (!c.eat("*")) p.condition = c.expression("a condition");
+      if (!c.failed() && c.looking_at("{")) return unsupported_block(c);
+    }
+    if (c.failed()) return;
+    if (c.looking_at("-o>")) {
+      c.error(c.here(), "cpfg's object productions ('-o>') are not supported yet");
+      return;
+    }
+    if (!c.eat("-->")) {
+      c.error(c.here(), c.at_end() ? std::string("expected '-->' in this production")
+                                   : fmt::format("unexpected '{}' in a predecessor (expected "
+                                                 "'<', '>', ':' or '-->')",
+                                                 c.peek()));
+      return;
+    }
+    if (strict.empty()) {
+      c.error(at, "the production has no predecessor");
+      return;
+    }
+    if (strict.size() > 1) {
+      std::string text;
+      for (const ast::Pattern& m : strict) text += m.name;
+      c.error(strict[1].span, fmt::format("a predecessor of several modules ('{}') is not "
+                                          "supported yet",
+                                          text));
+      return;
+    }
+    p.predecessor = std::move(strict.front());
+    if (!c.eat("*")) {
+      while (!c.failed()) {
+        std::optional<ast::Module> m = c.module();
+        if (!m) break;
+        p.successor.push_back(std::move(*m));
+      }
+    }
+    if (!c.failed() && c.eat(":")) {
+      const Span prob_at = c.here();
+      ast::Expr e = c.expression("a probability");
+      if (!stochastic_ || section_ != ast::Section::Productions) {
+        d_.warning(prob_at, section_ != ast::Section::Productions
+                                ? "cpfg ignores probabilities in this section"
+                                : "cpfg ignores a probability in an L-system without 'Seed:' "
+                                  "(only 'Seed:' makes it stochastic)");
+      } else {
+        p.probability = std::move(e);
+      }
+    }
+    if (!end_of_line(c)) return;
+    // In a stochastic L-system cpfg gives a production without a probability the weight 1.
+    if (stochastic_ && section_ == ast::Section::Productions && !p.probability)
+      p.probability = ast::Expr::make_number(1, at);
+    add(std::move(p), at);
+  }
+
+  void unsupported_block(Cursor& c) {
+    c.error(c.here(),
+            "cpfg's statement blocks ('{ ... }' around a condition) are not supported "
+            "yet");
+  }
+
+  Diagnostics& d_;
+  ast::File file_;
+  ast::Section section_ = ast::Section::Productions;
+  bool named_ = false, axiom_ = false, ended_ = false, stochastic_ = false;
+  bool reported_start_ = false, reported_sub_ = false;
+};
+
+}  // namespace
+
+std::vector<MappedText> logical_lines(const MappedText& text) {
+  std::vector<MappedText> lines(1);
+  bool expression = false;
+  int nesting = 0, block = 0;
+  const std::string& t = text.text;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    MappedText& line = lines.back();
+    if (c == '\n') {
+      if (block > 0 || (i + 1 < t.size() && t[i + 1] == '\t')) {
+        line.append(' ', text.origin[i]);
+        continue;
+      }
+      lines.emplace_back();
+      expression = false;
+      nesting = 0;
+      continue;
+    }
+    line.append(c, text.origin[i]);
+    if (!expression) {
+      if (c == '(') {
+        expression = true;
+        nesting = 1;
+      } else if (c == ':' && !symbol_keyword(trimmed(
+                                 std::string_view(line.text).substr(0, line.text.size() - 1)))) {
+        expression = true;
+        nesting = 1;
+      }
+      continue;
+    }
+    if (c == '(') ++nesting;
+    if (c == ')' && --nesting == 0) expression = false;
+    if (c == '{') ++block;
+    if (c == '}' && block > 0) --block;
+    if (c == '>' && line.text.size() >= 3 &&
+        (line.text.compare(line.text.size() - 3, 3, "-->") == 0 ||
+         line.text.compare(line.text.size() - 3, 3, "-o>") == 0))
+      expression = false;
+  }
+  return lines;
+}
+
+ast::File read(const MappedText& text, Diagnostics& diagnostics) {
+  Reader reader(diagnostics);
+  for (const MappedText& line : logical_lines(text)) reader.line(line);
+  reader.finish(text);
+  return std::move(reader).file();
+}
+
+}  // namespace lsys::cpfg
