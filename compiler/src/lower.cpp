@@ -56,6 +56,14 @@ class Lowering {
     p_.name = ctx_.name;
     p_.derivation_length = ctx_.derivation_length;
     p_.seed = ctx_.seed;
+    if (ctx_.cpfg) {
+      // Run headless, cpfg never seeds its generator: 'Seed:' only makes the L-system
+      // stochastic. --seed seeds it as cpfg's window does.
+      p_.cpfg = true;
+      p_.seed = ctx_.options.seed.value_or(0);
+      for (const ast::Statement* st : ctx_.statements)
+        p_.stochastic = p_.stochastic || std::holds_alternative<ast::Seed>(st->body);
+    }
     p_.angle = ctx_.angle;
     p_.tables = ctx_.table_values;
     p_.table_names = ctx_.table_names;
@@ -92,7 +100,7 @@ class Lowering {
       for (const ast::Pattern& s : list->symbols) named.insert(s.name);
       for (ir::SymbolId s = 0; s < p_.symbols.size(); ++s) {
         const std::string& n = p_.symbols[s].name;
-        if (s == p_.left_bracket || s == p_.right_bracket) continue;
+        if (!ctx_.cpfg && (s == p_.left_bracket || s == p_.right_bracket)) continue;
         p_.skipped_in_context[s] = (named.count(n) != 0) != list->consider;
       }
     }
@@ -113,6 +121,7 @@ class Lowering {
     bind(p.left, &r.left);
     r.predecessor = symbol(p.predecessor.name, p.predecessor.formals.size());
     bind({p.predecessor}, nullptr);
+    bind(p.predecessor_rest, &r.predecessor_rest);
     bind(p.right, &r.right);
     if (p.condition) {
       if (constant(*p.condition, slots)) {

@@ -98,6 +98,7 @@ class ModuleCheck {
                              fmt::format("'{}' cannot be rewritten", p.predecessor.name));
     else
       use(p.predecessor.name, p.predecessor.formals.size(), p.predecessor.span);
+    patterns(p.predecessor_rest);
     patterns(p.right);
     sequence(p.successor);
   }

@@ -70,6 +70,7 @@ void names(Context& ctx) {
     Formals formals;
     collect(p.left, formals, ctx);
     collect({p.predecessor}, formals, ctx);
+    collect(p.predecessor_rest, formals, ctx);
     collect(p.right, formals, ctx);
     if (p.condition) check(*p.condition, formals, ctx);
     if (p.probability) check(*p.probability, formals, ctx);

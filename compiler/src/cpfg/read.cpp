@@ -200,8 +200,7 @@ class Reader {
                                         consider ? "consider" : "ignore"));
           return true;
         }
-        // Brackets are never ignored when matching: listing them changes nothing.
-        if (p->name != "[" && p->name != "]") list.symbols.push_back(std::move(*p));
+        list.symbols.push_back(std::move(*p));
       }
       add(std::move(list), at);
       return true;
@@ -323,15 +322,9 @@ class Reader {
       c.error(at, "the production has no predecessor");
       return;
     }
-    if (strict.size() > 1) {
-      std::string text;
-      for (const ast::Pattern& m : strict) text += m.name;
-      c.error(strict[1].span, fmt::format("a predecessor of several modules ('{}') is not "
-                                          "supported yet",
-                                          text));
-      return;
-    }
     p.predecessor = std::move(strict.front());
+    p.predecessor_rest.assign(std::make_move_iterator(strict.begin() + 1),
+                              std::make_move_iterator(strict.end()));
     if (!c.eat("*")) {
       while (!c.failed()) {
         std::optional<ast::Module> m = c.module();

@@ -7,6 +7,7 @@
 #include <sys/mman.h>
 #endif
 
+#include "cpfg.hpp"
 #include "lsys/core/limits.hpp"
 #include "rewriter.hpp"
 
@@ -124,6 +125,7 @@ bool narrow(const ir::Program& p) {
 
 String interpret_marked(const ir::Program& p, const String& string, const Options& o,
                         std::vector<std::uint64_t>* marks) {
+  if (p.cpfg) return interpret_cpfg(p, string, o, marks);
   auto go = [&](const auto& s) {
     using Sym = typename std::decay_t<decltype(s)>::value_type;
     Rewriter<Sym> rw(p, p.interpretation);
@@ -165,6 +167,7 @@ std::uint64_t default_max_modules() {
 Result derive(const ir::Program& p, const Options& o) {
   if (p.symbols.size() > 65536)
     throw DerivationError("the grammar has more than 65536 distinct modules");
+  if (p.cpfg) return derive_cpfg(p, o);
   return narrow(p) ? run<std::uint8_t>(p, o) : run<std::uint16_t>(p, o);
 }
 

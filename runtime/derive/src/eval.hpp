@@ -13,9 +13,18 @@ namespace lsys::derive {
 
 inline constexpr std::uint32_t kMaxStack = 256;
 
-// Throws DerivationError on a table index out of range.
-inline double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals,
-                       core::Random* random) {
+// cpfg's `%`: C's remainder of the operands truncated to integers (its sign the left one's).
+inline double cpfg_remainder(double a, double b) {
+  const double ta = std::trunc(a), tb = std::trunc(b);
+  if (tb == 0) throw DerivationError(fmt::format("{} % {}: a remainder of division by 0", a, b));
+  return std::fmod(ta, tb);
+}
+
+// Throws DerivationError on a table index out of range. `Random` gives uniform() and
+// normal() draws. With kCpfg, division and remainder are cpfg's: a division by 0 divides by 1,
+// and `%` is the remainder of the operands truncated to integers.
+template <bool kCpfg = false, typename Random = core::Random>
+double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, Random* random) {
   std::array<double, kMaxStack> stack;
   std::uint32_t sp = 0;
   const ir::Instr* code = p.code.data();
@@ -37,8 +46,8 @@ inline double evaluate(const ir::Program& p, const ir::Expr& x, const double* fo
         LSYS_BINARY(Add, a + b)
         LSYS_BINARY(Sub, a - b)
         LSYS_BINARY(Mul, a * b)
-        LSYS_BINARY(Div, a / b)
-        LSYS_BINARY(Mod, std::fmod(a, b))
+        LSYS_BINARY(Div, (kCpfg && b == 0) ? a : a / b)
+        LSYS_BINARY(Mod, kCpfg ? cpfg_remainder(a, b) : std::fmod(a, b))
         LSYS_BINARY(Pow, std::pow(a, b))
         LSYS_BINARY(Lt, a < b)
         LSYS_BINARY(Le, a <= b)

@@ -52,6 +52,9 @@ enum class Section : std::uint8_t { Productions, Interpretation, Decomposition }
 struct Production {
   std::vector<Pattern> left;
   Pattern predecessor;
+  // cpfg's predecessors of several modules: the modules after the first, which the
+  // production consumes with it (.lsys has none).
+  std::vector<Pattern> predecessor_rest;
   std::vector<Pattern> right;
   std::optional<Expr> condition;
   std::vector<Module> successor;

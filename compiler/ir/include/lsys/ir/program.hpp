@@ -108,9 +108,12 @@ struct SuccessorModule {
 
 struct Rule {
   SymbolId predecessor = kNoSymbol;
+  // A cpfg predecessor of several modules: the modules after the first (empty in .lsys).
+  std::vector<SymbolId> predecessor_rest;
   // Left context in source order; right context in source order, may hold '[' and ']'.
   std::vector<SymbolId> left, right;
-  // Formal slots: left context formals first, then the predecessor's, then the right context's,
+  // Formal slots: left context formals first, then the predecessor's (all its modules'), then
+  // the right context's,
   // each in source order.
   std::uint32_t formal_count = 0;
   std::uint32_t condition = kNoExpr;
@@ -148,6 +151,13 @@ struct Program {
   double tropism_strength = 0;
 
   SymbolId left_bracket = kNoSymbol, right_bracket = kNoSymbol, cut = kNoSymbol;
+
+  // A cpfg file, derived as cpfg derives it (runtime/derive/src/cpfg.cpp): left to right, one
+  // module after the other, parameters kept in single precision, cpfg's random sequences;
+  // skipped_in_context may then hold the brackets. `stochastic` (a 'Seed:' line) makes cpfg
+  // draw among the applicable productions at every position of the string.
+  bool cpfg = false;
+  bool stochastic = false;
 
   SymbolId find(const std::string& symbol_name, std::uint32_t arity) const {
     for (SymbolId s = 0; s < symbols.size(); ++s)

@@ -1,0 +1,442 @@
+#include "cpfg.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "eval.hpp"
+
+namespace lsys::derive {
+
+namespace {
+
+constexpr std::uint64_t kMask48 = (std::uint64_t{1} << 48) - 1;
+
+// The 48-bit linear congruential generator of drand48 and erand48.
+struct Rand48 {
+  std::uint64_t x;
+  double next() {
+    x = (0x5DEECE66DULL * x + 0xBULL) & kMask48;
+    return std::ldexp(static_cast<double>(x), -48);
+  }
+};
+
+// cpfg's sequence for ran() and nran(): erand48 from the state srand48(0) leaves, and the polar
+// method with one value kept for the next call. Its flag starts at 10, not 0, so the first
+// nran() returns the mean exactly.
+struct CpfgRandom {
+  Rand48 r{0x330E};
+  int iset = 10;
+  double gset = 0;
+  double uniform() { return r.next(); }
+  double normal() {
+    if (iset != 0) {
+      iset = 0;
+      return gset;
+    }
+    double v1 = 0, v2 = 0, rsq = 0;
+    do {
+      v1 = 2.0 * uniform() - 1.0;
+      v2 = 2.0 * uniform() - 1.0;
+      rsq = v1 * v1 + v2 * v2;
+    } while (rsq >= 1.0 || rsq == 0.0);
+    const double fac = std::sqrt(-2.0 * std::log(rsq) / rsq);
+    gset = v1 * fac;
+    iset = 1;
+    return v2 * fac;
+  }
+};
+
+// A string as the scan reads and writes it: symbols, parameters, and where each module's
+// parameters start (one entry more than the modules).
+struct Modules {
+  std::vector<ir::SymbolId> sym;
+  std::vector<double> par;
+  std::vector<std::uint64_t> at{0};
+
+  std::size_t size() const { return sym.size(); }
+  const double* params(std::size_t i) const { return par.data() + at[i]; }
+  void push(ir::SymbolId s, const double* p, std::uint32_t n) {
+    sym.push_back(s);
+    par.insert(par.end(), p, p + n);
+    at.push_back(par.size());
+  }
+};
+
+Modules from_string(const ir::Program& p, const String& s) {
+  Modules m;
+  s.for_each(
+      p, [&](ir::SymbolId id, const double* params) { m.push(id, params, p.symbols[id].arity); });
+  return m;
+}
+
+template <typename Sym>
+ModuleString<Sym> module_string(const Modules& m) {
+  ModuleString<Sym> s;
+  s.symbols = Buffer<Sym>(m.size());
+  for (std::size_t i = 0; i < m.size(); ++i) s.symbols[i] = static_cast<Sym>(m.sym[i]);
+  s.params = Buffer<double>(m.par.size());
+  std::copy(m.par.begin(), m.par.end(), s.params.data());
+  s.checkpoints = Buffer<std::uint64_t>(m.size() / kCheckpoint + 1);
+  for (std::size_t i = 0; i < m.size(); i += kCheckpoint) s.checkpoints[i / kCheckpoint] = m.at[i];
+  return s;
+}
+
+String to_string(const ir::Program& p, const Modules& m) {
+  return p.symbols.size() <= 256 ? String(module_string<std::uint8_t>(m))
+                                 : String(module_string<std::uint16_t>(m));
+}
+
+// cpfg keeps every parameter of the string as a C float.
+double single(double v) {
+  return static_cast<double>(static_cast<float>(v));
+}
+
+class Scan {
+ public:
+  Scan(const ir::Program& p, const Options& o)
+      : p_(p),
+        o_(o),
+        select_{o.seed == 0 ? 0 : (std::uint64_t{155} << 32) + (o.seed & 0xFFFF)},
+        max_modules_(o.max_modules ? o.max_modules : default_max_modules()) {
+    std::uint32_t most = 0;
+    for (const ir::RuleSet* set : {&p.productions, &p.decomposition, &p.interpretation})
+      for (const ir::Rule& r : set->rules) most = std::max(most, r.formal_count);
+    formals_.resize(most);
+  }
+
+  Modules axiom() {
+    Modules m;
+    std::size_t k = 0;
+    for (ir::SymbolId s : p_.axiom) {
+      const std::uint32_t n = p_.symbols[s].arity;
+      std::vector<double> v(p_.axiom_params.begin() + static_cast<std::ptrdiff_t>(k),
+                            p_.axiom_params.begin() + static_cast<std::ptrdiff_t>(k + n));
+      for (double& x : v) x = single(x);
+      m.push(s, v.data(), n);
+      k += n;
+    }
+    return m;
+  }
+
+  // One derivation step of `in`.
+  Modules step(const Modules& in, std::uint32_t step) {
+    step_ = step;
+    set(in);
+    Modules out;
+    out_ = &out;
+    for (std::size_t i = 0; i < in.size();) {
+      const double draw = p_.stochastic ? select_.next() : 0;
+      std::size_t used = 0;
+      if (const ir::Rule* r = choose(p_.productions, i, draw, used)) {
+        emit_successor(*r, p_.decomposition, 0, i, used);
+        i += used;
+      } else if (decompose_original(i)) {
+        ++i;
+      } else if (in.sym[i] == p_.cut && p_.symbols[in.sym[i]].arity == 0) {
+        i = branch_end(i);
+      } else {
+        out.push(in.sym[i], in.params(i), p_.symbols[in.sym[i]].arity);
+        ++i;
+      }
+      if (out.size() > max_modules_)
+        throw DerivationError(fmt::format(
+            "derivation step {} would make more than {} modules, over the limit (raise it with "
+            "--max-modules)",
+            step, max_modules_));
+    }
+    return out;
+  }
+
+  // The homomorphism of `in`; marks as interpret()'s.
+  Modules interpret(const Modules& in, std::vector<std::uint64_t>* marks) {
+    step_ = o_.steps + 1;
+    set(in);
+    Modules out;
+    out_ = &out;
+    std::size_t next_mark = 0;
+    for (std::size_t i = 0; i < in.size();) {
+      const std::uint64_t start = out.size();
+      std::size_t used = 1;
+      if (const ir::Rule* r = first(p_.interpretation, i, used);
+          r != nullptr && p_.interpretation.maximum_depth > 0) {
+        emit_successor(*r, p_.interpretation, 1, i, used);
+      } else {
+        used = 1;
+        out.push(in.sym[i], in.params(i), p_.symbols[in.sym[i]].arity);
+      }
+      if (marks)
+        while (next_mark < marks->size() && (*marks)[next_mark] < i + used)
+          (*marks)[next_mark++] = start;
+      i += used;
+    }
+    return out;
+  }
+
+ private:
+  void set(const Modules& in) {
+    in_ = &in;
+    // The bracket that matches each bracket of the string, for skipping branches.
+    match_.assign(in.size(), kNone);
+    std::vector<std::size_t> open;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      if (in.sym[i] == p_.left_bracket) open.push_back(i);
+      if (in.sym[i] == p_.right_bracket && !open.empty()) {
+        match_[i] = open.back();
+        match_[open.back()] = i;
+        open.pop_back();
+      }
+    }
+  }
+
+  // Where a cut at i stops: at the ']' that closes its branch, or the end of the string.
+  std::size_t branch_end(std::size_t i) const {
+    int depth = 0;
+    for (std::size_t j = i + 1; j < in_->size(); ++j) {
+      if (in_->sym[j] == p_.left_bracket) ++depth;
+      if (in_->sym[j] == p_.right_bracket && depth-- == 0) return j;
+    }
+    return in_->size();
+  }
+
+  void bind(std::uint32_t slot, std::size_t i) {
+    const std::uint32_t n = p_.symbols[in_->sym[i]].arity;
+    std::copy(in_->params(i), in_->params(i) + n, formals_.begin() + slot);
+  }
+
+  // The strict predecessor of `r` at i (its modules in a row, nothing skipped); the number of
+  // modules it covers, or 0.
+  std::size_t strict(const ir::Rule& r, std::size_t i, std::uint32_t slot) {
+    const std::size_t n = 1 + r.predecessor_rest.size();
+    if (i + n > in_->size() || in_->sym[i] != r.predecessor) return 0;
+    for (std::size_t k = 1; k < n; ++k)
+      if (in_->sym[i + k] != r.predecessor_rest[k - 1]) return 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      bind(slot, i + k);
+      slot += p_.symbols[in_->sym[i + k]].arity;
+    }
+    return n;
+  }
+
+  bool right(const ir::Rule& r, std::size_t j, std::uint32_t slot) {
+    for (ir::SymbolId want : r.right) {
+      for (;;) {
+        if (j >= in_->size()) return false;
+        const ir::SymbolId s = in_->sym[j];
+        if (p_.skipped_in_context[s]) {
+          ++j;
+        } else if (s == p_.left_bracket && want != p_.left_bracket) {
+          if (match_[j] == kNone) return false;
+          j = match_[j] + 1;
+        } else {
+          break;
+        }
+      }
+      if (in_->sym[j] != want) return false;
+      bind(slot, j);
+      slot += p_.symbols[want].arity;
+      ++j;
+    }
+    return true;
+  }
+
+  bool left(const ir::Rule& r, std::size_t i) {
+    std::uint32_t slot = 0;
+    std::vector<std::uint32_t>& slots = left_slots_;
+    slots.clear();
+    for (ir::SymbolId s : r.left) {
+      slots.push_back(slot);
+      slot += p_.symbols[s].arity;
+    }
+    std::size_t j = i;
+    for (std::size_t k = r.left.size(); k-- > 0;) {
+      for (;;) {
+        if (j == 0) return false;
+        const ir::SymbolId s = in_->sym[j - 1];
+        if (s == p_.right_bracket && match_[j - 1] != kNone) {
+          j = match_[j - 1];
+        } else if (s == p_.left_bracket || p_.skipped_in_context[s]) {
+          --j;
+        } else {
+          break;
+        }
+      }
+      if (in_->sym[j - 1] != r.left[k]) return false;
+      bind(slots[k], j - 1);
+      --j;
+    }
+    return true;
+  }
+
+  static std::uint32_t arity_sum(const ir::Program& p, const std::vector<ir::SymbolId>& s) {
+    std::uint32_t n = 0;
+    for (ir::SymbolId x : s) n += p.symbols[x].arity;
+    return n;
+  }
+
+  double eval(const ir::Rule& r, std::uint32_t e) {
+    try {
+      return evaluate<true>(p_, p_.exprs[e], formals_.data(), &random_);
+    } catch (const DerivationError& error) {
+      throw DerivationError(fmt::format("derivation step {}: the production at line {}: {}", step_,
+                                        r.line, error.what()));
+    }
+  }
+
+  // Whether `r` applies at i (its contexts at `left_at` and `right_at` in the old string); its
+  // formals are bound then. `module` is the module to match instead of the string's (a module
+  // being decomposed), or kNone.
+  bool applies(const ir::Rule& r, std::size_t i, std::size_t& used) {
+    const std::uint32_t pred_slot = arity_sum(p_, r.left);
+    used = strict(r, i, pred_slot);
+    if (used == 0) return false;
+    const std::uint32_t right_slot =
+        pred_slot + p_.symbols[r.predecessor].arity + arity_sum(p_, r.predecessor_rest);
+    if (!right(r, i + used, right_slot) || !left(r, i)) return false;
+    return r.condition == ir::kNoExpr || eval(r, r.condition) != 0;
+  }
+
+  const ir::Rule* first(const ir::RuleSet& set, std::size_t i, std::size_t& used) {
+    if (set.rules.empty()) return nullptr;
+    for (std::uint32_t k : set.by_symbol[in_->sym[i]])
+      if (applies(set.rules[k], i, used)) return &set.rules[k];
+    return nullptr;
+  }
+
+  // The production for position i: the first that applies, or one drawn among all that do.
+  const ir::Rule* choose(const ir::RuleSet& set, std::size_t i, double draw, std::size_t& used) {
+    if (!p_.stochastic) return first(set, i, used);
+    candidates_.clear();
+    float total = 0;
+    for (std::uint32_t k : set.by_symbol[in_->sym[i]]) {
+      const ir::Rule& r = set.rules[k];
+      std::size_t n = 0;
+      if (!applies(r, i, n)) continue;
+      const float prob =
+          r.probability == ir::kNoExpr ? 1.0f : static_cast<float>(eval(r, r.probability));
+      total += prob;
+      candidates_.push_back({&r, prob, n, std::vector<double>(formals_)});
+    }
+    auto left = static_cast<float>(static_cast<double>(total) * draw);
+    for (const Candidate& c : candidates_) {
+      left -= c.probability;
+      if (left <= 0) {
+        formals_ = c.formals;
+        used = c.used;
+        return c.rule;
+      }
+    }
+    return nullptr;
+  }
+
+  // Writes the successor of `r` (its formals bound) with `set` applied to each module from
+  // `depth`; the rewritten modules lie at [i, i + used) of the old string.
+  void emit_successor(const ir::Rule& r, const ir::RuleSet& set, std::uint32_t depth, std::size_t i,
+                      std::size_t used) {
+    std::vector<double> params;
+    std::vector<std::pair<ir::SymbolId, std::vector<double>>> modules;
+    for (const ir::SuccessorModule& m : r.successor) {
+      params.clear();
+      for (std::uint32_t e : m.args) {
+        const double v = single(eval(r, e));
+        if (!std::isfinite(v))
+          throw DerivationError(fmt::format(
+              "derivation step {}: the production at line {} gives module {} at position {} of "
+              "the string a parameter that is not finite ({})",
+              step_, r.line, p_.symbols[m.symbol].name, out_->size() + modules.size(), v));
+        params.push_back(v);
+      }
+      modules.emplace_back(m.symbol, params);
+    }
+    for (const auto& [s, v] : modules) decompose(set, s, v, depth, i, used);
+  }
+
+  // A module written at `depth` of `set`'s rewriting: rewritten again by the first rule of
+  // `set` that applies to it (contexts in the old string around [i, i + used)) while the depth
+  // stays under the set's maximum, else written as it is.
+  void decompose(const ir::RuleSet& set, ir::SymbolId s, const std::vector<double>& v,
+                 std::uint32_t depth, std::size_t i, std::size_t used) {
+    if (!set.rules.empty() && depth < set.maximum_depth)
+      for (std::uint32_t k : set.by_symbol[s]) {
+        const ir::Rule& r = set.rules[k];
+        if (!r.predecessor_rest.empty()) continue;
+        const std::uint32_t pred_slot = arity_sum(p_, r.left);
+        std::copy(v.begin(), v.end(), formals_.begin() + pred_slot);
+        if (!right(r, i + used, pred_slot + static_cast<std::uint32_t>(v.size())) || !left(r, i))
+          continue;
+        if (r.condition != ir::kNoExpr && eval(r, r.condition) == 0) continue;
+        emit_successor(r, set, depth + 1, i, used);
+        return;
+      }
+    out_->push(s, v.data(), static_cast<std::uint32_t>(v.size()));
+  }
+
+  // Decomposition of a module no production rewrote; false when none applies to it.
+  bool decompose_original(std::size_t i) {
+    if (p_.decomposition.rules.empty() || p_.decomposition.maximum_depth == 0) return false;
+    std::size_t used = 0;
+    const ir::Rule* r = first(p_.decomposition, i, used);
+    if (r == nullptr || used != 1) return false;
+    emit_successor(*r, p_.decomposition, 1, i, used);
+    return true;
+  }
+
+  struct Candidate {
+    const ir::Rule* rule;
+    float probability;
+    std::size_t used;
+    std::vector<double> formals;
+  };
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+  const ir::Program& p_;
+  const Options& o_;
+  Rand48 select_;
+  CpfgRandom random_;
+  std::uint64_t max_modules_;
+  std::uint32_t step_ = 0;
+  const Modules* in_ = nullptr;
+  Modules* out_ = nullptr;
+  std::vector<std::size_t> match_;
+  std::vector<double> formals_;
+  std::vector<std::uint32_t> left_slots_;
+  std::vector<Candidate> candidates_;
+};
+
+}  // namespace
+
+Result derive_cpfg(const ir::Program& p, const Options& o) {
+  const auto start = std::chrono::steady_clock::now();
+  Scan scan(p, o);
+  Modules s = scan.axiom();
+  Result r;
+  const auto answer = [&](std::uint32_t steps_made) {
+    if (!o.environment) return;
+    String shared = to_string(p, s);
+    o.environment(shared, steps_made);
+    s = from_string(p, shared);
+  };
+  answer(0);
+  for (std::uint32_t step = 1; step <= o.steps; ++step) {
+    s = scan.step(s, step);
+    answer(step);
+    r.stats.peak_bytes = std::max<std::uint64_t>(
+        r.stats.peak_bytes, s.sym.capacity() * sizeof(ir::SymbolId) +
+                                s.par.capacity() * sizeof(double) + s.at.capacity() * 8);
+    if (o.progress) o.progress(step, s.size());
+  }
+  r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.stats.modules = s.size();
+  r.stats.steps = o.steps;
+  r.string = to_string(p, s);
+  return r;
+}
+
+String interpret_cpfg(const ir::Program& p, const String& string, const Options& o,
+                      std::vector<std::uint64_t>* marks) {
+  Scan scan(p, o);
+  return to_string(p, scan.interpret(from_string(p, string), marks));
+}
+
+}  // namespace lsys::derive
