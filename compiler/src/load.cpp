@@ -189,6 +189,7 @@ Compilation compile(const std::string& path, Text text, const CompileOptions& op
   ctx.cpfg = cpfg;
   if (cpfg) {
     for (const ast::Statement& st : cpfg_file.file.statements) ctx.statements.push_back(&st);
+    ctx.blocks = &cpfg_file.file.blocks;
   } else {
     loader.flatten(ctx.statements);
   }

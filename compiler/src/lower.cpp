@@ -32,7 +32,8 @@ class Lowering {
   }
 
   bool constant(const ast::Expr& e, const Slots& slots) const {
-    if (e.kind == ast::Expr::Kind::Variable && slots.count(e.text) != 0) return false;
+    if (e.kind == ast::Expr::Kind::Variable && (slots.count(e.text) != 0 || ctx_.cpfg))
+      return false;
     if (e.kind == ast::Expr::Kind::Call && (e.text == "rand" || e.text == "nrand")) return false;
     for (const ast::Expr& a : e.args)
       if (!constant(a, slots)) return false;
@@ -74,9 +75,20 @@ class Lowering {
       p_.tropism = {t[0] / n, t[1] / n, t[2] / n};
       p_.tropism_strength = t[3];
     }
+    if (ctx_.cpfg) globals();
+    const bool axiom_exprs = axiom_reads_state(ctx_);
     for (const ast::Module& m : ctx_.axiom->modules) {
       p_.axiom.push_back(symbol(m.name, m.args.size()));
-      for (const ast::Expr& a : m.args) p_.axiom_params.push_back(*fold(a, ctx_, "the axiom"));
+      for (const ast::Expr& a : m.args) {
+        p_.axiom_params.push_back(axiom_exprs ? 0 : *fold(a, ctx_, "the axiom"));
+        if (axiom_exprs) p_.axiom_exprs.push_back(expression(a, {}));
+      }
+    }
+    if (ctx_.blocks) {
+      p_.start = block(ctx_.blocks->start, {});
+      p_.end = block(ctx_.blocks->end, {});
+      p_.start_each = block(ctx_.blocks->start_each, {});
+      p_.end_each = block(ctx_.blocks->end_each, {});
     }
     for (const ProductionRef& ref : ctx_.productions) {
       ir::RuleSet& set = ref.section == ast::Section::Productions     ? p_.productions
@@ -108,9 +120,91 @@ class Lowering {
   }
 
  private:
+  // cpfg's variables of the L-system: Q and Z (the step, the derivation length) when the file
+  // gives a derivation length, and every name its header blocks and axiom use.
+  void globals() {
+    for (const ast::Statement* st : ctx_.statements)
+      if (std::holds_alternative<ast::DerivationLength>(st->body)) {
+        p_.step_variable = variable("Q");
+        p_.length_variable = variable("Z");
+        break;
+      }
+  }
+
+  std::uint32_t variable(const std::string& name) {
+    if (auto g = globals_.find(name); g != globals_.end()) return g->second;
+    auto& scope = locals_ ? *locals_ : globals_;
+    auto [it, inserted] = scope.try_emplace(name, static_cast<std::uint32_t>(p_.variables.size()));
+    if (inserted) p_.variables.push_back(locals_ ? fmt::format("{} (line {})", name, line_) : name);
+    return it->second;
+  }
+
+  // A block as one expression run for its effect; kNoExpr when empty.
+  std::uint32_t block(const std::vector<ast::Code>& code, const Slots& slots) {
+    if (code.empty()) return ir::kNoExpr;
+    ir::Expr x;
+    x.begin = static_cast<std::uint32_t>(p_.code.size());
+    depth_ = max_depth_ = 0;
+    random_ = false;
+    statements(code, slots);
+    push(ir::Op::Const, constant_index(0), 1);
+    x.end = static_cast<std::uint32_t>(p_.code.size());
+    x.stack = max_depth_;
+    x.uses_random = random_;
+    p_.exprs.push_back(x);
+    return static_cast<std::uint32_t>(p_.exprs.size() - 1);
+  }
+
+  void statements(const std::vector<ast::Code>& code, const Slots& slots) {
+    using K = ast::Code::Kind;
+    for (const ast::Code& c : code) {
+      const auto top = static_cast<std::uint32_t>(p_.code.size());
+      switch (c.kind) {
+        case K::Assign:
+          emit(c.value, slots);
+          push(ir::Op::SetVar, variable(c.target), -1);
+          break;
+        case K::Evaluate:
+          emit(c.value, slots);
+          push(ir::Op::Pop, 0, -1);
+          break;
+        case K::If: {
+          emit(c.value, slots);
+          const std::size_t to_else = p_.code.size();
+          push(ir::Op::JumpIfFalse, 0, -1);
+          statements(c.body, slots);
+          if (c.otherwise.empty()) {
+            patch(to_else);
+            break;
+          }
+          const std::size_t to_end = p_.code.size();
+          push(ir::Op::Jump, 0, 0);
+          patch(to_else);
+          statements(c.otherwise, slots);
+          patch(to_end);
+          break;
+        }
+        case K::While:
+        case K::Do: {
+          if (c.kind == K::Do) statements(c.body, slots);
+          emit(c.value, slots);
+          const std::size_t to_end = p_.code.size();
+          push(ir::Op::JumpIfFalse, 0, -1);
+          if (c.kind == K::While) statements(c.body, slots);
+          push(ir::Op::Jump, top, 0);
+          patch(to_end);
+          break;
+        }
+      }
+    }
+  }
+
   ir::Rule rule(const ast::Production& p, std::uint32_t line) {
     ir::Rule r;
     r.line = line;
+    std::map<std::string, std::uint32_t, std::less<>> locals;
+    locals_ = &locals;
+    line_ = line;
     Slots slots;
     auto bind = [&](const std::vector<ast::Pattern>& ps, std::vector<ir::SymbolId>* out) {
       for (const ast::Pattern& m : ps) {
@@ -132,11 +226,14 @@ class Lowering {
       }
     }
     if (p.probability) r.probability = expression(*p.probability, slots);
+    r.before = block(p.before, slots);
+    r.after = block(p.after, slots);
     for (const ast::Module& m : p.successor) {
       ir::SuccessorModule s{symbol(m.name, m.args.size()), {}};
       for (const ast::Expr& a : m.args) s.args.push_back(expression(a, slots));
       r.successor.push_back(std::move(s));
     }
+    locals_ = nullptr;
     return r;
   }
 
@@ -166,7 +263,12 @@ class Lowering {
     }
     switch (e.kind) {
       case K::Number: push(ir::Op::Const, constant_index(e.number), 1); return;
-      case K::Variable: push(ir::Op::Formal, slots.at(e.text), 1); return;
+      case K::Variable:
+        if (auto f = slots.find(e.text); f != slots.end())
+          push(ir::Op::Formal, f->second, 1);
+        else
+          push(ir::Op::Var, variable(e.text), 1);
+        return;
       case K::Index:
         emit(e.args[0], slots);
         push(ir::Op::Index, ctx_.tables.at(e.text), 0);
@@ -237,6 +339,9 @@ class Lowering {
   const Context& ctx_;
   ir::Program p_;
   std::map<std::pair<std::string, std::uint32_t>, ir::SymbolId> ids_;
+  std::map<std::string, std::uint32_t, std::less<>> globals_;
+  std::map<std::string, std::uint32_t, std::less<>>* locals_ = nullptr;  // of the rule lowered
+  std::uint32_t line_ = 0;
   std::uint32_t depth_ = 0, max_depth_ = 0;
   bool random_ = false;
 };

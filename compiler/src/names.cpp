@@ -17,8 +17,9 @@ void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
   for (const ast::Expr& a : e.args) check(a, formals, ctx);
   switch (e.kind) {
     case K::Variable:
-      if (formals.count(e.text) == 0 && ctx.defines.count(e.text) == 0 && e.text != "pi" &&
-          ctx.unresolved.count(e.text) == 0) {
+      // In cpfg any other name is a variable.
+      if (!ctx.cpfg && formals.count(e.text) == 0 && ctx.defines.count(e.text) == 0 &&
+          e.text != "pi" && ctx.unresolved.count(e.text) == 0) {
         if (ctx.tables.count(e.text) != 0)
           ctx.diagnostics.error(e.span,
                                 fmt::format("'{}' is a table: index it as {}[i]", e.text, e.text));
@@ -56,10 +57,46 @@ void collect(const std::vector<ast::Pattern>& ps, Formals& formals, Context& ctx
         ctx.diagnostics.error(f.span, fmt::format("duplicate parameter '{}'", f.name));
 }
 
+void check(const std::vector<ast::Code>& block, const Formals& formals, Context& ctx) {
+  for (const ast::Code& c : block) {
+    if (c.kind == ast::Code::Kind::Assign && formals.count(c.target) != 0)
+      ctx.diagnostics.error(c.span, fmt::format("'{}' is a parameter of the production: "
+                                                "assigning to it is not supported",
+                                                c.target));
+    check(c.value, formals, ctx);
+    check(c.body, formals, ctx);
+    check(c.otherwise, formals, ctx);
+  }
+}
+
+// Whether an expression reads a name that is not a formal (a cpfg variable) or draws.
+bool reads_state(const ast::Expr& e) {
+  if (e.kind == ast::Expr::Kind::Variable) return true;
+  if (e.kind == ast::Expr::Kind::Call && (e.text == "rand" || e.text == "nrand")) return true;
+  for (const ast::Expr& a : e.args)
+    if (reads_state(a)) return true;
+  return false;
+}
+
 }  // namespace
 
+bool axiom_reads_state(const Context& ctx) {
+  if (!ctx.cpfg || !ctx.axiom) return false;
+  for (const ast::Module& m : ctx.axiom->modules)
+    for (const ast::Expr& a : m.args)
+      if (reads_state(a)) return true;
+  return false;
+}
+
 void names(Context& ctx) {
-  if (ctx.axiom)
+  if (ctx.blocks)
+    for (const auto* b :
+         {&ctx.blocks->start, &ctx.blocks->end, &ctx.blocks->start_each, &ctx.blocks->end_each})
+      check(*b, {}, ctx);
+  if (ctx.axiom && axiom_reads_state(ctx))
+    for (const ast::Module& m : ctx.axiom->modules)
+      for (const ast::Expr& a : m.args) check(a, {}, ctx);
+  if (ctx.axiom && !axiom_reads_state(ctx))
     for (const ast::Module& m : ctx.axiom->modules)
       for (const ast::Expr& a : m.args)
         if (const std::optional<double> v = fold(a, ctx, "the axiom"); v && !std::isfinite(*v))
@@ -72,6 +109,8 @@ void names(Context& ctx) {
     collect({p.predecessor}, formals, ctx);
     collect(p.predecessor_rest, formals, ctx);
     collect(p.right, formals, ctx);
+    check(p.before, formals, ctx);
+    check(p.after, formals, ctx);
     if (p.condition) check(*p.condition, formals, ctx);
     if (p.probability) check(*p.probability, formals, ctx);
     for (const ast::Module& m : p.successor)

@@ -29,6 +29,8 @@ struct Context {
   // cpfg's files: a module name may be used with different numbers of parameters, each
   // count its own module.
   bool cpfg = false;
+  // cpfg's Start:, End:, StartEach: and EndEach: blocks (cpfg files only).
+  const ast::Blocks* blocks = nullptr;
 
   // load: the statements of the file with includes expanded in place (each file once).
   std::vector<const ast::Statement*> statements;
@@ -88,6 +90,9 @@ void modules(Context& ctx);
 // probability is a formal, a define, a table or a function, with the right argument count,
 // and that no production repeats a formal.
 void names(Context& ctx);
+// Whether the axiom of a cpfg file reads variables or draws (then it is evaluated when the
+// derivation starts, after Start:).
+bool axiom_reads_state(const Context& ctx);
 // probabilities: warns where the constant probabilities of one predecessor (with the same
 // contexts and condition) do not sum to 1.
 void probabilities(Context& ctx);

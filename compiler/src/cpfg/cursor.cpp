@@ -53,11 +53,10 @@ ast::Expr call_of(std::string name, std::vector<ast::Expr> args, Span at) {
   return e;
 }
 
-// Degrees to radians and back, as cpfg's trigonometry works in degrees.
-ast::Expr radians(ast::Expr x, Span at) {
-  return op("*", std::move(x), op("/", ast::Expr::make_variable("pi", at), number(180, at), at),
-            at);
-}
+// Degrees to radians and back, as cpfg's trigonometry works in degrees (cpfg has no `pi`: a
+// variable of that name is the user's).
+constexpr double kRadiansPerDegree = 0.017453292519943295;
+constexpr double kDegreesPerRadian = 57.295779513082323;
 
 // cpfg's functions that lsys does not evaluate yet, with what they need.
 constexpr std::string_view kUnsupported[] = {"func",
@@ -321,10 +320,9 @@ ast::Expr Cursor::call(std::string name, Span at, std::vector<ast::Expr> args) {
     }
   const bool one = args.size() == 1;
   if (one && (name == "sin" || name == "cos" || name == "tan"))
-    return call_of(name, {radians(std::move(args[0]), at)}, at);
+    return call_of(name, {op("*", std::move(args[0]), number(kRadiansPerDegree, at), at)}, at);
   if (one && (name == "asin" || name == "acos" || name == "atan"))
-    return op("*", call_of(name, std::move(args), at),
-              op("/", number(180, at), ast::Expr::make_variable("pi", at), at), at);
+    return op("*", call_of(name, std::move(args), at), number(kDegreesPerRadian, at), at);
   if (one && name == "fabs") return call_of("abs", std::move(args), at);
   // cpfg's trunc rounds: floor(x + 0.5).
   if (one && name == "trunc")
@@ -339,6 +337,87 @@ ast::Expr Cursor::call(std::string name, Span at, std::vector<ast::Expr> args) {
   if (one && name == "ran") return call_of("rand", {number(0, at), std::move(args[0])}, at);
   if (args.size() == 2 && name == "nran") return call_of("nrand", std::move(args), at);
   return call_of(std::move(name), std::move(args), at);
+}
+
+bool Cursor::keyword(std::string_view word) {
+  skip_blanks();
+  if (rest().substr(0, word.size()) != word || word_char(peek(word.size()))) return false;
+  pos_ += word.size();
+  return true;
+}
+
+std::vector<ast::Code> Cursor::block() {
+  std::vector<ast::Code> out;
+  if (!eat("{")) {
+    error(here(), "expected '{'");
+    return out;
+  }
+  if (++blocks_ > kMaxDepth) {
+    error(here(), fmt::format("blocks nested too deeply (more than {} levels)", kMaxDepth));
+    return out;
+  }
+  while (!failed_ && !eat("}")) {
+    if (at_end()) {
+      error(here(), "this block has no closing '}'");
+      break;
+    }
+    if (std::optional<ast::Code> c = statement()) out.push_back(std::move(*c));
+  }
+  --blocks_;
+  return out;
+}
+
+std::optional<ast::Code> Cursor::statement() {
+  skip_blanks();
+  ast::Code c;
+  c.span = here();
+  const auto test = [&](std::string_view what) {
+    if (!eat("(")) {
+      error(here(), fmt::format("expected '(' after '{}'", what));
+      return;
+    }
+    c.value = expression("a test");
+    if (!failed_ && !eat(")")) error(here(), "expected ')'");
+  };
+  if (keyword("if")) {
+    c.kind = ast::Code::Kind::If;
+    test("if");
+    if (!failed_) c.body = block();
+    if (!failed_ && keyword("else")) c.otherwise = block();
+    return c;
+  }
+  if (keyword("while")) {
+    c.kind = ast::Code::Kind::While;
+    test("while");
+    if (!failed_) c.body = block();
+    return c;
+  }
+  if (keyword("do")) {
+    c.kind = ast::Code::Kind::Do;
+    c.body = block();
+    if (!failed_ && !keyword("while")) error(here(), "expected 'while' after the body of 'do'");
+    if (!failed_) test("while");
+  } else {
+    const std::size_t b = pos_;
+    while (word_char(peek())) ++pos_;
+    std::size_t after = pos_;
+    while (after < line_.text.size() && (line_.text[after] == ' ' || line_.text[after] == '\t'))
+      ++after;
+    const bool assignment = pos_ > b && alpha(line_.text[b]) && after + 1 < line_.text.size() &&
+                            line_.text[after] == '=' && line_.text[after + 1] != '=';
+    if (assignment) {
+      c.kind = ast::Code::Kind::Assign;
+      c.target = line_.text.substr(b, pos_ - b);
+      pos_ = after + 1;
+      c.value = expression("a value");
+    } else {
+      pos_ = b;
+      c.kind = ast::Code::Kind::Evaluate;
+      c.value = expression("a statement");
+    }
+  }
+  if (!failed_ && !eat(";")) error(here(), "expected ';' after the statement");
+  return c;
 }
 
 }  // namespace lsys::cpfg

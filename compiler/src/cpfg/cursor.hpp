@@ -59,6 +59,8 @@ class Cursor {
   std::optional<ast::Pattern> pattern();
   // An expression; `what` names what is expected in messages.
   ast::Expr expression(std::string_view what);
+  // A block `{ statement... }` of assignments, expressions, if/else, while and do-while.
+  std::vector<ast::Code> block();
 
  private:
   std::optional<std::pair<std::string, Span>> module_name();
@@ -68,12 +70,15 @@ class Cursor {
   ast::Expr unary();
   ast::Expr primary();
   ast::Expr call(std::string name, Span at, std::vector<ast::Expr> args);
+  std::optional<ast::Code> statement();
+  bool keyword(std::string_view word);
 
   const MappedText& line_;
   Diagnostics& d_;
   std::size_t pos_ = 0;
   bool failed_ = false;
   int depth_ = 0;
+  int blocks_ = 0;
 };
 
 }  // namespace lsys::cpfg

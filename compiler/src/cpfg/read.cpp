@@ -225,23 +225,28 @@ class Reader {
       if (!c.failed()) add(std::move(a), at);
       return true;
     }
-    for (const Keyword& k : {kStartEach, kEndEach}) {
-      if (keyword_length(s, k) > 0) return blocks(at, k.words);
+    ast::Blocks& b = file_.blocks;
+    const std::pair<std::size_t, std::vector<ast::Code>*> blocks[] = {
+        {keyword_length(s, kStartEach), &b.start_each},
+        {keyword_length(s, kEndEach), &b.end_each},
+        {word_keyword(s, "start", true), &b.start},
+        {word_keyword(s, "end", true), &b.end}};
+    for (const auto& [n, block] : blocks)
+      if (n > 0) {
+        c.advance(n);
+        std::vector<ast::Code> code = c.block();
+        if (end_of_line(c)) *block = std::move(code);
+        return true;
+      }
+    if (word_keyword(s, "define", true) > 0) {
+      d_.error(at, "cpfg's arrays ('define: { array ... }') are not supported yet");
+      return true;
     }
-    for (std::string_view word : {"start", "end", "define"})
-      if (word_keyword(s, word, true) > 0) return blocks(at, word);
     if (keyword_length(s, kRing) > 0) {
       d_.error(at, "'ring lsystem' (contexts that wrap around the string) is not supported yet");
       return true;
     }
     return false;
-  }
-
-  bool blocks(Span at, std::string_view what) {
-    d_.error(at, fmt::format("cpfg's statement blocks ('{}:') and global variables are not "
-                             "supported yet",
-                             what));
-    return true;
   }
 
   // `homomorphism` and `decomposition` lines; true when the line is one.
@@ -302,9 +307,9 @@ class Reader {
     }
     if (!c.failed() && c.eat(">")) p.right = patterns(c);
     if (!c.failed() && c.eat(":")) {
-      if (c.looking_at("{")) return unsupported_block(c);
-      if (!c.eat("*")) p.condition = c.expression("a condition");
-      if (!c.failed() && c.looking_at("{")) return unsupported_block(c);
+      if (c.looking_at("{")) p.before = c.block();
+      if (!c.failed() && !c.eat("*")) p.condition = c.expression("a condition");
+      if (!c.failed() && c.looking_at("{")) p.after = c.block();
     }
     if (c.failed()) return;
     if (c.looking_at("-o>")) {
@@ -349,12 +354,6 @@ class Reader {
     if (stochastic_ && section_ == ast::Section::Productions && !p.probability)
       p.probability = ast::Expr::make_number(1, at);
     add(std::move(p), at);
-  }
-
-  void unsupported_block(Cursor& c) {
-    c.error(c.here(),
-            "cpfg's statement blocks ('{ ... }' around a condition) are not supported "
-            "yet");
   }
 
   Diagnostics& d_;

@@ -104,6 +104,9 @@ class Scan {
     for (const ir::RuleSet* set : {&p.productions, &p.decomposition, &p.interpretation})
       for (const ir::Rule& r : set->rules) most = std::max(most, r.formal_count);
     formals_.resize(most);
+    vars_.assign(p.variables.size(), 0);
+    if (p.length_variable != ir::kNoExpr) vars_[p.length_variable] = p.derivation_length;
+    run(p.start, "Start:");
   }
 
   Modules axiom() {
@@ -113,6 +116,8 @@ class Scan {
       const std::uint32_t n = p_.symbols[s].arity;
       std::vector<double> v(p_.axiom_params.begin() + static_cast<std::ptrdiff_t>(k),
                             p_.axiom_params.begin() + static_cast<std::ptrdiff_t>(k + n));
+      for (std::uint32_t a = 0; a < n && !p_.axiom_exprs.empty(); ++a)
+        v[a] = run(p_.axiom_exprs[k + a], "the axiom");
       for (double& x : v) x = single(x);
       m.push(s, v.data(), n);
       k += n;
@@ -123,6 +128,8 @@ class Scan {
   // One derivation step of `in`.
   Modules step(const Modules& in, std::uint32_t step) {
     step_ = step;
+    if (p_.step_variable != ir::kNoExpr) vars_[p_.step_variable] = step;
+    run(p_.start_each, "StartEach:");
     set(in);
     Modules out;
     out_ = &out;
@@ -130,6 +137,7 @@ class Scan {
       const double draw = p_.stochastic ? select_.next() : 0;
       std::size_t used = 0;
       if (const ir::Rule* r = choose(p_.productions, i, draw, used)) {
+        block(*r, r->after);
         emit_successor(*r, p_.decomposition, 0, i, used);
         i += used;
       } else if (decompose_original(i)) {
@@ -146,6 +154,8 @@ class Scan {
             "--max-modules)",
             step, max_modules_));
     }
+    run(p_.end_each, "EndEach:");
+    if (step == o_.steps && step >= p_.derivation_length) run(p_.end, "End:");
     return out;
   }
 
@@ -161,6 +171,7 @@ class Scan {
       std::size_t used = 1;
       if (const ir::Rule* r = first(p_.interpretation, i, used);
           r != nullptr && p_.interpretation.maximum_depth > 0) {
+        block(*r, r->after);
         emit_successor(*r, p_.interpretation, 1, i, used);
       } else {
         used = 1;
@@ -275,9 +286,23 @@ class Scan {
     return n;
   }
 
+  // A block of the file (not of a production); `what` names it in messages.
+  double run(std::uint32_t e, std::string_view what) {
+    if (e == ir::kNoExpr) return 0;
+    try {
+      return evaluate<true>(p_, p_.exprs[e], formals_.data(), &random_, vars_.data());
+    } catch (const DerivationError& error) {
+      throw DerivationError(fmt::format("derivation step {}: {} {}", step_, what, error.what()));
+    }
+  }
+
+  void block(const ir::Rule& r, std::uint32_t e) {
+    if (e != ir::kNoExpr) eval(r, e);
+  }
+
   double eval(const ir::Rule& r, std::uint32_t e) {
     try {
-      return evaluate<true>(p_, p_.exprs[e], formals_.data(), &random_);
+      return evaluate<true>(p_, p_.exprs[e], formals_.data(), &random_, vars_.data());
     } catch (const DerivationError& error) {
       throw DerivationError(fmt::format("derivation step {}: the production at line {}: {}", step_,
                                         r.line, error.what()));
@@ -294,6 +319,7 @@ class Scan {
     const std::uint32_t right_slot =
         pred_slot + p_.symbols[r.predecessor].arity + arity_sum(p_, r.predecessor_rest);
     if (!right(r, i + used, right_slot) || !left(r, i)) return false;
+    block(r, r.before);
     return r.condition == ir::kNoExpr || eval(r, r.condition) != 0;
   }
 
@@ -365,7 +391,9 @@ class Scan {
         std::copy(v.begin(), v.end(), formals_.begin() + pred_slot);
         if (!right(r, i + used, pred_slot + static_cast<std::uint32_t>(v.size())) || !left(r, i))
           continue;
+        block(r, r.before);
         if (r.condition != ir::kNoExpr && eval(r, r.condition) == 0) continue;
+        block(r, r.after);
         emit_successor(r, set, depth + 1, i, used);
         return;
       }
@@ -378,6 +406,7 @@ class Scan {
     std::size_t used = 0;
     const ir::Rule* r = first(p_.decomposition, i, used);
     if (r == nullptr || used != 1) return false;
+    block(*r, r->after);
     emit_successor(*r, p_.decomposition, 1, i, used);
     return true;
   }
@@ -400,6 +429,7 @@ class Scan {
   Modules* out_ = nullptr;
   std::vector<std::size_t> match_;
   std::vector<double> formals_;
+  std::vector<double> vars_;
   std::vector<std::uint32_t> left_slots_;
   std::vector<Candidate> candidates_;
 };

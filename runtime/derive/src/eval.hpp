@@ -20,12 +20,17 @@ inline double cpfg_remainder(double a, double b) {
   return std::fmod(ta, tb);
 }
 
+// Past this many backward jumps a cpfg loop is taken to run for ever.
+inline constexpr std::uint64_t kMaxLoops = 100'000'000;
+
 // Throws DerivationError on a table index out of range. `Random` gives uniform() and
 // normal() draws. With kCpfg, division and remainder are cpfg's: a division by 0 divides by 1,
-// and `%` is the remainder of the operands truncated to integers.
+// and `%` is the remainder of the operands truncated to integers; `variables` are cpfg's.
 template <bool kCpfg = false, typename Random = core::Random>
-double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, Random* random) {
+double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, Random* random,
+                double* variables = nullptr) {
   std::array<double, kMaxStack> stack;
+  [[maybe_unused]] std::uint64_t loops = 0;
   std::uint32_t sp = 0;
   const ir::Instr* code = p.code.data();
   for (std::uint32_t pc = x.begin; pc < x.end; ++pc) {
@@ -56,7 +61,16 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
         LSYS_BINARY(Eq, a == b)
         LSYS_BINARY(Ne, a != b)
 #undef LSYS_BINARY
-      case ir::Op::Jump: pc = in.arg - 1; break;
+      case ir::Op::Jump:
+        if constexpr (kCpfg)
+          if (in.arg <= pc && ++loops > kMaxLoops)
+            throw DerivationError(
+                fmt::format("a loop ran {} times (does it ever end?)", kMaxLoops));
+        pc = in.arg - 1;
+        break;
+      case ir::Op::Var: stack[sp++] = variables[in.arg]; break;
+      case ir::Op::SetVar: variables[in.arg] = stack[--sp]; break;
+      case ir::Op::Pop: --sp; break;
       case ir::Op::JumpIfFalse:
         if (stack[--sp] == 0) pc = in.arg - 1;
         break;
@@ -95,7 +109,7 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
       }
     }
   }
-  return stack[0];
+  return sp > 0 ? stack[sp - 1] : 0;
 }
 
 }  // namespace lsys::derive

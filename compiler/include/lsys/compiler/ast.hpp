@@ -48,6 +48,25 @@ struct Pattern {
 
 enum class Section : std::uint8_t { Productions, Interpretation, Decomposition };
 
+// A statement of cpfg's blocks (`{ x = 1; if (x > 0) { ... } }`); .lsys has none.
+struct Code {
+  enum class Kind : std::uint8_t { Assign, Evaluate, If, While, Do };
+  Kind kind = Kind::Evaluate;
+  Span span;
+  std::string target;  // Assign: the variable
+  Expr value;          // Assign: the value; Evaluate: the expression; If, While, Do: the test
+  std::vector<Code> body, otherwise;  // If: then and else; While, Do: the loop
+};
+
+// cpfg's blocks run once before the derivation (Start:), before and after every step
+// (StartEach:, EndEach:) and after the last (End:).
+struct Blocks {
+  std::vector<Code> start, end, start_each, end_each;
+  bool empty() const {
+    return start.empty() && end.empty() && start_each.empty() && end_each.empty();
+  }
+};
+
 // Its rule set is the one of the last section statement before it (productions by default).
 struct Production {
   std::vector<Pattern> left;
@@ -57,6 +76,8 @@ struct Production {
   std::vector<Pattern> predecessor_rest;
   std::vector<Pattern> right;
   std::optional<Expr> condition;
+  // cpfg's blocks: run before the condition is tested, and once the production is chosen.
+  std::vector<Code> before, after;
   std::vector<Module> successor;
   std::optional<Expr> probability;
 };
@@ -124,6 +145,7 @@ struct Statement {
 
 struct File {
   std::vector<Statement> statements;
+  Blocks blocks;                     // cpfg's (.lsys has none)
   std::vector<Line> trailing_lines;  // comments and blank lines after the last statement
 };
 

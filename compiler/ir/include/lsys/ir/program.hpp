@@ -43,6 +43,10 @@ enum class Op : std::uint8_t {
   Call,         // apply function arg (a Function) to its operands on the stack
   Rand,         // pop b, a; push uniform draw in [a, b)
   NRand,        // pop sd, mean; push normal draw
+  // cpfg's variables and statements:
+  Var,     // push variables[arg]
+  SetVar,  // pop into variables[arg]
+  Pop,     // drop the top
 };
 
 enum class Function : std::uint8_t {
@@ -118,6 +122,9 @@ struct Rule {
   std::uint32_t formal_count = 0;
   std::uint32_t condition = kNoExpr;
   std::uint32_t probability = kNoExpr;
+  // cpfg's blocks, run for their effect on the variables: before the condition is tested, and
+  // once the production is chosen (before its successor's parameters).
+  std::uint32_t before = kNoExpr, after = kNoExpr;
   std::vector<SuccessorModule> successor;
   std::uint32_t line = 0;  // source line, for messages
 };
@@ -158,6 +165,13 @@ struct Program {
   // draw among the applicable productions at every position of the string.
   bool cpfg = false;
   bool stochastic = false;
+  // cpfg's variables (all 0 at the start), its blocks (kNoExpr when absent), the variables
+  // that hold the step number and the derivation length (kNoVariable when absent), and the
+  // axiom's parameters when they read variables (one expression each, evaluated after start).
+  std::vector<std::string> variables;
+  std::uint32_t start = kNoExpr, end = kNoExpr, start_each = kNoExpr, end_each = kNoExpr;
+  std::uint32_t step_variable = kNoExpr, length_variable = kNoExpr;
+  std::vector<std::uint32_t> axiom_exprs;
 
   SymbolId find(const std::string& symbol_name, std::uint32_t arity) const {
     for (SymbolId s = 0; s < symbols.size(); ++s)
