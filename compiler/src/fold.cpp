@@ -116,6 +116,15 @@ std::optional<double> fold(const ast::Expr& e, const Context& ctx, std::string_v
       if (l && e.text == "||" && *l != 0) return 1.0;
       std::optional<double> r = sub(1);
       if (!l || !r) return std::nullopt;
+      // cpfg divides by 1 where it would divide by 0, and its '%' is on integers.
+      if (ctx.cpfg && e.text == "/" && *r == 0) return *l;
+      if (ctx.cpfg && e.text == "%") {
+        if (std::trunc(*r) == 0) {
+          ctx.diagnostics.error(e.span, "a remainder of division by 0");
+          return std::nullopt;
+        }
+        return std::fmod(std::trunc(*l), std::trunc(*r));
+      }
       return binary(e.text, *l, *r);
     }
     case K::Conditional: {
@@ -123,6 +132,9 @@ std::optional<double> fold(const ast::Expr& e, const Context& ctx, std::string_v
       if (!c) return std::nullopt;
       return sub(*c != 0 ? 1 : 2);
     }
+    case K::String:
+      ctx.diagnostics.error(e.span, fmt::format("a string cannot be used in {}", what));
+      return std::nullopt;
   }
   return std::nullopt;
 }

@@ -34,7 +34,8 @@ class Lowering {
   bool constant(const ast::Expr& e, const Slots& slots) const {
     if (e.kind == ast::Expr::Kind::Variable && (slots.count(e.text) != 0 || ctx_.cpfg))
       return false;
-    if (e.kind == ast::Expr::Kind::Call && (e.text == "rand" || e.text == "nrand")) return false;
+    if (e.kind == ast::Expr::Kind::Call && has_effect(e.text)) return false;
+    if (e.kind == ast::Expr::Kind::String) return false;
     for (const ast::Expr& a : e.args)
       if (!constant(a, slots)) return false;
     return true;
@@ -162,7 +163,10 @@ class Lowering {
       switch (c.kind) {
         case K::Assign:
           emit(c.value, slots);
-          push(ir::Op::SetVar, variable(c.target), -1);
+          if (auto f = slots.find(c.target); f != slots.end())
+            push(ir::Op::SetFormal, f->second, -1);
+          else
+            push(ir::Op::SetVar, variable(c.target), -1);
           break;
         case K::Evaluate:
           emit(c.value, slots);
@@ -273,7 +277,22 @@ class Lowering {
         emit(e.args[0], slots);
         push(ir::Op::Index, ctx_.tables.at(e.text), 0);
         return;
+      case K::String: return;  // only printf's format, taken by the call
       case K::Call: {
+        if (e.text == "printf") {
+          for (std::size_t i = 1; i < e.args.size(); ++i) emit(e.args[i], slots);
+          p_.strings.push_back(e.args[0].text);
+          const auto n = static_cast<std::uint32_t>(e.args.size() - 1);
+          push(ir::Op::Print, static_cast<std::uint32_t>(p_.strings.size() - 1) << 5 | n,
+               1 - static_cast<int>(n));
+          return;
+        }
+        if (e.text == "srand") {
+          emit(e.args[0], slots);
+          random_ = true;
+          push(ir::Op::SRand, 0, 0);
+          return;
+        }
         for (const ast::Expr& a : e.args) emit(a, slots);
         int effect = 1 - static_cast<int>(e.args.size());
         if (e.text == "rand" || e.text == "nrand") {

@@ -93,7 +93,8 @@ class ModuleCheck {
       if (is_bracket(l.name))
         ctx_.diagnostics.error(l.span, fmt::format("a left context cannot contain '{}'", l.name));
     patterns(p.left);
-    if (is_bracket(p.predecessor.name))
+    // cpfg's predecessors of several modules may start with a bracket.
+    if (is_bracket(p.predecessor.name) && !(ctx_.cpfg && !p.predecessor_rest.empty()))
       ctx_.diagnostics.error(p.predecessor.span,
                              fmt::format("'{}' cannot be rewritten", p.predecessor.name));
     else

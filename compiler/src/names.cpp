@@ -33,8 +33,17 @@ void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
       break;
     case K::Call: {
       std::uint32_t arity = 0;
-      if (e.text == "rand" || e.text == "nrand") {
-        arity = 2;
+      if (ctx.cpfg && e.text == "printf") {
+        if (e.args.empty() || e.args[0].kind != ast::Expr::Kind::String)
+          ctx.diagnostics.error(e.span, "printf's first argument is its format, a string");
+        if (e.args.size() > 21) ctx.diagnostics.error(e.span, "printf prints at most 20 values");
+        for (std::size_t i = 1; i < e.args.size(); ++i)
+          if (e.args[i].kind == ast::Expr::Kind::String)
+            ctx.diagnostics.error(e.args[i].span, "printf prints numbers after its format");
+        break;
+      }
+      if (e.text == "rand" || e.text == "nrand" || (ctx.cpfg && e.text == "srand")) {
+        arity = e.text == "srand" ? 1 : 2;
       } else if (const FunctionInfo* f = find_function(e.text)) {
         arity = f->arity;
       } else {
@@ -46,6 +55,9 @@ void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
                                                   arity, arity == 1 ? "" : "s", e.args.size()));
       break;
     }
+    case K::String:
+      if (!ctx.cpfg) ctx.diagnostics.error(e.span, "a string cannot be used here");
+      break;
     default: break;
   }
 }
@@ -59,10 +71,6 @@ void collect(const std::vector<ast::Pattern>& ps, Formals& formals, Context& ctx
 
 void check(const std::vector<ast::Code>& block, const Formals& formals, Context& ctx) {
   for (const ast::Code& c : block) {
-    if (c.kind == ast::Code::Kind::Assign && formals.count(c.target) != 0)
-      ctx.diagnostics.error(c.span, fmt::format("'{}' is a parameter of the production: "
-                                                "assigning to it is not supported",
-                                                c.target));
     check(c.value, formals, ctx);
     check(c.body, formals, ctx);
     check(c.otherwise, formals, ctx);
@@ -72,7 +80,7 @@ void check(const std::vector<ast::Code>& block, const Formals& formals, Context&
 // Whether an expression reads a name that is not a formal (a cpfg variable) or draws.
 bool reads_state(const ast::Expr& e) {
   if (e.kind == ast::Expr::Kind::Variable) return true;
-  if (e.kind == ast::Expr::Kind::Call && (e.text == "rand" || e.text == "nrand")) return true;
+  if (e.kind == ast::Expr::Kind::Call && has_effect(e.text)) return true;
   for (const ast::Expr& a : e.args)
     if (reads_state(a)) return true;
   return false;

@@ -70,6 +70,10 @@ struct FunctionInfo {
   std::uint32_t arity;
 };
 const FunctionInfo* find_function(std::string_view name);
+// Whether a call draws a random number or acts (cpfg's srand and printf): it is never folded.
+inline bool has_effect(std::string_view name) {
+  return name == "rand" || name == "nrand" || name == "srand" || name == "printf";
+}
 
 // Evaluates a constant expression over the defines and tables; reports unknown names and
 // bad calls. `what` names the statement for "cannot be used in ..." messages.

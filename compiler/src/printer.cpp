@@ -139,6 +139,7 @@ std::string print_expr(const ast::Expr& e) {
       const ast::Expr& a = e.args[0];
       return e.text + wrap(a, precedence(a) <= 8);
     }
+    case K::String: return "\"" + e.text + "\"";
     case K::Conditional:
       return wrap(e.args[0], precedence(e.args[0]) <= 1) + " ? " + print_expr(e.args[1]) + " : " +
              print_expr(e.args[2]);

@@ -65,10 +65,10 @@ constexpr std::string_view kUnsupported[] = {"func",
                                              "curveY",
                                              "curveZ",
                                              "curveGAL",
-                                             "srand",
+
                                              "bran",
                                              "biran",
-                                             "printf",
+
                                              "fprintf",
                                              "fopen",
                                              "fclose",
@@ -171,7 +171,10 @@ ast::Expr Cursor::expression(std::string_view what) {
     return number(0, here());
   }
   depth_ = 0;
-  return ternary();
+  ++in_expression_;
+  ast::Expr e = ternary();
+  --in_expression_;
+  return e;
 }
 
 ast::Expr Cursor::ternary() {
@@ -283,10 +286,24 @@ ast::Expr Cursor::primary() {
     return e;
   }
   if (c == '"') {
-    error(here(),
-          "strings are read only by cpfg's printf and file functions, which lsys does "
-          "not run yet");
-    return number(0, here());
+    // cpfg's strings end at the next quote on the line; \n, \t and \r are escapes, a backslash
+    // before any other character gives that character.
+    ast::Expr e;
+    e.kind = ast::Expr::Kind::String;
+    e.span = here();
+    ++pos_;
+    while (peek() != '"' && peek() != '\0') {
+      char ch = peek();
+      ++pos_;
+      if (ch == '\\' && peek() != '\0') {
+        const char next = peek();
+        ++pos_;
+        ch = next == 'n' ? '\n' : next == 't' ? '\t' : next == 'r' ? '\r' : next;
+      }
+      e.text += ch;
+    }
+    if (!eat("\"")) error(e.span, "this string has no closing '\"'");
+    return e;
   }
   if (alpha(c)) {
     while (word_char(peek())) ++pos_;

@@ -35,9 +35,11 @@ class Cursor {
     pos_ += s.size();
     return true;
   }
+  // In an expression cpfg's scanner also drops a backslash (a macro body left one there).
   void skip_blanks() {
-    while (pos_ < line_.text.size() && (line_.text[pos_] == ' ' || line_.text[pos_] == '\t' ||
-                                        line_.text[pos_] == '\r' || line_.text[pos_] == '\n'))
+    while (pos_ < line_.text.size() &&
+           (line_.text[pos_] == ' ' || line_.text[pos_] == '\t' || line_.text[pos_] == '\r' ||
+            line_.text[pos_] == '\n' || (in_expression_ > 0 && line_.text[pos_] == '\\')))
       ++pos_;
   }
   std::size_t pos() const { return pos_; }
@@ -79,6 +81,7 @@ class Cursor {
   bool failed_ = false;
   int depth_ = 0;
   int blocks_ = 0;
+  int in_expression_ = 0;
 };
 
 }  // namespace lsys::cpfg

@@ -384,6 +384,15 @@ std::vector<MappedText> logical_lines(const MappedText& text) {
       continue;
     }
     line.append(c, text.origin[i]);
+    if (expression && c == '"') {
+      // A string (printf's format) runs to the next quote on its line.
+      while (i + 1 < t.size() && t[i + 1] != '\n') {
+        ++i;
+        line.append(t[i], text.origin[i]);
+        if (t[i] == '"') break;
+      }
+      continue;
+    }
     if (!expression) {
       if (c == '(') {
         expression = true;

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -22,14 +24,69 @@ struct Rand48 {
   }
 };
 
+namespace cpfg {
+
+// cpfg's printf: each conversion of the format takes the next value (integer conversions its
+// integer part), written to standard error.
+void print(const std::string& format, const double* values, std::uint32_t n) {
+  std::string out;
+  std::uint32_t used = 0;
+  for (std::size_t i = 0; i < format.size(); ++i) {
+    if (format[i] != '%') {
+      out += format[i];
+      continue;
+    }
+    std::size_t j = i + 1;
+    while (j < format.size() &&
+           std::string_view("-+ #0123456789.lhLqjzt").find(format[j]) != std::string_view::npos)
+      ++j;
+    if (j >= format.size()) break;
+    const char conversion = format[j];
+    if (conversion == '%') {
+      out += '%';
+      i = j;
+      continue;
+    }
+    std::string spec;
+    for (std::size_t k = i; k < j; ++k)
+      if (std::string_view("lhLqjzt").find(format[k]) == std::string_view::npos) spec += format[k];
+    const double v = used < n ? values[used++] : 0;
+    char buffer[512];
+    if (std::string_view("diouxXc").find(conversion) != std::string_view::npos) {
+      spec += "ll";
+      spec += conversion == 'c' ? 'd' : conversion;
+      const double whole = std::isfinite(v) && std::fabs(v) < 1e18 ? v : 0;
+      std::snprintf(buffer, sizeof buffer, spec.c_str(), static_cast<long long>(whole));
+    } else {
+      spec +=
+          std::string_view("feEgGaA").find(conversion) != std::string_view::npos ? conversion : 'g';
+      std::snprintf(buffer, sizeof buffer, spec.c_str(), v);
+    }
+    out += buffer;
+    i = j;
+  }
+  std::fputs(out.c_str(), stderr);
+}
+
+}  // namespace cpfg
+
 // cpfg's sequence for ran() and nran(): erand48 from the state srand48(0) leaves, and the polar
 // method with one value kept for the next call. Its flag starts at 10, not 0, so the first
-// nran() returns the mean exactly.
+// nran() returns the mean exactly. srand(x) restarts it as srand48(x) would.
 struct CpfgRandom {
   Rand48 r{0x330E};
   int iset = 10;
   double gset = 0;
   double uniform() { return r.next(); }
+  void seed(double value) {
+    const double whole = std::isfinite(value) && std::fabs(value) < 1e18 ? value : 0;
+    const auto x = static_cast<std::uint64_t>(static_cast<std::int64_t>(whole)) & 0xFFFFFFFFULL;
+    r.x = x << 16 | 0x330E;
+    iset = 0;
+  }
+  static void print(const std::string& format, const double* values, std::uint32_t n) {
+    cpfg::print(format, values, n);
+  }
   double normal() {
     if (iset != 0) {
       iset = 0;
@@ -360,8 +417,8 @@ class Scan {
   // `depth`; the rewritten modules lie at [i, i + used) of the old string.
   void emit_successor(const ir::Rule& r, const ir::RuleSet& set, std::uint32_t depth, std::size_t i,
                       std::size_t used) {
+    Modules modules;
     std::vector<double> params;
-    std::vector<std::pair<ir::SymbolId, std::vector<double>>> modules;
     for (const ir::SuccessorModule& m : r.successor) {
       params.clear();
       for (std::uint32_t e : m.args) {
@@ -373,31 +430,48 @@ class Scan {
               step_, r.line, p_.symbols[m.symbol].name, out_->size() + modules.size(), v));
         params.push_back(v);
       }
-      modules.emplace_back(m.symbol, params);
+      modules.push(m.symbol, params.data(), static_cast<std::uint32_t>(params.size()));
     }
-    for (const auto& [s, v] : modules) decompose(set, s, v, depth, i, used);
+    rewrite(set, modules, depth, i, used);
   }
 
-  // A module written at `depth` of `set`'s rewriting: rewritten again by the first rule of
-  // `set` that applies to it (contexts in the old string around [i, i + used)) while the depth
-  // stays under the set's maximum, else written as it is.
-  void decompose(const ir::RuleSet& set, ir::SymbolId s, const std::vector<double>& v,
-                 std::uint32_t depth, std::size_t i, std::size_t used) {
-    if (!set.rules.empty() && depth < set.maximum_depth)
-      for (std::uint32_t k : set.by_symbol[s]) {
-        const ir::Rule& r = set.rules[k];
-        if (!r.predecessor_rest.empty()) continue;
-        const std::uint32_t pred_slot = arity_sum(p_, r.left);
-        std::copy(v.begin(), v.end(), formals_.begin() + pred_slot);
-        if (!right(r, i + used, pred_slot + static_cast<std::uint32_t>(v.size())) || !left(r, i))
-          continue;
-        block(r, r.before);
-        if (r.condition != ir::kNoExpr && eval(r, r.condition) == 0) continue;
-        block(r, r.after);
-        emit_successor(r, set, depth + 1, i, used);
-        return;
+  // Modules written at `depth` of `set`'s rewriting: each run of them that the strict
+  // predecessor of a rule of `set` matches (contexts in the old string around [i, i + used))
+  // rewritten again while the depth stays under the set's maximum, the others written as they
+  // are.
+  void rewrite(const ir::RuleSet& set, const Modules& seq, std::uint32_t depth, std::size_t i,
+               std::size_t used) {
+    for (std::size_t k = 0; k < seq.size();) {
+      const ir::Rule* chosen = nullptr;
+      std::size_t n = 1;
+      if (!set.rules.empty() && depth < set.maximum_depth)
+        for (std::uint32_t index : set.by_symbol[seq.sym[k]]) {
+          const ir::Rule& r = set.rules[index];
+          n = 1 + r.predecessor_rest.size();
+          if (k + n > seq.size() ||
+              !std::equal(r.predecessor_rest.begin(), r.predecessor_rest.end(),
+                          seq.sym.begin() + static_cast<std::ptrdiff_t>(k + 1)))
+            continue;
+          std::uint32_t slot = arity_sum(p_, r.left);
+          for (std::size_t m = k; m < k + n; ++m) {
+            std::copy(seq.params(m), seq.params(m + 1), formals_.begin() + slot);
+            slot += p_.symbols[seq.sym[m]].arity;
+          }
+          if (!right(r, i + used, slot) || !left(r, i)) continue;
+          block(r, r.before);
+          if (r.condition != ir::kNoExpr && eval(r, r.condition) == 0) continue;
+          chosen = &r;
+          break;
+        }
+      if (chosen == nullptr) {
+        out_->push(seq.sym[k], seq.params(k), p_.symbols[seq.sym[k]].arity);
+        ++k;
+        continue;
       }
-    out_->push(s, v.data(), static_cast<std::uint32_t>(v.size()));
+      block(*chosen, chosen->after);
+      emit_successor(*chosen, set, depth + 1, i, used);
+      k += n;
+    }
   }
 
   // Decomposition of a module no production rewrote; false when none applies to it.

@@ -24,8 +24,9 @@ inline double cpfg_remainder(double a, double b) {
 inline constexpr std::uint64_t kMaxLoops = 100'000'000;
 
 // Throws DerivationError on a table index out of range. `Random` gives uniform() and
-// normal() draws. With kCpfg, division and remainder are cpfg's: a division by 0 divides by 1,
-// and `%` is the remainder of the operands truncated to integers; `variables` are cpfg's.
+// normal() draws (and, with kCpfg, cpfg's seed() and print()). With kCpfg, division and remainder
+// are cpfg's: a division by 0 divides by 1, and `%` is the remainder of the operands truncated to
+// integers; `variables` are cpfg's.
 template <bool kCpfg = false, typename Random = core::Random>
 double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, Random* random,
                 double* variables = nullptr) {
@@ -71,6 +72,22 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
       case ir::Op::Var: stack[sp++] = variables[in.arg]; break;
       case ir::Op::SetVar: variables[in.arg] = stack[--sp]; break;
       case ir::Op::Pop: --sp; break;
+      case ir::Op::SetFormal:
+        // Only the cpfg engine's programs assign to formals, and it hands writable ones.
+        if constexpr (kCpfg) const_cast<double*>(formals)[in.arg] = stack[sp - 1];
+        --sp;
+        break;
+      case ir::Op::SRand:
+        if constexpr (kCpfg) random->seed(stack[sp - 1]);
+        stack[sp - 1] = 0;
+        break;
+      case ir::Op::Print: {
+        const std::uint32_t n = in.arg & 31;
+        sp -= n;
+        if constexpr (kCpfg) random->print(p.strings[in.arg >> 5], &stack[sp], n);
+        stack[sp++] = 0;
+        break;
+      }
       case ir::Op::JumpIfFalse:
         if (stack[--sp] == 0) pc = in.arg - 1;
         break;

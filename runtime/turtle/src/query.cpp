@@ -44,7 +44,9 @@ void find_queries(const ir::Program& p, const std::vector<const ir::TurtleSymbol
   }
 }
 
-void answer(const detail::Turtle& t, const Query& q, double* params) {
+// cpfg's turtle starts heading +Y with up +Z; ours heads +Z with up -Y. A cpfg file's queries
+// are answered in cpfg's frame, (x, y, z) -> (x, z, -y), as single-precision parameters.
+void answer(const detail::Turtle& t, const Query& q, double* params, bool cpfg) {
   const geom::Frame& f = t.frame();
   const geom::Vec3& v = q.action == ir::TurtleAction::QueryPosition  ? t.position()
                         : q.action == ir::TurtleAction::QueryHeading ? f.heading
@@ -55,6 +57,11 @@ void answer(const detail::Turtle& t, const Query& q, double* params) {
   x[0] = v.x() + 0.0;
   x[1] = v.y() + 0.0;
   x[2] = v.z() + 0.0;
+  if (cpfg) {
+    x[1] = static_cast<float>(v.z()) + 0.0;
+    x[2] = static_cast<float>(-v.y()) + 0.0;
+    x[0] = static_cast<float>(x[0]);
+  }
 }
 
 // The turtle reads `walked` until every query is answered: query k when it reaches module
@@ -66,13 +73,13 @@ void walk(const ir::Program& p, const Options& o, const derive::ModuleString<Sym
   std::size_t next = 0;
   const double* args = walked.params.data();
   for (std::size_t j = 0; j < walked.size(); ++j) {
-    for (; next < at.size() && at[next] <= j; ++next) answer(t, queries[next], params);
+    for (; next < at.size() && at[next] <= j; ++next) answer(t, queries[next], params, p.cpfg);
     if (next == at.size()) return;
     const Sym sym = walked.symbols[j];
     t.module(sym, args, j);
     args += p.symbols[sym].arity;
   }
-  for (; next < at.size(); ++next) answer(t, queries[next], params);
+  for (; next < at.size(); ++next) answer(t, queries[next], params, p.cpfg);
 }
 
 template <typename Sym>

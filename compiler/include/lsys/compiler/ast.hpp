@@ -14,7 +14,17 @@
 namespace lsys::ast {
 
 struct Expr {
-  enum class Kind : std::uint8_t { Number, Variable, Index, Call, Unary, Binary, Conditional };
+  // String: a literal of cpfg's printf (text holds it); .lsys has none.
+  enum class Kind : std::uint8_t {
+    Number,
+    Variable,
+    Index,
+    Call,
+    Unary,
+    Binary,
+    Conditional,
+    String
+  };
   Kind kind = Kind::Number;
   Span span;
   double number = 0;  // Number

@@ -44,9 +44,12 @@ enum class Op : std::uint8_t {
   Rand,         // pop b, a; push uniform draw in [a, b)
   NRand,        // pop sd, mean; push normal draw
   // cpfg's variables and statements:
-  Var,     // push variables[arg]
-  SetVar,  // pop into variables[arg]
-  Pop,     // drop the top
+  Var,        // push variables[arg]
+  SetVar,     // pop into variables[arg]
+  Pop,        // drop the top
+  SetFormal,  // pop into formals[arg] (cpfg assigns to a production's parameters)
+  SRand,      // pop x: cpfg's srand(x), restarting ran() and nran(); push 0
+  Print,      // cpfg's printf: pop arg & 31 values, print them by format strings[arg >> 5]; push 0
 };
 
 enum class Function : std::uint8_t {
@@ -172,6 +175,7 @@ struct Program {
   std::uint32_t start = kNoExpr, end = kNoExpr, start_each = kNoExpr, end_each = kNoExpr;
   std::uint32_t step_variable = kNoExpr, length_variable = kNoExpr;
   std::vector<std::uint32_t> axiom_exprs;
+  std::vector<std::string> strings;  // printf's formats
 
   SymbolId find(const std::string& symbol_name, std::uint32_t arity) const {
     for (SymbolId s = 0; s < symbols.size(); ++s)
