@@ -9,6 +9,9 @@ add_executable(lsys_tests
   compiler/diagnostics_test.cpp
   compiler/source_diagnostics_test.cpp
   compiler/printer_test.cpp
+  cpfg/preprocess_test.cpp
+  cpfg/read_test.cpp
+  cpfg/derive_test.cpp
   derive/derive_test.cpp
   derive/context_test.cpp
   derive/stochastic_test.cpp

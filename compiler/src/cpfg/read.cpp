@@ -73,6 +73,15 @@ std::size_t word_keyword(std::string_view s, std::string_view lower, bool colon)
   return keyword_length(s, Keyword{lower, false, colon});
 }
 
+// endlsystem, endLsystem, Endlsystem, EndLsystem.
+std::size_t end_keyword(std::string_view s) {
+  if (s.size() < 10 || (s[0] != 'e' && s[0] != 'E') || s.substr(1, 2) != "nd" ||
+      (s[3] != 'l' && s[3] != 'L') || s.substr(4, 6) != "system")
+    return 0;
+  return s.size() > 10 && (std::isalnum(static_cast<unsigned char>(s[10])) || s[10] == '_') ? 0
+                                                                                            : 10;
+}
+
 class Reader {
  public:
   explicit Reader(Diagnostics& d) : d_(d) {}
@@ -88,7 +97,7 @@ class Reader {
     const std::string_view s = t.substr(first);
     if (ended_) return after_end(c, s, at);
     if (!named_) {
-      const std::size_t n = std::max(word_keyword(s, "lsystem", true), std::size_t{0});
+      const std::size_t n = word_keyword(s, "lsystem", true);
       if (n == 0) {
         error_once(at, "a cpfg file starts with 'Lsystem: NAME'");
         return;
@@ -101,7 +110,7 @@ class Reader {
       if (plain) add(ast::LsystemName{name}, at);
       return;
     }
-    if (std::size_t n = word_keyword(s, "endlsystem", false); n > 0) {
+    if (std::size_t n = end_keyword(s); n > 0) {
       ended_ = true;
       add(ast::EndLsystem{}, at);
       return;
@@ -118,7 +127,12 @@ class Reader {
   }
 
   void finish(const MappedText& text) {
-    Span end = text.origin.empty() ? Span{} : text.origin.back();
+    Span end;
+    for (auto o = text.origin.rbegin(); o != text.origin.rend(); ++o)
+      if (o->line > 0) {
+        end = *o;
+        break;
+      }
     if (!named_) {
       error_once(end, "a cpfg file starts with 'Lsystem: NAME'");
     } else if (!axiom_) {

@@ -28,9 +28,12 @@ class Writer {
   fmt::memory_buffer buf_;
 };
 
-void number(fmt::memory_buffer& b, double v, bool json) {
+// A cpfg file's parameters are single precision: written as the shortest text of the float.
+void number(fmt::memory_buffer& b, double v, bool json, bool single) {
   if (json && !std::isfinite(v))
     fmt::format_to(std::back_inserter(b), "null");
+  else if (single)
+    fmt::format_to(std::back_inserter(b), "{}", static_cast<float>(v));
   else
     fmt::format_to(std::back_inserter(b), "{}", v);
 }
@@ -52,7 +55,7 @@ void write_text(std::ostream& out, const ir::Program& p, const String& string) {
       b.push_back('(');
       for (std::uint32_t k = 0; k < s.arity; ++k) {
         if (k) b.append(std::string_view(", "));
-        number(b, params[k], false);
+        number(b, params[k], false, p.cpfg);
       }
       b.push_back(')');
     }
@@ -77,7 +80,7 @@ void write_json(std::ostream& out, const ir::Program& p, const String& string) {
     b.push_back('"');
     for (std::uint32_t k = 0; k < p.symbols[sym].arity; ++k) {
       b.push_back(',');
-      number(b, params[k], true);
+      number(b, params[k], true, p.cpfg);
     }
     b.push_back(']');
     w.maybe_flush();

@@ -1,0 +1,106 @@
+// cpfg's derivation: predecessors of several modules, its contexts, single-precision
+// parameters, statement blocks and variables in scan order, its random sequences,
+// decomposition, homomorphism depth and the cut. Expected strings are worked out by hand; the
+// random ones from drand48's recurrence x' = (0x5DEECE66D x + 11) mod 2^48.
+#include <cmath>
+#include <string>
+
+#include "cpfg/cpfg_support.hpp"
+
+using lsys::test::cpfg_text;
+
+namespace {
+
+std::string lsystem(const std::string& body) {
+  return "Lsystem: 1\n" + body + "endlsystem\n";
+}
+
+}  // namespace
+
+TEST_CASE("a predecessor of several modules consumes them all, scanning left to right") {
+  // AAB: A at 0 is followed by A, not B; AB at 1 becomes C.
+  CHECK(cpfg_text(lsystem("Axiom: AAB\nAB --> C\n"), 1) == "AC");
+  // ABB: AB at 0, then B alone; the B it consumed is not rewritten again.
+  CHECK(cpfg_text(lsystem("Axiom: ABB\nAB --> C\nB --> D\n"), 1) == "CD");
+  CHECK(cpfg_text(lsystem("Axiom: A(1)B(2)\nA(x)B(y) --> C(x+y)\n"), 1) == "C(3)");
+}
+
+TEST_CASE("contexts: brackets always shape the left, and shape the right unless ignored") {
+  // Under 'consider: AB' the brackets are not considered: the right context walks into [B].
+  CHECK(cpfg_text(lsystem("Consider: AB\nAxiom: A[B]C\nA > B --> X\n"), 1) == "X[B]C");
+  // Listing them keeps branches whole: A's right neighbour on its axis is C.
+  CHECK(cpfg_text(lsystem("Consider: AB[]\nAxiom: A[B]C\nA > B --> X\n"), 1) == "A[B]C");
+  // The left context of C skips the branch [B] whatever the list says.
+  CHECK(cpfg_text(lsystem("Consider: AC\nAxiom: A[B]C\nA < C --> Y\n"), 1) == "A[B]Y");
+}
+
+TEST_CASE("parameters are kept in single precision, as cpfg keeps them") {
+  // The float nearest 0.1 is not the double 0.1; the float nearest 0.5 is 0.5.
+  CHECK(cpfg_text(lsystem("Axiom: A(0.1)A(0.5)\nA(x) : x == 0.1 || x == 0.5 --> B\n"), 1) ==
+        "A(0.1)B");
+}
+
+TEST_CASE("blocks run in scan order, and variables keep their values across modules") {
+  // The pre-condition block runs for the production tried; the post-condition block once it
+  // is chosen, before the successor. n counts the A's rewritten so far in the step.
+  CHECK(cpfg_text(lsystem("Start: {n = 0;}\nAxiom: AAA\nA : {n = n + 1;} * --> B(n)\n"), 1) ==
+        "B(1)B(2)B(3)");
+  // A(1): y = 2, the condition fails; A(2): y = 4, then z = 5.
+  CHECK(cpfg_text(lsystem("Axiom: A(1)A(2)\nA(x) : {y = x*2;} y > 2 {z = y + 1;} --> B(z)\n"), 1) ==
+        "A(1)B(5)");
+  // A production may assign to its own parameters.
+  CHECK(cpfg_text(lsystem("Axiom: A(1)\nA(x) : {x = x + 1;} * --> B(x)\n"), 1) == "B(2)");
+}
+
+TEST_CASE("while, do and if/else in Start:, and an axiom that reads the variables") {
+  // while: s = 0+1+2+3 = 6; do: 12, then 24 (no longer < 20); if: t = 1.
+  CHECK(cpfg_text(lsystem("Start: {i = 0; s = 0; while (i < 4) {s = s + i; i = i + 1;}\n"
+                          "  do {s = s * 2;} while (s < 20); if (s > 20) {t = 1;} else {t = 2;}}\n"
+                          "Axiom: A(s, t)\n"),
+                  0) == "A(24,1)");
+}
+
+TEST_CASE("Q is the step, StartEach: and EndEach: run around every step") {
+  CHECK(cpfg_text(lsystem("derivation length: 3\nAxiom: A\nA --> AB(Q)\n"), 2) == "AB(2)B(1)");
+  // n is 0 through step 1 and 1 through step 2 (EndEach: adds one after each).
+  CHECK(cpfg_text(lsystem("Start: {n = 0;}\nEndEach: {n = n + 1;}\nAxiom: A\nA --> AB(n)\n"), 2) ==
+        "AB(1)B(0)");
+  CHECK(cpfg_text(lsystem("Start: {n = 5;}\nStartEach: {n = n * 2;}\nAxiom: A\nA --> B(n)\n"), 1) ==
+        "B(10)");
+}
+
+TEST_CASE("a stochastic L-system draws drand48 once at every position, from state 0") {
+  // Draws: 11/2^48 = 3.9e-14, 0.000985, 0.0416 (drand48 unseeded, as cpfg runs headless).
+  // Weights 0.01 and 0.99 (total 1): a draw of r picks B when r - 0.01 <= 0. X draws too.
+  const std::string source = lsystem("Seed: 7\nAxiom: AXA\nA --> B : 0.01\nA --> C : 0.99\n");
+  CHECK(cpfg_text(source, 1) == "BXC");
+  // Without X the third draw is never made: both A's take the first two draws.
+  CHECK(cpfg_text(lsystem("Seed: 7\nAxiom: AA\nA --> B : 0.01\nA --> C : 0.99\n"), 1) == "BB");
+}
+
+TEST_CASE("ran and nran follow cpfg's sequence; srand restarts it") {
+  // erand48 from srand48(0)'s state (0x330E): first 0.1708280361, kept as the float
+  // 0.17082803; the first nran is its mean.
+  CHECK(cpfg_text(lsystem("Axiom: A(ran(1), nran(3, 1))\n"), 0) == "A(0.17082803,3)");
+  // srand(0) gives the same state again, so ran(1) repeats its first value.
+  CHECK(cpfg_text(lsystem("Start: {x = ran(1); srand(0); y = ran(1);}\nAxiom: A(x - y)\n"), 0) ==
+        "A(0)");
+}
+
+TEST_CASE("decomposition applies to what each step writes, not to the axiom") {
+  const std::string source = lsystem("Axiom: A\nA --> AS\ndecomposition\nS --> F[+F]\n");
+  CHECK(cpfg_text(source, 0) == "A");
+  CHECK(cpfg_text(source, 1) == "AF[+F]");
+}
+
+TEST_CASE("the homomorphism goes as deep as 'maximum depth:' allows") {
+  const std::string body = "Axiom: A\nA --> A\nhomomorphism\n";
+  CHECK(cpfg_text(lsystem(body + "A --> B\nB --> C\n"), 0, true) == "B");
+  CHECK(cpfg_text(lsystem(body + "maximum depth: 2\nA --> B\nB --> C\n"), 0, true) == "C");
+  // A run of modules it writes is matched as one predecessor.
+  CHECK(cpfg_text(lsystem(body + "maximum depth: 2\nA --> ST\nST --> F\n"), 0, true) == "F");
+}
+
+TEST_CASE("a bare '%' cuts the rest of its branch, and keeps the bracket that closes it") {
+  CHECK(cpfg_text(lsystem("Axiom: A[B%CD]E%F\n"), 1) == "A[B]E");
+}

@@ -1,0 +1,96 @@
+// How the cpfg front end reads a file: cpfg's spellings, lines continued by a tab, its
+// one-character modules, `*`, its operators and functions, and what it refuses (at the
+// construct's line and column). Expected strings are worked out by hand.
+#include <string>
+
+#include "cpfg/cpfg_support.hpp"
+
+using lsys::test::cpfg_text;
+using lsys::test::first_error;
+
+TEST_CASE("cpfg's spellings of the statements are read") {
+  const std::string source =
+      "Lsystem: 7\n"
+      "Derivation Length: 2\n"
+      "Consider: AB\n"
+      "Axiom: A\n"
+      "A --> AB\n"
+      "B --> *\n"
+      "Homomorphism: no warnings\n"
+      "Maximum depth: 1\n"
+      "A --> F\n"
+      "EndLsystem\n";
+  CHECK(cpfg_text(source) == "AB");
+  CHECK(cpfg_text(source, -1, true) == "FB");
+}
+
+TEST_CASE("a line that starts with a tab goes on with the line above") {
+  const std::string source = "Lsystem: 1\nAxiom: A\nA --> F\n\t[+F]\n\tF\n  B\nendlsystem\n";
+  // "  B" starts with blanks, not a tab: it is a line of its own, and not a production.
+  CHECK(first_error(source) == "6:3: expected '-->' in this production");
+  CHECK(cpfg_text("Lsystem: 1\nAxiom: A\nA --> F\n\t[+F]\n\tF\nendlsystem\n", 1) == "F[+F]F");
+}
+
+TEST_CASE("every character but < > : * ( ) and blanks is a module of its own") {
+  // '#', ',', '_', '=', digits: modules; @ with its letters and ?P as cpfg's turtle groups them.
+  CHECK(cpfg_text("Lsystem: 1\nAxiom: #(0.5),_=9@Gc(3)@O(1)?P(0,0,0)\nendlsystem\n", 0) ==
+        "#(0.5),_=9@Gc(3)@O(1)?P(0,0,0)");
+  // A blank between a module and its parameters changes nothing.
+  CHECK(cpfg_text("Lsystem: 1\nAxiom: F (2) + (30)\nendlsystem\n", 0) == "F(2)+(30)");
+}
+
+TEST_CASE("a module's parameter count is part of it") {
+  // A and A(x) are different modules: each production rewrites only its own.
+  CHECK(cpfg_text("Lsystem: 1\nAxiom: A A(1) A(1,2)\nA --> B\nA(x) --> C(x+1)\nendlsystem\n", 1) ==
+        "BC(2)A(1,2)");
+}
+
+TEST_CASE("cpfg's operators: '^' binds left and below unary minus, '<>' is not-equal") {
+  CHECK(cpfg_text("Lsystem: 1\nAxiom: A(-2^2, 2^3^2, 2*3^2, 1<>2, 3 == 3 ? 7 : 8)\nendlsystem\n",
+                  0) == "A(4,64,18,1,7)");
+}
+
+TEST_CASE("cpfg's functions: degrees, rounding trunc, sign, integer %, division by 0") {
+  CHECK(cpfg_text("Lsystem: 1\nAxiom: A(sin(90), cos(180), atan(1), trunc(2.5), trunc(-2.7))"
+                  "\nendlsystem\n",
+                  0) == "A(1,-1,45,3,-3)");
+  CHECK(cpfg_text("Lsystem: 1\nAxiom: A(sign(-3), sign(0), 7 % 2.5, -7 % 2, 5 / 0, fabs(-2))"
+                  "\nendlsystem\n",
+                  0) == "A(-1,0,1,-1,5,2)");
+}
+
+TEST_CASE("what is not supported yet is refused where it is written") {
+  const std::string head = "Lsystem: 1\nAxiom: A\n";
+  CHECK(first_error(head + "A --> F(func(1, 0.5))\nendlsystem\n") ==
+        "3:9: cpfg's function 'func' is not supported yet");
+  CHECK(first_error(head + "endlsystem\nLsystem: 2\nAxiom: B\nendlsystem\n") ==
+        "4:1: a second L-system in the file (cpfg's sub-L-systems) is not supported yet");
+  CHECK(first_error("Lsystem: 1\nring lsystem\nAxiom: A\nendlsystem\n") ==
+        "2:1: 'ring lsystem' (contexts that wrap around the string) is not supported yet");
+  CHECK(first_error("Lsystem: 1\nDefine: { array a[2]; }\nAxiom: A\nendlsystem\n") ==
+        "2:1: cpfg's arrays ('define: { array ... }') are not supported yet");
+  CHECK(first_error(head + "A -o> B\nendlsystem\n") ==
+        "3:3: cpfg's object productions ('-o>') are not supported yet");
+}
+
+TEST_CASE("cpfg's syntax errors are named at their line and column") {
+  CHECK(first_error("Axiom: A\n") == "1:1: a cpfg file starts with 'Lsystem: NAME'");
+  CHECK(first_error("Lsystem: 1\nAxiom: A()\nendlsystem\n") ==
+        "2:8: 'A()': cpfg needs a parameter inside the parentheses");
+  CHECK(first_error("Lsystem: 1\nA --> B\nAxiom: A\nendlsystem\n") ==
+        "2:1: expected 'Axiom:' before the productions (cpfg reads the header up to the axiom)");
+  CHECK(first_error("Lsystem: 1\nAxiom: A\nA --> B\n") == "3:8: the L-system has no 'endlsystem'");
+  CHECK(first_error("Lsystem: 1\nAxiom: A\nA : {x = 1; --> B\nendlsystem\n") ==
+        "3:13: expected a statement");
+  CHECK(first_error("Lsystem: 1\nAxiom: A\nhomomorphism\ndecomposition\nendlsystem\n") ==
+        "4:1: cpfg needs the decomposition before the homomorphism");
+}
+
+TEST_CASE("a probability without 'Seed:' is ignored, as cpfg does, with a warning") {
+  lsys::Compilation c =
+      lsys::test::compile_cpfg("Lsystem: 1\nAxiom: A\nA --> B : 0.1\nA --> C : 0.9\nendlsystem\n");
+  REQUIRE(c.program.has_value());
+  REQUIRE(c.diagnostics.all().size() == 2);
+  CHECK(c.diagnostics.all()[0].severity == lsys::Severity::Warning);
+  CHECK(cpfg_text("Lsystem: 1\nAxiom: A\nA --> B : 0.1\nA --> C : 0.9\nendlsystem\n", 1) == "B");
+}
