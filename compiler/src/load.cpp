@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "cpfg/read.hpp"
+#include "cpfg/view.hpp"
 #include "lsys/compiler/compile.hpp"
 #include "lsys/core/files.hpp"
 #include "passes.hpp"
@@ -156,6 +157,7 @@ class Loader {
 struct CpfgFile {
   ast::File file;
   std::vector<std::string> unknown_defines;
+  std::vector<ir::CpfgFunction> functions;
 };
 
 CpfgFile read_cpfg(const std::string& path, std::string text, SourceSet& sources,
@@ -163,7 +165,9 @@ CpfgFile read_cpfg(const std::string& path, std::string text, SourceSet& sources
   const std::uint32_t id = sources.add(path, std::move(text));
   cpfg::PreprocessOptions o{options.defines, options.library_paths};
   cpfg::Preprocessed pre = cpfg::preprocess(id, sources, diagnostics, o);
-  CpfgFile out{cpfg::read(pre.text, diagnostics), {}};
+  CpfgFile out{cpfg::read(pre.text, diagnostics), {}, {}};
+  if (std::optional<std::string> view = cpfg::find_view_file(path))
+    out.functions = cpfg::read_functions(*view, sources, diagnostics, o);
   for (const auto& [name, value] : options.defines)
     if (pre.defined.count(name) == 0) out.unknown_defines.push_back(name);
   return out;
@@ -190,6 +194,7 @@ Compilation compile(const std::string& path, Text text, const CompileOptions& op
   if (cpfg) {
     for (const ast::Statement& st : cpfg_file.file.statements) ctx.statements.push_back(&st);
     ctx.blocks = &cpfg_file.file.blocks;
+    ctx.functions = &cpfg_file.functions;
   } else {
     loader.flatten(ctx.statements);
   }

@@ -58,6 +58,7 @@ class Lowering {
     p_.name = ctx_.name;
     p_.derivation_length = ctx_.derivation_length;
     p_.seed = ctx_.seed;
+    if (ctx_.functions) p_.functions = *ctx_.functions;
     if (ctx_.cpfg) {
       // Run headless, cpfg never seeds its generator: 'Seed:' only makes the L-system
       // stochastic. --seed seeds it as cpfg's window does.
@@ -285,6 +286,12 @@ class Lowering {
           const auto n = static_cast<std::uint32_t>(e.args.size() - 1);
           push(ir::Op::Print, static_cast<std::uint32_t>(p_.strings.size() - 1) << 5 | n,
                1 - static_cast<int>(n));
+          return;
+        }
+        if (e.text == "func") {
+          emit(e.args[0], slots);
+          emit(e.args[1], slots);
+          push(ir::Op::Func, 0, -1);
           return;
         }
         if (e.text == "srand") {

@@ -31,6 +31,8 @@ struct Context {
   bool cpfg = false;
   // cpfg's Start:, End:, StartEach: and EndEach: blocks (cpfg files only).
   const ast::Blocks* blocks = nullptr;
+  // The functions of its view file, for func(id, x).
+  const std::vector<ir::CpfgFunction>* functions = nullptr;
 
   // load: the statements of the file with includes expanded in place (each file once).
   std::vector<const ast::Statement*> statements;
@@ -72,7 +74,7 @@ struct FunctionInfo {
 const FunctionInfo* find_function(std::string_view name);
 // Whether a call draws a random number or acts (cpfg's srand and printf): it is never folded.
 inline bool has_effect(std::string_view name) {
-  return name == "rand" || name == "nrand" || name == "srand" || name == "printf";
+  return name == "rand" || name == "nrand" || name == "srand" || name == "printf" || name == "func";
 }
 
 // Evaluates a constant expression over the defines and tables; reports unknown names and

@@ -59,8 +59,7 @@ constexpr double kRadiansPerDegree = 0.017453292519943295;
 constexpr double kDegreesPerRadian = 57.295779513082323;
 
 // cpfg's functions that lsys does not evaluate yet, with what they need.
-constexpr std::string_view kUnsupported[] = {"func",
-                                             "tfunc",
+constexpr std::string_view kUnsupported[] = {"tfunc",
                                              "curveX",
                                              "curveY",
                                              "curveZ",

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "cpfg_function.hpp"
 #include "eval.hpp"
 
 namespace lsys::derive {
@@ -87,6 +88,12 @@ struct CpfgRandom {
   static void print(const std::string& format, const double* values, std::uint32_t n) {
     cpfg::print(format, values, n);
   }
+  // func(id, x): the function id (from 1, its integer part); 0 for an id out of range.
+  double function(double id, double x) const {
+    if (!(id >= 1 && id < static_cast<double>(functions.size()) + 1)) return 0;
+    return functions[static_cast<std::size_t>(id) - 1].value(x);
+  }
+  std::vector<SplineFunction> functions;
   double normal() {
     if (iset != 0) {
       iset = 0;
@@ -161,6 +168,7 @@ class Scan {
     for (const ir::RuleSet* set : {&p.productions, &p.decomposition, &p.interpretation})
       for (const ir::Rule& r : set->rules) most = std::max(most, r.formal_count);
     formals_.resize(most);
+    for (const ir::CpfgFunction& f : p.functions) random_.functions.emplace_back(f);
     vars_.assign(p.variables.size(), 0);
     if (p.length_variable != ir::kNoExpr) vars_[p.length_variable] = p.derivation_length;
     run(p.start, "Start:");

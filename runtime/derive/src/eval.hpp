@@ -81,6 +81,10 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
         if constexpr (kCpfg) random->seed(stack[sp - 1]);
         stack[sp - 1] = 0;
         break;
+      case ir::Op::Func:
+        --sp;
+        if constexpr (kCpfg) stack[sp - 1] = random->function(stack[sp - 1], stack[sp]);
+        break;
       case ir::Op::Print: {
         const std::uint32_t n = in.arg & 31;
         sp -= n;

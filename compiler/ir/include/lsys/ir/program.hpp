@@ -50,6 +50,7 @@ enum class Op : std::uint8_t {
   SetFormal,  // pop into formals[arg] (cpfg assigns to a production's parameters)
   SRand,      // pop x: cpfg's srand(x), restarting ran() and nran(); push 0
   Print,      // cpfg's printf: pop arg & 31 values, print them by format strings[arg >> 5]; push 0
+  Func,       // cpfg's func(id, x): pop x, id; push the value of functions[id - 1] at x
 };
 
 enum class Function : std::uint8_t {
@@ -138,6 +139,14 @@ struct RuleSet {
   std::uint32_t maximum_depth = 1;
 };
 
+// A function of a cpfg object (a .func file or an item of a .fset gallery, named in its view
+// file): a cubic B-spline through control points (multiplicities expanded), read as y at a
+// given x; `samples` above 2 is the size of the table it is read from (else it is searched).
+struct CpfgFunction {
+  std::vector<double> x, y;
+  std::int32_t samples = 0;
+};
+
 struct Program {
   std::string name;
   std::vector<Symbol> symbols;
@@ -176,6 +185,7 @@ struct Program {
   std::uint32_t step_variable = kNoExpr, length_variable = kNoExpr;
   std::vector<std::uint32_t> axiom_exprs;
   std::vector<std::string> strings;  // printf's formats
+  std::vector<CpfgFunction> functions;
 
   SymbolId find(const std::string& symbol_name, std::uint32_t arity) const {
     for (SymbolId s = 0; s < symbols.size(); ++s)

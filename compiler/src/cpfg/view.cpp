@@ -1,0 +1,198 @@
+#include "view.hpp"
+
+#include <filesystem>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "lsys/core/files.hpp"
+
+namespace lsys::cpfg {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kMaxFileBytes = std::size_t{16} << 20;
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    out.push_back(line);
+  }
+  return out;
+}
+
+// A number of a .func file: cpfg reads them as C floats.
+std::optional<double> single(const std::string& word) {
+  char* end = nullptr;
+  const float v = std::strtof(word.c_str(), &end);
+  if (end == word.c_str()) return std::nullopt;
+  return static_cast<double>(v);
+}
+
+// cpfg's function when a file cannot be read: four points on y = 0.
+ir::CpfgFunction zero() {
+  return ir::CpfgFunction{{0, 0, 0, 1}, {0, 0, 0, 0}, 0};
+}
+
+// One function from lines[i...] ("range:" legacy, or after a "fver 1 1" line); advances i.
+// Returns why it is malformed, or "".
+std::string parse_function(const std::vector<std::string>& lines, std::size_t& i,
+                           std::int32_t legacy_samples, ir::CpfgFunction& f) {
+  const auto need = [&](std::string_view label) -> std::optional<std::vector<std::string>> {
+    if (i >= lines.size()) return std::nullopt;
+    std::vector<std::string> w = words(lines[i]);
+    if (w.size() < 2 || w[0] != label) return std::nullopt;
+    ++i;
+    return w;
+  };
+  if (i < lines.size() && lines[i].rfind("range:", 0) == 0) {
+    ++i;
+    f.samples = legacy_samples;
+  } else {
+    if (i >= lines.size() || words(lines[i]) != std::vector<std::string>{"fver", "1", "1"})
+      return "expected 'fver 1 1' or 'range:'";
+    ++i;
+    if (!need("name:")) return "expected 'name:'";
+    auto samples = need("samples:");
+    if (!samples) return "expected 'samples:'";
+    f.samples = std::atoi((*samples)[1].c_str());
+    if (i < lines.size() && !lines[i].empty() && lines[i][0] == 'b') i += 2;
+    if (i < lines.size() && !lines[i].empty() && lines[i][0] == 'm') {
+      const std::vector<std::string> w = words(lines[i]);
+      i += 1 + (w.size() > 1 ? static_cast<std::size_t>(std::max(0, std::atoi(w[1].c_str()))) : 0);
+    }
+    ++i;  // flip: (an editor's setting)
+  }
+  auto points = need("points:");
+  if (!points) return "expected 'points:'";
+  const int n = std::atoi((*points)[1].c_str());
+  if (n < 4) return fmt::format("{} points (a function needs 4 or more)", n);
+  for (int k = 0; k < n; ++k, ++i) {
+    if (i >= lines.size()) return fmt::format("the file ends after {} of its {} points", k, n);
+    const std::vector<std::string> w = words(lines[i]);
+    const std::optional<double> x = w.size() >= 2 ? single(w[0]) : std::nullopt;
+    const std::optional<double> y = w.size() >= 2 ? single(w[1]) : std::nullopt;
+    if (!x || !y || w.size() > 3) return fmt::format("point {} is not 'x y [multiplicity]'", k + 1);
+    const int times = w.size() == 3 ? static_cast<int>(std::strtof(w[2].c_str(), nullptr)) : 1;
+    for (int m = 0; m < std::min(times, 1000); ++m) {
+      f.x.push_back(*x);
+      f.y.push_back(*y);
+    }
+  }
+  if (f.x.size() < 4) return "fewer than 4 points once multiplicities are counted";
+  return "";
+}
+
+}  // namespace
+
+std::optional<std::string> find_view_file(const std::string& lsystem) {
+  const fs::path l(lsystem);
+  const fs::path dir = l.parent_path();
+  std::error_code ec;
+  // cpfg's command line in the object's specifications: cpfg [options] X.l X.v [X.a].
+  std::string spec;
+  try {
+    spec = core::read_file((dir / "specifications").string(), kMaxFileBytes, "specifications");
+  } catch (const core::ReadError&) {
+  }
+  for (const std::string& line : lines_of(spec)) {
+    const std::vector<std::string> w = words(line);
+    bool names_it = false;
+    for (const std::string& word : w) names_it = names_it || word == l.filename().string();
+    if (!names_it || w.empty() || w[0] != "cpfg") continue;
+    for (const std::string& word : w)
+      if (fs::path(word).extension() == ".v" && fs::is_regular_file(dir / word, ec))
+        return (dir / word).string();
+  }
+  fs::path same = l;
+  same.replace_extension(".v");
+  if (fs::is_regular_file(same, ec)) return same.string();
+  return std::nullopt;
+}
+
+std::vector<ir::CpfgFunction> read_functions(const std::string& view, SourceSet& sources,
+                                             Diagnostics& diagnostics,
+                                             const PreprocessOptions& options) {
+  std::string text;
+  try {
+    text = core::read_file(view, kMaxFileBytes, "a view file");
+  } catch (const core::ReadError& e) {
+    diagnostics.warning(Span{}, fmt::format("cannot read the view file '{}': {}", view, e.reason));
+    return {};
+  }
+  const std::uint32_t id = sources.add(view, std::move(text));
+  Diagnostics ignored;  // the view file's own syntax is not lsys's to judge
+  const Preprocessed pre = preprocess(id, sources, ignored, options);
+  std::vector<ir::CpfgFunction> out;
+  const fs::path dir = fs::path(view).parent_path();
+  std::size_t start = 0;
+  for (std::size_t end = 0; end <= pre.text.text.size(); ++end) {
+    if (end < pre.text.text.size() && pre.text.text[end] != '\n') continue;
+    const std::string line = pre.text.text.substr(start, end - start);
+    const Span at = start < pre.text.origin.size() ? pre.text.origin[start] : Span{id, 0, 1, 1};
+    start = end + 1;
+    const std::vector<std::string> w = words(line);
+    const bool single_function = w.size() >= 2 && w[0] == "function:";
+    const bool set = w.size() >= 3 && w[0] == "function" && w[1] == "set:";
+    if (!single_function && !set) continue;
+    const std::string file = (dir / w[set ? 2 : 1]).string();
+    std::string content;
+    try {
+      content = core::read_file(file, kMaxFileBytes, "a function file");
+    } catch (const core::ReadError& e) {
+      diagnostics.warning(at, fmt::format("cannot read the function file '{}': {} (its "
+                                          "functions are 0, as in cpfg)",
+                                          file, e.reason));
+      if (set) out.clear();
+      if (single_function) out.push_back(zero());
+      continue;
+    }
+    const std::vector<std::string> lines = lines_of(content);
+    std::size_t i = 0;
+    const auto load = [&](std::int32_t legacy_samples) {
+      ir::CpfgFunction f;
+      const std::string why = parse_function(lines, i, legacy_samples, f);
+      if (!why.empty()) {
+        diagnostics.warning(
+            at, fmt::format("'{}', line {}: {} (the function is 0, as in cpfg)", file, i + 1, why));
+        f = zero();
+      }
+      out.push_back(std::move(f));
+      return why.empty();
+    };
+    if (single_function) {
+      load(w.size() >= 3 ? std::atoi(w[2].c_str()) : -1);
+      continue;
+    }
+    out.clear();
+    const std::vector<std::string> head =
+        lines.size() >= 2 ? words(lines[1]) : std::vector<std::string>{};
+    if (lines.empty() || words(lines[0]) != std::vector<std::string>{"funcgalleryver", "1", "1"} ||
+        head.size() < 2 || head[0] != "items:") {
+      diagnostics.warning(at, fmt::format("'{}' is not a function gallery ('funcgalleryver 1 1', "
+                                          "'items: N')",
+                                          file));
+      continue;
+    }
+    i = 2;
+    const int items = std::atoi(head[1].c_str());
+    // After a malformed item the rest cannot be found: they are 0, as cpfg's missing items.
+    int k = 0;
+    while (k < items && k < 10000 && load(100)) ++k;
+    for (++k; k < items && k < 10000; ++k) out.push_back(zero());
+  }
+  return out;
+}
+
+}  // namespace lsys::cpfg

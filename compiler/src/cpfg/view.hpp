@@ -1,0 +1,27 @@
+// A cpfg object's view file (.v) and the functions it names: `function: FILE.func [samples]`
+// appends one, `function set: FILE.fset` replaces them with a gallery's items; func(id, x)
+// reads item id (from 1). The view file is the one the object's `specifications` gives on
+// cpfg's command line with the .l file, else the .v file of the same name beside it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lsys/compiler/diagnostics.hpp"
+#include "lsys/compiler/source.hpp"
+#include "lsys/ir/program.hpp"
+#include "preprocess.hpp"
+
+namespace lsys::cpfg {
+
+// The view file of the cpfg file `lsystem`, or nullopt when there is none.
+std::optional<std::string> find_view_file(const std::string& lsystem);
+
+// The functions the view file names, read from the files beside it. A file that is missing or
+// malformed is reported as a warning and gives 0 everywhere, as in cpfg.
+std::vector<ir::CpfgFunction> read_functions(const std::string& view, SourceSet& sources,
+                                             Diagnostics& diagnostics,
+                                             const PreprocessOptions& options);
+
+}  // namespace lsys::cpfg
