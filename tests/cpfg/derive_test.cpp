@@ -104,3 +104,28 @@ TEST_CASE("the homomorphism goes as deep as 'maximum depth:' allows") {
 TEST_CASE("a bare '%' cuts the rest of its branch, and keeps the bracket that closes it") {
   CHECK(cpfg_text(lsystem("Axiom: A[B%CD]E%F\n"), 1) == "A[B]E");
 }
+
+TEST_CASE("func reads the functions the view file names, by cpfg's bisection") {
+  const auto dir = lsys::test::fresh_dir("cpfg-func");
+  // Control points on y = 2x, evenly spaced: the B-spline is the line itself, and the first
+  // bisection point, the parameter 0.5, lies at x = 0.5 by symmetry, so func(1, 0.5) = 1.
+  lsys::test::write_file(dir / "line.func",
+                         "fver 1 1\nname: line\nsamples: 0\nflip: off\npoints: 4\n"
+                         "0 0 1\n0.333333 0.666667 1\n0.666667 1.333333 1\n1 2 1\n");
+  lsys::test::write_file(dir / "plant.v", "function: line.func\n");
+  lsys::test::write_file(dir / "plant.l",
+                         "Lsystem: 1\nAxiom: A(func(1, 0.5), func(1, 0.25), func(2, 0.5), "
+                         "func(1, 7))\nendlsystem\n");
+  lsys::Compilation c = lsys::compile_file((dir / "plant.l").string());
+  REQUIRE(c.program.has_value());
+  lsys::derive::Options o;
+  const lsys::derive::Result r = lsys::derive::derive(*c.program, o);
+  std::vector<double> v;
+  r.string.for_each(*c.program, [&](lsys::ir::SymbolId, const double* p) { v.assign(p, p + 4); });
+  CHECK(v[0] == 1);
+  // Within 0.001 of x = 0.25 on the line: y within 0.002 of 0.5.
+  CHECK(std::fabs(v[1] - 0.5) <= 0.002);
+  CHECK(v[2] == 0);                     // no function 2: cpfg gives 0
+  CHECK(std::fabs(v[3] - 2) <= 0.002);  // x is clamped to 1
+  std::filesystem::remove_all(dir);
+}
