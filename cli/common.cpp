@@ -43,6 +43,7 @@ void DeriveArgs::add_to(CLI::App& app) {
   app.add_option("--seed", seed, "Seed of random choices (overrides 'seed:')");
   app.add_option("--threads", threads, "Threads (default: every core)")
       ->check(CLI::Range(1u, 1024u));
+  add_dialect(app, dialect);
   app.add_option("--max-modules", max_modules,
                  fmt::format("Stop with an error when a step would pass N modules (default {}, "
                              "sized to this machine's memory)",
@@ -55,7 +56,18 @@ CompileOptions DeriveArgs::compile_options() const {
   o.defines = parse_defines(defines);
   o.derivation_length = steps;
   o.seed = seed;
+  o.dialect = dialect_of(dialect);
   return o;
+}
+
+void add_dialect(CLI::App& app, std::string& dialect) {
+  app.add_option("--dialect", dialect,
+                 "The language of the file: auto (a file named *.l is cpfg's), lsys or cpfg")
+      ->check(CLI::IsMember({"auto", "lsys", "cpfg"}));
+}
+
+Dialect dialect_of(const std::string& flag) {
+  return flag == "lsys" ? Dialect::Lsys : flag == "cpfg" ? Dialect::Cpfg : Dialect::Auto;
 }
 
 derive::Options DeriveArgs::derive_options(const ir::Program& p) const {

@@ -50,6 +50,7 @@ struct DeriveArgs {
   std::optional<std::uint64_t> seed;
   unsigned threads = 0;
   std::uint64_t max_modules = 0;
+  std::string dialect = "auto";
 
   void add_to(CLI::App& app);
   CompileOptions compile_options() const;
@@ -105,6 +106,9 @@ std::string lower_extension(const std::string& path);
 
 // A path named as a point cloud: an extension core::read_cloud reads.
 bool is_cloud(const std::string& path);
+// The --dialect flag: auto (files named *.l are cpfg's), lsys or cpfg.
+void add_dialect(CLI::App& app, std::string& dialect);
+Dialect dialect_of(const std::string& flag);
 
 // Refuses an output file, given with `option`, that would overwrite one of the inputs
 // (UsageError) or whose folder does not exist or is not writable (IoError), so that a command

@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "commands.hpp"
+#include "lsys/core/files.hpp"
 
 namespace lsys::cli {
 namespace {
@@ -18,11 +19,31 @@ struct ConvertCommand {
   bool skip_invalid = false;
 };
 
+// A cpfg file written as .lsys, where it can be.
+int convert_grammar(const ConvertCommand& c) {
+  if (lower_extension(c.output) != ".lsys")
+    throw UsageError(fmt::format("-o {}: a cpfg file is converted to .lsys", c.output));
+  Conversion k = convert_cpfg(c.input);
+  if (!k.unreadable.empty()) {
+    std::cerr << fmt::format("lsys: cannot read '{}': {}\n", c.input, k.unreadable);
+    return kIo;
+  }
+  k.diagnostics.render(std::cerr, k.sources);
+  if (!k.text) {
+    std::cerr << fmt::format("{}: not converted (see the errors above)\n", c.input);
+    return kInvalid;
+  }
+  core::write_file_atomically(c.output, *k.text);
+  std::cerr << fmt::format("{}: written from {}\n", c.output, c.input);
+  return kOk;
+}
+
 int run_convert(const ConvertCommand& c) {
+  if (is_cpfg(c.input, Dialect::Auto)) return convert_grammar(c);
   if (!is_cloud(c.input))
     throw UsageError(
         fmt::format("convert {}: the input is a point cloud (.xyz .txt .csv .asc "
-                    ".pts .ptx .ply .las .laz .e57)",
+                    ".pts .ptx .ply .las .laz .e57) or a cpfg file (.l)",
                     c.input));
   const std::string ext = lower_extension(c.output);
   if (ext != ".xyz" && ext != ".ply" && ext != ".las" && ext != ".laz")
@@ -48,8 +69,9 @@ int run_convert(const ConvertCommand& c) {
 
 std::function<int()> add_flags(CLI::App& app) {
   auto c = std::make_shared<ConvertCommand>();
-  app.add_option("input", c->input, "The point cloud to read")->required();
-  app.add_option("-o,--output", c->output, "The cloud to write: .xyz, .ply, .las or .laz")
+  app.add_option("input", c->input, "The point cloud (or cpfg .l file) to read")->required();
+  app.add_option("-o,--output", c->output,
+                 "The cloud to write: .xyz, .ply, .las or .laz (a .lsys for a cpfg file)")
       ->required();
   app.add_flag("--skip-invalid", c->skip_invalid,
                "Drop points with a coordinate that is not finite or too far from the origin");
@@ -60,7 +82,11 @@ std::function<int()> add_flags(CLI::App& app) {
       "compressed by LASzip's coder (chunks of 50 000 points). PLY, LAS and LAZ keep the\n"
       "points' intensity, return number, number of returns and classification where the input\n"
       "has them (LAS, LAZ, PLY; E57, PTS, PTX intensity). Reads LAZ of point formats 0-3 and 6-8,\n"
-      "and E57: every scan of the file, its pose applied, points flagged invalid left out.\n\n" +
+      "and E57: every scan of the file, its pose applied, points flagged invalid left out.\n\n"
+      "A cpfg file (.l) is written as .lsys, formatted, where what it says can be said in\n"
+      ".lsys (its macros expanded, its comments left out); what cannot (statement blocks,\n"
+      "variables, predecessors of several modules, func, printf) is named, and nothing is\n"
+      "written.\n\n" +
       std::string(kExitStatus));
   return [c] { return run_convert(*c); };
 }
@@ -68,7 +94,9 @@ std::function<int()> add_flags(CLI::App& app) {
 }  // namespace
 
 Command make_convert() {
-  return {"convert", "Convert a point cloud to .xyz, .ply, .las or .laz, as lsys reads it",
+  return {"convert",
+          "Convert a point cloud to .xyz, .ply, .las or .laz, as lsys reads it (or a cpfg file "
+          "to .lsys)",
           add_flags};
 }
 

@@ -47,7 +47,7 @@ int run_derive(const DeriveCommand& c) {
 
 std::function<int()> add_flags(CLI::App& app) {
   auto c = std::make_shared<DeriveCommand>();
-  app.add_option("file", c->file, "The .lsys file")->required();
+  app.add_option("file", c->file, "The .lsys file (or cpfg's .l file)")->required();
   c->derive.add_to(app);
   app.add_option("--format", c->format, "Output format")->check(CLI::IsMember({"text", "json"}));
   app.add_flag("--stats", c->stats,

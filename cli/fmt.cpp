@@ -19,6 +19,12 @@ struct FmtCommand {
 
 int run_fmt(const FmtCommand& c) {
   CompileOptions o;
+  o.dialect = Dialect::Lsys;
+  if (is_cpfg(c.file, Dialect::Auto))
+    throw UsageError(
+        fmt::format("fmt {}: fmt formats .lsys files; 'lsys convert {} -o "
+                    "FILE.lsys' writes a cpfg file as .lsys",
+                    c.file, c.file));
   ParsedSource parsed = parse_file(c.file, o);
   if (!parsed.unreadable.empty()) {
     std::cerr << fmt::format("lsys: cannot read '{}': {}\n", c.file, parsed.unreadable);

@@ -36,7 +36,7 @@ int run_mesh(const MeshCommand& c) {
 
 std::function<int()> add_flags(CLI::App& app) {
   auto c = std::make_shared<MeshCommand>();
-  app.add_option("file", c->file, "The .lsys file")->required();
+  app.add_option("file", c->file, "The .lsys file (or cpfg's .l file)")->required();
   app.add_option("-o,--output", c->output, "OUT.obj, .ply, .stl, .glb or .gltf")->required();
   add_geometry(app, c->geometry);
   return [c] { return run_mesh(*c); };

@@ -94,7 +94,8 @@ void save_png(const render::Image& image, const std::string& path) {
 
 std::function<int()> add_flags(CLI::App& app) {
   auto c = std::make_shared<RenderCommand>();
-  app.add_option("inputs", c->inputs, "One or two .lsys files or point clouds")->required();
+  app.add_option("inputs", c->inputs, "One or two .lsys (or cpfg .l) files or point clouds")
+      ->required();
   app.add_option("-o,--output", c->output, "OUT.png")->required();
   app.add_option("--size", c->size, "Image size WxH (default 800x800)");
   app.add_option("--view", c->view, "front, side, top or iso")

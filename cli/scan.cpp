@@ -15,7 +15,7 @@ namespace {
 
 std::function<int()> add_flags(CLI::App& app) {
   auto c = std::make_shared<ScanCommand>();
-  app.add_option("file", c->file, "The .lsys file")->required();
+  app.add_option("file", c->file, "The .lsys file (or cpfg's .l file)")->required();
   app.add_option("-o,--output", c->output,
                  "CLOUD.ply (binary: float x y z, uchar station, uchar leaf) or CLOUD.xyz "
                  "(x y z station leaf); leaf is 1 where the ray first hit a leaf, 0 wood")

@@ -114,6 +114,10 @@ class Builder {
   bool names_of(const pt::node& symbol, std::vector<std::pair<std::string, Span>>& out) const {
     std::string text = symbol.string();
     Span s = span(symbol);
+    if (text[0] == '`') {
+      out.emplace_back(text.substr(1, text.size() - 2), s);
+      return true;
+    }
     if (!std::isalpha(static_cast<unsigned char>(text[0]))) {
       out.emplace_back(text, s);
       return true;

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "lsys/ir/turtle_alphabet.hpp"
+
 namespace lsys {
 
 namespace {
@@ -52,6 +54,21 @@ bool letter_initial(const std::string& name) {
   return !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) != 0;
 }
 
+// A module name as .lsys text: as it is where the grammar reads it so (the turtle's symbols,
+// '@' and letters, a name), else between backquotes.
+std::string spelled(const std::string& name) {
+  const auto all = [&](std::size_t from, auto pred) {
+    return std::all_of(name.begin() + static_cast<std::ptrdiff_t>(from), name.end(),
+                       [&](char c) { return pred(static_cast<unsigned char>(c)) != 0; });
+  };
+  const auto word = [](int c) { return std::isalnum(c) != 0 || c == '_'; };
+  if (ir::find_turtle_symbol(name) != nullptr ||
+      (name.size() > 1 && name[0] == '@' && all(1, [](int c) { return std::isalpha(c); })) ||
+      (letter_initial(name) && all(0, word)))
+    return name;
+  return "`" + name + "`";
+}
+
 // Parameterless modules are written without spaces ("F[+F]F", "Fl+Fr+") where the text
 // splits back into the same modules; a run of names that would split otherwise ("A" "B"
 // with "AB" declared), and an '@' name before a name, are separated by spaces. A sequence
@@ -64,14 +81,14 @@ std::string sequence(const std::vector<M>& ms, const DeclaredNames& names, ArgsT
   if (spaced) {
     for (std::size_t i = 0; i < ms.size(); ++i) {
       if (i) out += ' ';
-      out += ms[i].name + args(ms[i]);
+      out += spelled(ms[i].name) + args(ms[i]);
     }
     return out;
   }
   for (std::size_t i = 0; i < ms.size();) {
     if (!letter_initial(ms[i].name)) {
       if (i && ms[i - 1].name[0] == '@' && ms[i].name[0] == '@') out += ' ';
-      out += ms[i].name;
+      out += spelled(ms[i].name);
       if (ms[i].name[0] == '@' && i + 1 < ms.size() && letter_initial(ms[i + 1].name)) out += ' ';
       ++i;
       continue;
@@ -159,7 +176,7 @@ std::string print_expr(const ast::Expr& e) {
 std::string print_production(const ast::Production& p, const DeclaredNames& names) {
   std::string s;
   if (!p.left.empty()) s += patterns(p.left, names) + " < ";
-  s += p.predecessor.name;
+  s += spelled(p.predecessor.name);
   s += formals(p.predecessor);
   if (!p.right.empty()) s += " > " + patterns(p.right, names);
   if (p.condition) s += " : " + print_expr(*p.condition);

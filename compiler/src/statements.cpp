@@ -11,12 +11,14 @@ namespace lsys {
 
 namespace {
 
-// Blanks the comment of a line (outside string literals) and returns it.
+// Blanks the comment of a line (outside string literals and backquoted module names) and
+// returns it.
 std::string take_comment(std::string& line) {
-  bool in_string = false;
+  bool in_string = false, in_name = false;
   for (std::size_t i = 0; i < line.size(); ++i) {
-    if (line[i] == '"') in_string = !in_string;
-    if (line[i] == '#' && !in_string) {
+    if (line[i] == '"' && !in_name) in_string = !in_string;
+    if (line[i] == '`' && !in_string) in_name = !in_name;
+    if (line[i] == '#' && !in_string && !in_name) {
       std::string comment = line.substr(i + 1);
       for (std::size_t k = i; k < line.size(); ++k) line[k] = ' ';
       // Trailing blanks go, carriage returns of an old line end among them, so that the

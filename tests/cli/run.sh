@@ -311,9 +311,43 @@ for text in "--seeds" "--stations" "--tol" "--up" "GRAMMAR.lsys" "a .csv is a sk
   contains "compare help $text" "$tmp/out" "$text"
 done
 expect "derive help lists flags" 0 "$lsys" derive --help
-for flag in -n -D --seed --format --stats --threads --max-modules; do
+for flag in -n -D --seed --format --stats --threads --max-modules --dialect; do
   contains "derive help $flag" "$tmp/out" -- "$flag"
 done
+
+# cpfg files: read by extension or --dialect, converted to .lsys where they can be.
+cat >"$tmp/koch.l" <<'CPFG'
+#define ANGLE 60
+Lsystem: 1
+derivation length: 2
+Axiom: #(0.5)F
+F --> F+(ANGLE)F--(ANGLE)F+(ANGLE)F
+endlsystem
+CPFG
+expect "derive cpfg" 0 "$lsys" derive "$tmp/koch.l" -n 1
+same "derive cpfg output" "$(tr -d ' ' <"$tmp/out")" "#(0.5)F+(60)F--(60)F+(60)F"
+cp "$tmp/koch.l" "$tmp/koch.txt"
+expect "check --dialect cpfg" 0 "$lsys" check --dialect cpfg "$tmp/koch.txt"
+expect "check a cpfg file as .lsys" 65 "$lsys" check --dialect lsys "$tmp/koch.l"
+expect "convert cpfg" 0 "$lsys" convert "$tmp/koch.l" -o "$tmp/koch.lsys"
+contains "convert cpfg writes the width module quoted" "$tmp/koch.lsys" 'axiom: `#`(0.5) F'
+expect "derive converted" 0 "$lsys" derive "$tmp/koch.lsys"
+same "converted derives the same" "$(tr -d ' ' <"$tmp/out")" \
+  "$("$lsys" derive "$tmp/koch.l" | tr -d ' ')"
+expect "converted is formatted" 0 "$lsys" fmt --check "$tmp/koch.lsys"
+cat >"$tmp/blocks.l" <<'CPFG'
+Lsystem: 1
+Start: {n = 0;}
+Axiom: A
+A : {n = n + 1;} * --> B(n)
+endlsystem
+CPFG
+expect "convert refuses blocks" 65 "$lsys" convert "$tmp/blocks.l" -o "$tmp/blocks.lsys"
+contains "convert names the block" "$tmp/err" "blocks.l:2:9: error: cannot be written in .lsys: a statement block"
+[ ! -e "$tmp/blocks.lsys" ] && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL convert left a file"; }
+expect "convert a cpfg file to a cloud" 2 "$lsys" convert "$tmp/koch.l" -o "$tmp/koch.ply"
+expect "fmt refuses cpfg" 2 "$lsys" fmt "$tmp/koch.l"
+contains "fmt points at convert" "$tmp/err" "lsys convert"
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -366,3 +366,11 @@ TEST_CASE("printer: every example is already in canonical form") {
     CHECK(lsys::print(p.file, p.names) == p.sources.file(0).text);
   }
 }
+
+TEST_CASE("backquoted module names: any name, written back quoted only where needed") {
+  // cpfg's one-character modules that .lsys reads otherwise ('#' starts a comment there).
+  const std::string source = "axiom: `#`(0.5) `F` `,` `?E`(1) # a comment\n`#`(w) --> `#`(w*2)\n";
+  CHECK(fmt_source(source) == "axiom: `#`(0.5) F `,` `?E`(1)  # a comment\n`#`(w) --> `#`(w*2)\n");
+  CHECK(fmt_source(fmt_source(source)) == fmt_source(source));
+  CHECK(lsys::test::derive_text(source, 1) == "#(1) F , ?E(1)");
+}

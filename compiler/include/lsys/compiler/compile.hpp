@@ -55,6 +55,17 @@ struct ParsedSource {
   std::string unreadable;  // as Compilation::unreadable
 };
 ParsedSource parse_file(const std::string& path, const CompileOptions& options = {});
+
+// A cpfg file as .lsys text (`text`), where what it says can be said in .lsys; the errors
+// name what cannot (statement blocks, variables, predecessors of several modules, ...), the
+// warnings what will differ (random draws).
+struct Conversion {
+  SourceSet sources;
+  Diagnostics diagnostics;
+  std::optional<std::string> text;
+  std::string unreadable;  // as Compilation::unreadable
+};
+Conversion convert_cpfg(const std::string& path, const CompileOptions& options = {});
 ParsedSource parse_source(const std::string& name, std::string text,
                           const CompileOptions& options = {});
 

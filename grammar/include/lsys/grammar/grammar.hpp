@@ -87,7 +87,10 @@ struct at_name : seq<one<'@'>, plus<alpha>> {};
 struct query_letter : one<'P', 'H', 'L', 'U'> {};
 struct query_name : seq<one<'?'>, query_letter> {};
 struct module_name : sor<at_name, name> {};
-struct symbol : sor<seq<not_at<arrow>, turtle_symbol>, query_name, module_name> {};
+// quoted_name <- '`' (!('`' | blank) .)+ '`'      (any other module name, as cpfg's
+// one-character modules `#`, `,`, `_`: the name between the backquotes)
+struct quoted_name : seq<one<'`'>, plus<not_one<'`', ' ', '\t', '\n', '\r'>>, one<'`'>> {};
+struct symbol : sor<seq<not_at<arrow>, turtle_symbol>, query_name, quoted_name, module_name> {};
 
 // module <- symbol ('(' (expr (',' expr)*)? ')')?      (no space before '(')
 struct module_arguments : seq<one<'('>, ws, arguments, ws, close_paren> {};
