@@ -1,7 +1,8 @@
-// Fuzz target: the .lsys front end and what runs after it. Any text is compiled (parse and
-// check, with its diagnostics rendered); a text that compiles is derived, interpreted, drawn
-// by the turtle and meshed under small limits; a text that parses is formatted, and the
-// formatted text must parse clean and format to itself. A user error (lsys::core::InputError) is a
+// Fuzz target: the .lsys and cpfg front ends and what runs after them. Any text is compiled
+// as .lsys and as a cpfg file (parse and check, with its diagnostics rendered); a text that
+// compiles is derived, interpreted, drawn by the turtle and meshed under small limits; a
+// .lsys text that parses is formatted, and the formatted text must parse clean and format to
+// itself. A user error (lsys::core::InputError) is a
 // correct outcome; anything else that escapes, or a broken formatter, is a finding.
 #include <algorithm>
 #include <cstdint>
@@ -63,10 +64,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::ostringstream diagnostics;
   c.diagnostics.render(diagnostics, c.sources);
   formats_to_itself(text, options);
-  if (!c.program) return 0;
-  try {
-    run(*c.program);
-  } catch (const lsys::core::InputError&) {
+  lsys::Compilation cpfg = lsys::compile_source("fuzz.l", text, options);
+  cpfg.diagnostics.render(diagnostics, cpfg.sources);
+  for (const lsys::Compilation* compiled : {&c, &cpfg}) {
+    if (!compiled->program) continue;
+    try {
+      run(*compiled->program);
+    } catch (const lsys::core::InputError&) {
+    }
   }
   return 0;
 }

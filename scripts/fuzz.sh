@@ -36,7 +36,8 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$artifacts"
   case "$t" in
     lsys)
-      cp examples/*.lsys stdlib/*.lsys bench/trees/*.lsys tests/bad/*.lsys "$corpus"/ 2>/dev/null || true ;;
+      cp examples/*.lsys stdlib/*.lsys bench/trees/*.lsys tests/bad/*.lsys fuzz/seeds/lsys/* \
+        "$corpus"/ 2>/dev/null || true ;;
     cloud)
       for f in fuzz/seeds/cloud/* tests/bad/*; do cloud_seed "$f" "$corpus"; done ;;
     extract)

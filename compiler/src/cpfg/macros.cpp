@@ -164,6 +164,7 @@ std::string Expander::substitute(const Macro& m, const std::vector<std::string>&
 
 std::size_t Expander::use(std::string_view text, std::size_t i, std::vector<std::string>& disabled,
                           Span at, int depth, std::string& out) {
+  if (exhausted_) return 0;
   std::size_t k = i;
   while (k < text.size() && identifier_char(text[k])) ++k;
   const std::string name(text.substr(i, k - i));
@@ -220,6 +221,15 @@ std::string Expander::expand(std::string_view text, std::vector<std::string>& di
     if (identifier_start(c)) {
       std::string piece;
       if (std::size_t used = use(text, i, disabled, at, depth, piece); used > 0) {
+        produced_ += piece.size();
+        if (produced_ > kMaxExpansionBytes) {
+          if (!exhausted_)
+            d_.error(at, fmt::format("macros expand to more than {} MiB here (do they double "
+                                     "at every level?)",
+                                     kMaxExpansionBytes >> 20));
+          exhausted_ = true;
+          return out;
+        }
         out += piece;
         i += used;
         continue;
@@ -330,7 +340,20 @@ class Condition {
     return op == "/" ? a / b : a % b;
   }
 
+  // Nesting (of parentheses and unary operators) is bounded, so that the recursion is.
   std::int64_t unary() {
+    if (depth_ >= kMaxDepth) {
+      fail("#if: the expression is nested too deeply");
+      i_ = s_.size();
+      return 0;
+    }
+    ++depth_;
+    const std::int64_t v = operand();
+    --depth_;
+    return v;
+  }
+
+  std::int64_t operand() {
     if (eat("!")) return unary() == 0 ? 1 : 0;
     if (eat("-")) return static_cast<std::int64_t>(0 - static_cast<std::uint64_t>(unary()));
     if (eat("+")) return unary();
@@ -371,8 +394,10 @@ class Condition {
     return 0;
   }
 
+  static constexpr int kMaxDepth = 1000;
   std::string_view s_;
   std::size_t i_ = 0;
+  int depth_ = 0;
   Span at_;
   Diagnostics& d_;
   std::string error_;

@@ -56,6 +56,11 @@ class Expander {
   std::size_t use(std::string_view text, std::size_t i, std::vector<std::string>& disabled, Span at,
                   int depth, std::string& out);
 
+  // Bytes written by expansions, at every level: past the limit, nothing more is expanded.
+  static constexpr std::size_t kMaxExpansionBytes = std::size_t{256} << 20;
+  std::size_t produced_ = 0;
+  bool exhausted_ = false;
+
   const Macros& macros_;
   Diagnostics& d_;
 };

@@ -9,6 +9,7 @@
 
 #include "cpfg_function.hpp"
 #include "eval.hpp"
+#include "lsys/core/limits.hpp"
 
 namespace lsys::derive {
 
@@ -163,7 +164,10 @@ class Scan {
       : p_(p),
         o_(o),
         select_{o.seed == 0 ? 0 : (std::uint64_t{155} << 32) + (o.seed & 0xFFFF)},
-        max_modules_(o.max_modules ? o.max_modules : default_max_modules()) {
+        // A module of the scan's strings takes a symbol, a parameter offset and (about) a
+        // parameter: 24 bytes, in two strings at once.
+        max_modules_(std::min(o.max_modules ? o.max_modules : default_max_modules(),
+                              core::items_in_memory(2, 2 * 24))) {
     std::uint32_t most = 0;
     for (const ir::RuleSet* set : {&p.productions, &p.decomposition, &p.interpretation})
       for (const ir::Rule& r : set->rules) most = std::max(most, r.formal_count);
@@ -213,11 +217,7 @@ class Scan {
         out.push(in.sym[i], in.params(i), p_.symbols[in.sym[i]].arity);
         ++i;
       }
-      if (out.size() > max_modules_)
-        throw DerivationError(fmt::format(
-            "derivation step {} would make more than {} modules, over the limit (raise it with "
-            "--max-modules)",
-            step, max_modules_));
+      check_size();
     }
     run(p_.end_each, "EndEach:");
     if (step == o_.steps && step >= p_.derivation_length) run(p_.end, "End:");
@@ -449,6 +449,11 @@ class Scan {
   // are.
   void rewrite(const ir::RuleSet& set, const Modules& seq, std::uint32_t depth, std::size_t i,
                std::size_t used) {
+    if (depth > kMaxNesting)
+      throw DerivationError(
+          fmt::format("derivation step {}: the decomposition or homomorphism "
+                      "nests deeper than {} levels (lower its 'maximum depth:')",
+                      step_, kMaxNesting));
     for (std::size_t k = 0; k < seq.size();) {
       const ir::Rule* chosen = nullptr;
       std::size_t n = 1;
@@ -473,6 +478,7 @@ class Scan {
         }
       if (chosen == nullptr) {
         out_->push(seq.sym[k], seq.params(k), p_.symbols[seq.sym[k]].arity);
+        check_size();
         ++k;
         continue;
       }
@@ -492,6 +498,17 @@ class Scan {
     emit_successor(*r, p_.decomposition, 1, i, used);
     return true;
   }
+
+  void check_size() const {
+    if (out_->size() > max_modules_)
+      throw DerivationError(fmt::format(
+          "derivation step {} would make more than {} modules, over the limit (raise it with "
+          "--max-modules)",
+          step_, max_modules_));
+  }
+
+  // Past this the recursion of rewrite() would outgrow the stack.
+  static constexpr std::uint32_t kMaxNesting = 1000;
 
   struct Candidate {
     const ir::Rule* rule;
