@@ -32,8 +32,9 @@ class Lowering {
   }
 
   bool constant(const ast::Expr& e, const Slots& slots) const {
-    if (e.kind == ast::Expr::Kind::Variable && (slots.count(e.text) != 0 || ctx_.cpfg))
+    if ((e.kind == ast::Expr::Kind::Variable || e.kind == ast::Expr::Kind::Index) && ctx_.cpfg)
       return false;
+    if (e.kind == ast::Expr::Kind::Variable && slots.count(e.text) != 0) return false;
     if (e.kind == ast::Expr::Kind::Call && has_effect(e.text)) return false;
     if (e.kind == ast::Expr::Kind::String) return false;
     for (const ast::Expr& a : e.args)
@@ -131,6 +132,56 @@ class Lowering {
         p_.length_variable = variable("Z");
         break;
       }
+    if (!ctx_.blocks || ctx_.blocks->arrays.empty()) return;
+    // Each array takes a run of variables, row by row; Define: sets them before Start:.
+    for (const ast::ArrayDecl& a : ctx_.blocks->arrays) {
+      Array& array = arrays_[a.name];
+      array.base = static_cast<std::uint32_t>(p_.variables.size());
+      std::uint32_t total = 1;
+      for (const ast::Expr& d : a.dimensions) {
+        array.sizes.push_back(static_cast<std::uint32_t>(*fold(d, ctx_, "an array's size")));
+        total *= array.sizes.back();
+      }
+      for (std::uint32_t k = 0; k < total; ++k)
+        p_.variables.push_back(fmt::format("{}[{}]", a.name, k));
+      array.total = total;
+    }
+    ir::Expr x;
+    x.begin = static_cast<std::uint32_t>(p_.code.size());
+    depth_ = max_depth_ = 0;
+    random_ = false;
+    for (const ast::ArrayDecl& a : ctx_.blocks->arrays) {
+      const Array& array = arrays_.at(a.name);
+      for (std::uint32_t k = 0; k < a.values.size() && k < array.total; ++k) {
+        emit(a.values[k], {});
+        push(ir::Op::SetVar, array.base + k, -1);
+      }
+    }
+    push(ir::Op::Const, constant_index(0), 1);
+    x.end = static_cast<std::uint32_t>(p_.code.size());
+    x.stack = max_depth_;
+    x.uses_random = random_;
+    p_.exprs.push_back(x);
+    p_.arrays = static_cast<std::uint32_t>(p_.exprs.size() - 1);
+  }
+
+  // The offset of an array's element: each subscript clamped to its size (as cpfg does) and
+  // truncated, row by row.
+  void element(const std::string& name, const std::vector<ast::Expr>& subscripts,
+               const Slots& slots) {
+    const Array& a = arrays_.at(name);
+    for (std::size_t k = 0; k < subscripts.size(); ++k) {
+      if (k > 0) {  // the offset so far times this dimension's size, plus its subscript
+        push(ir::Op::Const, constant_index(a.sizes[k]), 1);
+        push(ir::Op::Mul, 0, -1);
+      }
+      emit(subscripts[k], slots);
+      push(ir::Op::Const, constant_index(0), 1);
+      push(ir::Op::Const, constant_index(a.sizes[k] - 1.0), 1);
+      push(ir::Op::Call, static_cast<std::uint32_t>(ir::Function::Clamp), -2);
+      push(ir::Op::Call, static_cast<std::uint32_t>(ir::Function::Floor), 0);
+      if (k > 0) push(ir::Op::Add, 0, -1);
+    }
   }
 
   std::uint32_t variable(const std::string& name) {
@@ -163,6 +214,12 @@ class Lowering {
       const auto top = static_cast<std::uint32_t>(p_.code.size());
       switch (c.kind) {
         case K::Assign:
+          if (!c.target_index.empty()) {
+            element(c.target, c.target_index, slots);
+            emit(c.value, slots);
+            push(ir::Op::SetVarAt, arrays_.at(c.target).base, -2);
+            break;
+          }
           emit(c.value, slots);
           if (auto f = slots.find(c.target); f != slots.end())
             push(ir::Op::SetFormal, f->second, -1);
@@ -275,6 +332,11 @@ class Lowering {
           push(ir::Op::Var, variable(e.text), 1);
         return;
       case K::Index:
+        if (ctx_.cpfg) {
+          element(e.text, e.args, slots);
+          push(ir::Op::VarAt, arrays_.at(e.text).base, 0);
+          return;
+        }
         emit(e.args[0], slots);
         push(ir::Op::Index, ctx_.tables.at(e.text), 0);
         return;
@@ -366,6 +428,11 @@ class Lowering {
   ir::Program p_;
   std::map<std::pair<std::string, std::uint32_t>, ir::SymbolId> ids_;
   std::map<std::string, std::uint32_t, std::less<>> globals_;
+  struct Array {
+    std::uint32_t base = 0, total = 0;
+    std::vector<std::uint32_t> sizes;
+  };
+  std::map<std::string, Array, std::less<>> arrays_;
   std::map<std::string, std::uint32_t, std::less<>>* locals_ = nullptr;  // of the rule lowered
   std::uint32_t line_ = 0;
   std::uint32_t depth_ = 0, max_depth_ = 0;

@@ -12,11 +12,33 @@ namespace {
 
 using Formals = std::set<std::string, std::less<>>;
 
+// The array of cpfg's Define: block of this name, or null.
+const ast::ArrayDecl* array_of(const Context& ctx, std::string_view name) {
+  if (!ctx.blocks) return nullptr;
+  for (const ast::ArrayDecl& a : ctx.blocks->arrays)
+    if (a.name == name) return &a;
+  return nullptr;
+}
+
+// An array's element `name[i]...`: declared, with as many subscripts as sizes.
+void check_element(std::string_view name, std::size_t subscripts, Span at, Context& ctx) {
+  const ast::ArrayDecl* a = array_of(ctx, name);
+  if (a == nullptr)
+    ctx.diagnostics.error(at, fmt::format("'{}' is not an array of 'Define:'", name));
+  else if (a->dimensions.size() != subscripts)
+    ctx.diagnostics.error(
+        at, fmt::format("array '{}' has {} dimension{}, given {} subscript{}", name,
+                        a->dimensions.size(), a->dimensions.size() == 1 ? "" : "s", subscripts,
+                        subscripts == 1 ? "" : "s"));
+}
+
 void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
   using K = ast::Expr::Kind;
   for (const ast::Expr& a : e.args) check(a, formals, ctx);
   switch (e.kind) {
     case K::Variable:
+      if (ctx.cpfg && formals.count(e.text) == 0 && array_of(ctx, e.text) != nullptr)
+        ctx.diagnostics.error(e.span, fmt::format("'{}' is an array: give its subscripts", e.text));
       // In cpfg any other name is a variable.
       if (!ctx.cpfg && formals.count(e.text) == 0 && ctx.defines.count(e.text) == 0 &&
           e.text != "pi" && ctx.unresolved.count(e.text) == 0) {
@@ -28,6 +50,10 @@ void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
       }
       break;
     case K::Index:
+      if (ctx.cpfg) {
+        check_element(e.text, e.args.size(), e.span, ctx);
+        break;
+      }
       if (ctx.tables.count(e.text) == 0 && ctx.unresolved.count(e.text) == 0)
         ctx.diagnostics.error(e.span, fmt::format("unknown table '{}'", e.text));
       break;
@@ -72,6 +98,11 @@ void collect(const std::vector<ast::Pattern>& ps, Formals& formals, Context& ctx
 
 void check(const std::vector<ast::Code>& block, const Formals& formals, Context& ctx) {
   for (const ast::Code& c : block) {
+    if (c.kind == ast::Code::Kind::Assign && !c.target_index.empty())
+      check_element(c.target, c.target_index.size(), c.span, ctx);
+    else if (c.kind == ast::Code::Kind::Assign && array_of(ctx, c.target) != nullptr)
+      ctx.diagnostics.error(c.span, fmt::format("'{}' is an array: give its subscripts", c.target));
+    for (const ast::Expr& i : c.target_index) check(i, formals, ctx);
     check(c.value, formals, ctx);
     check(c.body, formals, ctx);
     check(c.otherwise, formals, ctx);
@@ -80,7 +111,7 @@ void check(const std::vector<ast::Code>& block, const Formals& formals, Context&
 
 // Whether an expression reads a name that is not a formal (a cpfg variable) or draws.
 bool reads_state(const ast::Expr& e) {
-  if (e.kind == ast::Expr::Kind::Variable) return true;
+  if (e.kind == ast::Expr::Kind::Variable || e.kind == ast::Expr::Kind::Index) return true;
   if (e.kind == ast::Expr::Kind::Call && has_effect(e.text)) return true;
   for (const ast::Expr& a : e.args)
     if (reads_state(a)) return true;
@@ -98,10 +129,23 @@ bool axiom_reads_state(const Context& ctx) {
 }
 
 void names(Context& ctx) {
-  if (ctx.blocks)
+  if (ctx.blocks) {
     for (const auto* b :
          {&ctx.blocks->start, &ctx.blocks->end, &ctx.blocks->start_each, &ctx.blocks->end_each})
       check(*b, {}, ctx);
+    std::set<std::string, std::less<>> seen;
+    for (const ast::ArrayDecl& a : ctx.blocks->arrays) {
+      if (!seen.insert(a.name).second)
+        ctx.diagnostics.error(a.span, fmt::format("array '{}' is declared twice", a.name));
+      for (const ast::Expr& d : a.dimensions) {
+        const std::optional<double> v = fold(d, ctx, "an array's size");
+        if (v && !(*v >= 1 && *v <= 1e7))
+          ctx.diagnostics.error(d.span,
+                                fmt::format("an array's size is 1 to 10000000, not {}", *v));
+      }
+      for (const ast::Expr& v : a.values) check(v, {}, ctx);
+    }
+  }
   if (ctx.axiom && axiom_reads_state(ctx))
     for (const ast::Module& m : ctx.axiom->modules)
       for (const ast::Expr& a : m.args) check(a, {}, ctx);

@@ -129,3 +129,20 @@ TEST_CASE("func reads the functions the view file names, by cpfg's bisection") {
   CHECK(std::fabs(v[3] - 2) <= 0.002);  // x is clamped to 1
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("arrays of Define: are set before Start:, subscripts clamped to their sizes") {
+  // a[7] is clamped to a[2]; m is row by row, m[1][2] the sixth value; z is all 0.
+  CHECK(cpfg_text(lsystem("Define: { array a[3] = {1, 2, 3}, m[2][3] = {1, 2, 3, 4, 5, 6};\n"
+                          "\tarray z[2]; }\n"
+                          "Start: {a[1] = a[1] * 10; m[1][0] = -1;}\n"
+                          "Axiom: A(a[0], a[1], a[2], a[7], m[1][2], m[1][0], m[0][1], z[1])\n"),
+                  0) == "A(1,20,3,3,6,-1,2,0)");
+  CHECK(lsys::test::first_error(lsystem("Define: { array a[2]; }\nAxiom: A(a[0][1])\n")) ==
+        "3:10: array 'a' has 1 dimension, given 2 subscripts");
+}
+
+TEST_CASE("'=' in a right context goes on at the end of the current branch") {
+  // B's right context [C=]D: into the branch, C, then past the rest of it (E) to its ']'.
+  CHECK(cpfg_text(lsystem("Consider: BCD[]\nAxiom: B[CE]D\nB > [C=]D --> X\n"), 1) == "X[CE]D");
+  CHECK(cpfg_text(lsystem("Consider: BCD[]\nAxiom: B[CE]E\nB > [C=]D --> X\n"), 1) == "B[CE]E");
+}

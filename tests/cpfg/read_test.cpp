@@ -67,8 +67,8 @@ TEST_CASE("what is not supported yet is refused where it is written") {
         "4:1: a second L-system in the file (cpfg's sub-L-systems) is not supported yet");
   CHECK(first_error("Lsystem: 1\nring lsystem\nAxiom: A\nendlsystem\n") ==
         "2:1: 'ring lsystem' (contexts that wrap around the string) is not supported yet");
-  CHECK(first_error("Lsystem: 1\nDefine: { array a[2]; }\nAxiom: A\nendlsystem\n") ==
-        "2:1: cpfg's arrays ('define: { array ... }') are not supported yet");
+  CHECK(first_error("Lsystem: 1\nDefine: { external x; }\nAxiom: A\nendlsystem\n") ==
+        "2:11: cpfg's 'external' (an enclosing L-system's variables) is not supported yet");
   CHECK(first_error(head + "A -o> B\nendlsystem\n") ==
         "3:3: cpfg's object productions ('-o>') are not supported yet");
 }

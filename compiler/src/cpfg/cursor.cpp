@@ -309,8 +309,12 @@ ast::Expr Cursor::primary() {
     std::string name = line_.text.substr(b, pos_ - b);
     const Span at = span(b, pos_);
     if (peek() == '[') {
-      error(at, fmt::format("'{}[...]': cpfg's arrays are not supported yet", name));
-      return number(0, at);
+      ast::Expr e;
+      e.kind = ast::Expr::Kind::Index;
+      e.text = std::move(name);
+      e.span = at;
+      e.args = subscripts();
+      return e;
     }
     if (peek() != '(') return ast::Expr::make_variable(std::move(name), at);
     ++pos_;
@@ -353,6 +357,25 @@ ast::Expr Cursor::call(std::string name, Span at, std::vector<ast::Expr> args) {
   if (one && name == "ran") return call_of("rand", {number(0, at), std::move(args[0])}, at);
   if (args.size() == 2 && name == "nran") return call_of("nrand", std::move(args), at);
   return call_of(std::move(name), std::move(args), at);
+}
+
+std::vector<ast::Expr> Cursor::subscripts() {
+  std::vector<ast::Expr> out;
+  while (!failed_ && peek() == '[') {
+    ++pos_;
+    out.push_back(expression("a subscript"));
+    if (!failed_ && !eat("]")) error(here(), "expected ']' after a subscript");
+    skip_blanks();
+  }
+  return out;
+}
+
+std::string Cursor::word() {
+  skip_blanks();
+  if (!alpha(peek())) return {};
+  const std::size_t b = pos_;
+  while (word_char(peek())) ++pos_;
+  return line_.text.substr(b, pos_ - b);
 }
 
 bool Cursor::keyword(std::string_view word) {
@@ -416,15 +439,17 @@ std::optional<ast::Code> Cursor::statement() {
   } else {
     const std::size_t b = pos_;
     while (word_char(peek())) ++pos_;
-    std::size_t after = pos_;
-    while (after < line_.text.size() && (line_.text[after] == ' ' || line_.text[after] == '\t'))
-      ++after;
-    const bool assignment = pos_ > b && alpha(line_.text[b]) && after + 1 < line_.text.size() &&
-                            line_.text[after] == '=' && line_.text[after + 1] != '=';
+    const std::size_t name_end = pos_;
+    std::vector<ast::Expr> index;
+    const bool named = pos_ > b && alpha(line_.text[b]);
+    if (named && peek() == '[') index = subscripts();
+    skip_blanks();
+    const bool assignment = named && !failed_ && peek() == '=' && peek(1) != '=';
     if (assignment) {
       c.kind = ast::Code::Kind::Assign;
-      c.target = line_.text.substr(b, pos_ - b);
-      pos_ = after + 1;
+      c.target = line_.text.substr(b, name_end - b);
+      c.target_index = std::move(index);
+      ++pos_;
       c.value = expression("a value");
     } else {
       pos_ = b;

@@ -63,6 +63,11 @@ class Cursor {
   ast::Expr expression(std::string_view what);
   // A block `{ statement... }` of assignments, expressions, if/else, while and do-while.
   std::vector<ast::Code> block();
+  bool keyword(std::string_view word);
+  // `[e][e]...`: an array's subscripts (or sizes).
+  std::vector<ast::Expr> subscripts();
+  // Past a name (letters, digits and '_' from a letter); "" when none starts here.
+  std::string word();
 
  private:
   std::optional<std::pair<std::string, Span>> module_name();
@@ -73,7 +78,6 @@ class Cursor {
   ast::Expr primary();
   ast::Expr call(std::string name, Span at, std::vector<ast::Expr> args);
   std::optional<ast::Code> statement();
-  bool keyword(std::string_view word);
 
   const MappedText& line_;
   Diagnostics& d_;

@@ -252,8 +252,9 @@ class Reader {
         if (end_of_line(c)) *block = std::move(code);
         return true;
       }
-    if (word_keyword(s, "define", true) > 0) {
-      d_.error(at, "cpfg's arrays ('define: { array ... }') are not supported yet");
+    if (std::size_t n = word_keyword(s, "define", true); n > 0) {
+      c.advance(n);
+      define_block(c);
       return true;
     }
     if (keyword_length(s, kRing) > 0) {
@@ -261,6 +262,50 @@ class Reader {
       return true;
     }
     return false;
+  }
+
+  // `Define: { array a[3], m[2][2] = {1, 2, 3, 4}; ... }`: the last one counts.
+  void define_block(Cursor& c) {
+    std::vector<ast::ArrayDecl> arrays;
+    if (!c.eat("{")) c.error(c.here(), "expected '{' after 'Define:'");
+    while (!c.failed() && !c.eat("}")) {
+      if (c.at_end()) {
+        c.error(c.here(), "this block has no closing '}'");
+        break;
+      }
+      const Span word_at = c.here();
+      if (c.keyword("external")) {
+        c.error(word_at,
+                "cpfg's 'external' (an enclosing L-system's variables) is not "
+                "supported yet");
+        break;
+      }
+      if (!c.keyword("array")) {
+        c.error(c.here(), "'Define:' holds 'array' declarations only");
+        break;
+      }
+      do {
+        ast::ArrayDecl a;
+        a.span = c.here();
+        a.name = c.word();
+        if (a.name.empty() || c.peek() != '[') {
+          c.error(c.here(), "expected an array's name and its sizes: 'array a[3]'");
+          break;
+        }
+        a.dimensions = c.subscripts();
+        if (!c.failed() && c.eat("=")) {
+          if (!c.eat("{")) c.error(c.here(), "expected '{' and the array's values");
+          while (!c.failed()) {
+            a.values.push_back(c.expression("a value"));
+            if (!c.eat(",")) break;
+          }
+          if (!c.failed() && !c.eat("}")) c.error(c.here(), "expected ',' or '}'");
+        }
+        arrays.push_back(std::move(a));
+      } while (!c.failed() && c.eat(","));
+      if (!c.failed() && !c.eat(";")) c.error(c.here(), "expected ';' after the arrays");
+    }
+    if (end_of_line(c)) file_.blocks.arrays = std::move(arrays);
   }
 
   // `homomorphism` and `decomposition` lines; true when the line is one.

@@ -172,9 +172,11 @@ class Scan {
     for (const ir::RuleSet* set : {&p.productions, &p.decomposition, &p.interpretation})
       for (const ir::Rule& r : set->rules) most = std::max(most, r.formal_count);
     formals_.resize(most);
+    skip_branch_ = p.find("=", 0);
     for (const ir::CpfgFunction& f : p.functions) random_.functions.emplace_back(f);
     vars_.assign(p.variables.size(), 0);
     if (p.length_variable != ir::kNoExpr) vars_[p.length_variable] = p.derivation_length;
+    run(p.arrays, "Define:");
     run(p.start, "Start:");
   }
 
@@ -209,8 +211,8 @@ class Scan {
         block(*r, r->after);
         emit_successor(*r, p_.decomposition, 0, i, used);
         i += used;
-      } else if (decompose_original(i)) {
-        ++i;
+      } else if (decompose_original(i, used)) {
+        i += used;
       } else if (in.sym[i] == p_.cut && p_.symbols[in.sym[i]].arity == 0) {
         i = branch_end(i);
       } else {
@@ -297,6 +299,11 @@ class Scan {
 
   bool right(const ir::Rule& r, std::size_t j, std::uint32_t slot) {
     for (ir::SymbolId want : r.right) {
+      // cpfg's '=' in a right context: on to the end of the current branch.
+      if (want == skip_branch_) {
+        j = branch_end(j == 0 ? 0 : j - 1);
+        continue;
+      }
       for (;;) {
         if (j >= in_->size()) return false;
         const ir::SymbolId s = in_->sym[j];
@@ -489,11 +496,10 @@ class Scan {
   }
 
   // Decomposition of a module no production rewrote; false when none applies to it.
-  bool decompose_original(std::size_t i) {
+  bool decompose_original(std::size_t i, std::size_t& used) {
     if (p_.decomposition.rules.empty() || p_.decomposition.maximum_depth == 0) return false;
-    std::size_t used = 0;
     const ir::Rule* r = first(p_.decomposition, i, used);
-    if (r == nullptr || used != 1) return false;
+    if (r == nullptr) return false;
     block(*r, r->after);
     emit_successor(*r, p_.decomposition, 1, i, used);
     return true;
@@ -529,6 +535,7 @@ class Scan {
   std::vector<std::size_t> match_;
   std::vector<double> formals_;
   std::vector<double> vars_;
+  ir::SymbolId skip_branch_ = ir::kNoSymbol;
   std::vector<std::uint32_t> left_slots_;
   std::vector<Candidate> candidates_;
 };

@@ -70,6 +70,13 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
         pc = in.arg - 1;
         break;
       case ir::Op::Var: stack[sp++] = variables[in.arg]; break;
+      case ir::Op::VarAt:
+        stack[sp - 1] = variables[in.arg + static_cast<std::size_t>(stack[sp - 1])];
+        break;
+      case ir::Op::SetVarAt:
+        sp -= 2;
+        variables[in.arg + static_cast<std::size_t>(stack[sp])] = stack[sp + 1];
+        break;
       case ir::Op::SetVar: variables[in.arg] = stack[--sp]; break;
       case ir::Op::Pop: --sp; break;
       case ir::Op::SetFormal:

@@ -63,17 +63,26 @@ struct Code {
   enum class Kind : std::uint8_t { Assign, Evaluate, If, While, Do };
   Kind kind = Kind::Evaluate;
   Span span;
-  std::string target;  // Assign: the variable
-  Expr value;          // Assign: the value; Evaluate: the expression; If, While, Do: the test
+  std::string target;              // Assign: the variable
+  std::vector<Expr> target_index;  // Assign: the subscripts of an array's element
+  Expr value;  // Assign: the value; Evaluate: the expression; If, While, Do: the test
   std::vector<Code> body, otherwise;  // If: then and else; While, Do: the loop
 };
 
+// An array of cpfg's `Define:` block: `array m[2][3] = {1, 2, 3, 4, 5, 6}` (row by row).
+struct ArrayDecl {
+  std::string name;
+  Span span;
+  std::vector<Expr> dimensions, values;
+};
+
 // cpfg's blocks run once before the derivation (Start:), before and after every step
-// (StartEach:, EndEach:) and after the last (End:).
+// (StartEach:, EndEach:) and after the last (End:); its arrays are set before Start:.
 struct Blocks {
   std::vector<Code> start, end, start_each, end_each;
+  std::vector<ArrayDecl> arrays;
   bool empty() const {
-    return start.empty() && end.empty() && start_each.empty() && end_each.empty();
+    return start.empty() && end.empty() && start_each.empty() && end_each.empty() && arrays.empty();
   }
 };
 

@@ -51,6 +51,8 @@ enum class Op : std::uint8_t {
   SRand,      // pop x: cpfg's srand(x), restarting ran() and nran(); push 0
   Print,      // cpfg's printf: pop arg & 31 values, print them by format strings[arg >> 5]; push 0
   Func,       // cpfg's func(id, x): pop x, id; push the value of functions[id - 1] at x
+  VarAt,      // pop k: push variables[arg + k] (an array's element; k in range)
+  SetVarAt,   // pop value, k: variables[arg + k] = value
 };
 
 enum class Function : std::uint8_t {
@@ -182,6 +184,7 @@ struct Program {
   // axiom's parameters when they read variables (one expression each, evaluated after start).
   std::vector<std::string> variables;
   std::uint32_t start = kNoExpr, end = kNoExpr, start_each = kNoExpr, end_each = kNoExpr;
+  std::uint32_t arrays = kNoExpr;  // sets the arrays' values, before start
   std::uint32_t step_variable = kNoExpr, length_variable = kNoExpr;
   std::vector<std::uint32_t> axiom_exprs;
   std::vector<std::string> strings;  // printf's formats
