@@ -43,11 +43,18 @@ class Lowering {
   }
 
   std::uint32_t expression(const ast::Expr& e, const Slots& slots) {
+    return code([&] { emit(e, slots); });
+  }
+
+  // The code `body` emits, as one expression (its id); a block of statements leaves 0 on the
+  // stack.
+  template <typename Body>
+  std::uint32_t code(Body&& body) {
     ir::Expr x;
     x.begin = static_cast<std::uint32_t>(p_.code.size());
     depth_ = max_depth_ = 0;
     random_ = false;
-    emit(e, slots);
+    body();
     x.end = static_cast<std::uint32_t>(p_.code.size());
     x.stack = max_depth_;
     x.uses_random = random_;
@@ -146,23 +153,16 @@ class Lowering {
         p_.variables.push_back(fmt::format("{}[{}]", a.name, k));
       array.total = total;
     }
-    ir::Expr x;
-    x.begin = static_cast<std::uint32_t>(p_.code.size());
-    depth_ = max_depth_ = 0;
-    random_ = false;
-    for (const ast::ArrayDecl& a : ctx_.blocks->arrays) {
-      const Array& array = arrays_.at(a.name);
-      for (std::uint32_t k = 0; k < a.values.size() && k < array.total; ++k) {
-        emit(a.values[k], {});
-        push(ir::Op::SetVar, array.base + k, -1);
+    p_.arrays = code([&] {
+      for (const ast::ArrayDecl& a : ctx_.blocks->arrays) {
+        const Array& array = arrays_.at(a.name);
+        for (std::uint32_t k = 0; k < a.values.size() && k < array.total; ++k) {
+          emit(a.values[k], {});
+          push(ir::Op::SetVar, array.base + k, -1);
+        }
       }
-    }
-    push(ir::Op::Const, constant_index(0), 1);
-    x.end = static_cast<std::uint32_t>(p_.code.size());
-    x.stack = max_depth_;
-    x.uses_random = random_;
-    p_.exprs.push_back(x);
-    p_.arrays = static_cast<std::uint32_t>(p_.exprs.size() - 1);
+      push(ir::Op::Const, constant_index(0), 1);
+    });
   }
 
   // The offset of an array's element: each subscript clamped to its size (as cpfg does) and
@@ -193,19 +193,12 @@ class Lowering {
   }
 
   // A block as one expression run for its effect; kNoExpr when empty.
-  std::uint32_t block(const std::vector<ast::Code>& code, const Slots& slots) {
-    if (code.empty()) return ir::kNoExpr;
-    ir::Expr x;
-    x.begin = static_cast<std::uint32_t>(p_.code.size());
-    depth_ = max_depth_ = 0;
-    random_ = false;
-    statements(code, slots);
-    push(ir::Op::Const, constant_index(0), 1);
-    x.end = static_cast<std::uint32_t>(p_.code.size());
-    x.stack = max_depth_;
-    x.uses_random = random_;
-    p_.exprs.push_back(x);
-    return static_cast<std::uint32_t>(p_.exprs.size() - 1);
+  std::uint32_t block(const std::vector<ast::Code>& block_code, const Slots& slots) {
+    if (block_code.empty()) return ir::kNoExpr;
+    return code([&] {
+      statements(block_code, slots);
+      push(ir::Op::Const, constant_index(0), 1);
+    });
   }
 
   void statements(const std::vector<ast::Code>& code, const Slots& slots) {

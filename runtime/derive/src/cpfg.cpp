@@ -7,111 +7,13 @@
 
 #include <fmt/format.h>
 
-#include "cpfg_function.hpp"
+#include "cpfg_random.hpp"
 #include "eval.hpp"
 #include "lsys/core/limits.hpp"
 
 namespace lsys::derive {
 
 namespace {
-
-constexpr std::uint64_t kMask48 = (std::uint64_t{1} << 48) - 1;
-
-// The 48-bit linear congruential generator of drand48 and erand48.
-struct Rand48 {
-  std::uint64_t x;
-  double next() {
-    x = (0x5DEECE66DULL * x + 0xBULL) & kMask48;
-    return std::ldexp(static_cast<double>(x), -48);
-  }
-};
-
-namespace cpfg {
-
-// cpfg's printf: each conversion of the format takes the next value (integer conversions its
-// integer part), written to standard error.
-void print(const std::string& format, const double* values, std::uint32_t n) {
-  std::string out;
-  std::uint32_t used = 0;
-  for (std::size_t i = 0; i < format.size(); ++i) {
-    if (format[i] != '%') {
-      out += format[i];
-      continue;
-    }
-    std::size_t j = i + 1;
-    while (j < format.size() &&
-           std::string_view("-+ #0123456789.lhLqjzt").find(format[j]) != std::string_view::npos)
-      ++j;
-    if (j >= format.size()) break;
-    const char conversion = format[j];
-    if (conversion == '%') {
-      out += '%';
-      i = j;
-      continue;
-    }
-    std::string spec;
-    for (std::size_t k = i; k < j; ++k)
-      if (std::string_view("lhLqjzt").find(format[k]) == std::string_view::npos) spec += format[k];
-    const double v = used < n ? values[used++] : 0;
-    char buffer[512];
-    if (std::string_view("diouxXc").find(conversion) != std::string_view::npos) {
-      spec += "ll";
-      spec += conversion == 'c' ? 'd' : conversion;
-      const double whole = std::isfinite(v) && std::fabs(v) < 1e18 ? v : 0;
-      std::snprintf(buffer, sizeof buffer, spec.c_str(), static_cast<long long>(whole));
-    } else {
-      spec +=
-          std::string_view("feEgGaA").find(conversion) != std::string_view::npos ? conversion : 'g';
-      std::snprintf(buffer, sizeof buffer, spec.c_str(), v);
-    }
-    out += buffer;
-    i = j;
-  }
-  std::fputs(out.c_str(), stderr);
-}
-
-}  // namespace cpfg
-
-// cpfg's sequence for ran() and nran(): erand48 from the state srand48(0) leaves, and the polar
-// method with one value kept for the next call. Its flag starts at 10, not 0, so the first
-// nran() returns the mean exactly. srand(x) restarts it as srand48(x) would.
-struct CpfgRandom {
-  Rand48 r{0x330E};
-  int iset = 10;
-  double gset = 0;
-  double uniform() { return r.next(); }
-  void seed(double value) {
-    const double whole = std::isfinite(value) && std::fabs(value) < 1e18 ? value : 0;
-    const auto x = static_cast<std::uint64_t>(static_cast<std::int64_t>(whole)) & 0xFFFFFFFFULL;
-    r.x = x << 16 | 0x330E;
-    iset = 0;
-  }
-  static void print(const std::string& format, const double* values, std::uint32_t n) {
-    cpfg::print(format, values, n);
-  }
-  // func(id, x): the function id (from 1, its integer part); 0 for an id out of range.
-  double function(double id, double x) const {
-    if (!(id >= 1 && id < static_cast<double>(functions.size()) + 1)) return 0;
-    return functions[static_cast<std::size_t>(id) - 1].value(x);
-  }
-  std::vector<SplineFunction> functions;
-  double normal() {
-    if (iset != 0) {
-      iset = 0;
-      return gset;
-    }
-    double v1 = 0, v2 = 0, rsq = 0;
-    do {
-      v1 = 2.0 * uniform() - 1.0;
-      v2 = 2.0 * uniform() - 1.0;
-      rsq = v1 * v1 + v2 * v2;
-    } while (rsq >= 1.0 || rsq == 0.0);
-    const double fac = std::sqrt(-2.0 * std::log(rsq) / rsq);
-    gset = v1 * fac;
-    iset = 1;
-    return v2 * fac;
-  }
-};
 
 // A string as the scan reads and writes it: symbols, parameters, and where each module's
 // parameters start (one entry more than the modules).
