@@ -157,7 +157,7 @@ class Loader {
 struct CpfgFile {
   ast::File file;
   std::vector<std::string> unknown_defines;
-  std::vector<ir::CpfgFunction> functions;
+  cpfg::ViewData view;
 };
 
 CpfgFile read_cpfg(const std::string& path, std::string text, SourceSet& sources,
@@ -167,7 +167,7 @@ CpfgFile read_cpfg(const std::string& path, std::string text, SourceSet& sources
   cpfg::Preprocessed pre = cpfg::preprocess(id, sources, diagnostics, o);
   CpfgFile out{cpfg::read(pre.text, diagnostics), {}, {}};
   if (std::optional<std::string> view = cpfg::find_view_file(path))
-    out.functions = cpfg::read_functions(*view, sources, diagnostics, o);
+    out.view = cpfg::read_view(*view, sources, diagnostics, o);
   for (const auto& [name, value] : options.defines)
     if (pre.defined.count(name) == 0) out.unknown_defines.push_back(name);
   return out;
@@ -194,7 +194,7 @@ Compilation compile(const std::string& path, Text text, const CompileOptions& op
   if (cpfg) {
     for (const ast::Statement& st : cpfg_file.file.statements) ctx.statements.push_back(&st);
     ctx.blocks = &cpfg_file.file.blocks;
-    ctx.functions = &cpfg_file.functions;
+    ctx.view = &cpfg_file.view;
   } else {
     loader.flatten(ctx.statements);
   }

@@ -66,7 +66,10 @@ class Lowering {
     p_.name = ctx_.name;
     p_.derivation_length = ctx_.derivation_length;
     p_.seed = ctx_.seed;
-    if (ctx_.functions) p_.functions = *ctx_.functions;
+    if (ctx_.view) {
+      p_.functions = ctx_.view->functions;
+      p_.curves = ctx_.view->curves;
+    }
     if (ctx_.cpfg) {
       // Run headless, cpfg never seeds its generator: 'Seed:' only makes the L-system
       // stochastic. --seed seeds it as cpfg's window does.
@@ -347,6 +350,15 @@ class Lowering {
           emit(e.args[0], slots);
           emit(e.args[1], slots);
           push(ir::Op::Func, 0, -1);
+          return;
+        }
+        if (e.text.rfind("curve", 0) == 0) {
+          for (const ast::Expr& a : e.args) emit(a, slots);
+          const std::uint32_t which = e.text == "curveX"   ? 0
+                                      : e.text == "curveY" ? 1
+                                      : e.text == "curveZ" ? 2
+                                                           : 3;
+          push(ir::Op::Curve, which, which == 3 ? 0 : -1);
           return;
         }
         if (e.text == "srand") {

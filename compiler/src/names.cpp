@@ -68,9 +68,8 @@ void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
             ctx.diagnostics.error(e.args[i].span, "printf prints numbers after its format");
         break;
       }
-      if (e.text == "rand" || e.text == "nrand" ||
-          (ctx.cpfg && (e.text == "srand" || e.text == "func"))) {
-        arity = e.text == "srand" ? 1 : 2;
+      if (e.text == "rand" || e.text == "nrand" || (ctx.cpfg && has_effect(e.text))) {
+        arity = e.text == "srand" || e.text == "curveGAL" ? 1 : 2;
       } else if (const FunctionInfo* f = find_function(e.text)) {
         arity = f->arity;
       } else {

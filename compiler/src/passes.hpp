@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cpfg/view.hpp"
 #include "lsys/compiler/ast.hpp"
 #include "lsys/compiler/compile.hpp"
 #include "lsys/compiler/diagnostics.hpp"
@@ -31,8 +32,8 @@ struct Context {
   bool cpfg = false;
   // cpfg's Start:, End:, StartEach: and EndEach: blocks (cpfg files only).
   const ast::Blocks* blocks = nullptr;
-  // The functions of its view file, for func(id, x).
-  const std::vector<ir::CpfgFunction>* functions = nullptr;
+  // The functions and curves of its view file, for func(id, x) and curveX(id, t).
+  const cpfg::ViewData* view = nullptr;
 
   // load: the statements of the file with includes expanded in place (each file once).
   std::vector<const ast::Statement*> statements;
@@ -74,7 +75,9 @@ struct FunctionInfo {
 const FunctionInfo* find_function(std::string_view name);
 // Whether a call draws a random number or acts (cpfg's srand and printf): it is never folded.
 inline bool has_effect(std::string_view name) {
-  return name == "rand" || name == "nrand" || name == "srand" || name == "printf" || name == "func";
+  return name == "rand" || name == "nrand" || name == "srand" || name == "printf" ||
+         name == "func" || name == "curveX" || name == "curveY" || name == "curveZ" ||
+         name == "curveGAL";
 }
 
 // Evaluates a constant expression over the defines and tables; reports unknown names and

@@ -146,3 +146,28 @@ TEST_CASE("'=' in a right context goes on at the end of the current branch") {
   CHECK(cpfg_text(lsystem("Consider: BCD[]\nAxiom: B[CE]D\nB > [C=]D --> X\n"), 1) == "X[CE]D");
   CHECK(cpfg_text(lsystem("Consider: BCD[]\nAxiom: B[CE]E\nB > [C=]D --> X\n"), 1) == "B[CE]E");
 }
+
+TEST_CASE("curveX/Y/Z read a view file's curve by its length, curveGAL its total length") {
+  const auto dir = lsys::test::fresh_dir("cpfg-curve");
+  // A line from (0, 0, 0) to (3, 0, 6) whose end points are repeated three times, so that the
+  // B-spline runs from one to the other: length 3 sqrt(5); half way along is (1.5, 0, 3).
+  lsys::test::write_file(dir / "line.con",
+                         "points: 4\ndimension: 4\ntype: bspline\n0 0 0 3\n1 0 2 1\n2 0 4 1\n"
+                         "3 0 6 3\n");
+  lsys::test::write_file(dir / "plant.v", "curve: line.con 200\n");
+  lsys::test::write_file(dir / "plant.l",
+                         "Lsystem: 1\nStart: {l = curveGAL(1);}\n"
+                         "Axiom: A(l, curveX(1, 0.5), curveZ(1, 0.5), curveY(1, 1), curveGAL(2))\n"
+                         "endlsystem\n");
+  lsys::Compilation c = lsys::compile_file((dir / "plant.l").string());
+  REQUIRE(c.program.has_value());
+  const lsys::derive::Result r = lsys::derive::derive(*c.program, lsys::derive::Options{});
+  std::vector<double> v;
+  r.string.for_each(*c.program, [&](lsys::ir::SymbolId, const double* p) { v.assign(p, p + 5); });
+  CHECK(v[0] == doctest::Approx(3 * std::sqrt(5.0)).epsilon(1e-6));
+  CHECK(v[1] == doctest::Approx(1.5).epsilon(1e-3));
+  CHECK(v[2] == doctest::Approx(3).epsilon(1e-3));
+  CHECK(v[3] == 0);
+  CHECK(v[4] == 0);  // no curve 2
+  std::filesystem::remove_all(dir);
+}

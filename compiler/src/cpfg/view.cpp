@@ -94,6 +94,51 @@ std::string parse_function(const std::vector<std::string>& lines, std::size_t& i
   return "";
 }
 
+// A curve file: labelled lines, `points: N` then N lines of `dimension` numbers (x y [z]
+// [multiplicity]); only the first block of points is the curve. Returns why it is malformed.
+std::string read_curve(const std::string& file, ir::CpfgCurve& curve) {
+  std::string text;
+  try {
+    text = core::read_file(file, kMaxFileBytes, "a curve file");
+  } catch (const core::ReadError& e) {
+    return e.reason;
+  }
+  std::size_t dimension = 2, wanted = 0, read = 0;
+  bool started = false;
+  for (const std::string& line : lines_of(text)) {
+    const std::vector<std::string> w = words(line);
+    if (w.empty() || line.rfind("//", 0) == 0) continue;
+    if (w[0] == "points:") {
+      if (started) break;  // a nested curve
+      started = true;
+      wanted = w.size() > 1 ? static_cast<std::size_t>(std::max(0, std::atoi(w[1].c_str()))) : 0;
+      dimension = 2;
+    } else if (w[0] == "dim:" || w[0] == "dimension:") {
+      dimension = w.size() > 1 ? static_cast<std::size_t>(std::max(0, std::atoi(w[1].c_str()))) : 0;
+    } else if (w[0] == "type:") {
+      const std::string t = w.size() > 1 ? w[1] : "";
+      using T = ir::CpfgCurve::Type;
+      curve.type = t == "bspline-endpoint"  ? T::Endpoint
+                   : t == "bspline-closed"  ? T::Closed
+                   : t == "bspline-phantom" ? T::Phantom
+                   : t == "bezier"          ? T::Bezier
+                                            : T::BSpline;
+      if (t == "bezier-surface") return "a Bezier surface is not a curve lsys reads";
+    } else if (line.find(':') == std::string::npos && line.size() > 2 && started && read < wanted) {
+      if (w.size() != dimension || dimension < 2 || dimension > 4)
+        return fmt::format("point {} has {} numbers, the dimension is {}", read + 1, w.size(),
+                           dimension);
+      const double x = std::atof(w[0].c_str()), y = std::atof(w[1].c_str());
+      const double z = dimension > 2 ? std::atof(w[2].c_str()) : 0;
+      const int times = dimension > 3 ? static_cast<int>(std::atof(w[3].c_str())) : 1;
+      for (int m = 0; m < std::min(times, 1000); ++m) curve.points.push_back({x, y, z});
+      ++read;
+    }
+  }
+  if (!started || read < wanted) return "it has no 'points:' block of that many points";
+  return "";
+}
+
 }  // namespace
 
 std::optional<std::string> find_view_file(const std::string& lsystem) {
@@ -121,9 +166,8 @@ std::optional<std::string> find_view_file(const std::string& lsystem) {
   return std::nullopt;
 }
 
-std::vector<ir::CpfgFunction> read_functions(const std::string& view, SourceSet& sources,
-                                             Diagnostics& diagnostics,
-                                             const PreprocessOptions& options) {
+ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& diagnostics,
+                   const PreprocessOptions& options) {
   std::string text;
   try {
     text = core::read_file(view, kMaxFileBytes, "a view file");
@@ -131,10 +175,11 @@ std::vector<ir::CpfgFunction> read_functions(const std::string& view, SourceSet&
     diagnostics.warning(Span{}, fmt::format("cannot read the view file '{}': {}", view, e.reason));
     return {};
   }
+  ViewData data;
   const std::uint32_t id = sources.add(view, std::move(text));
   Diagnostics ignored;  // the view file's own syntax is not lsys's to judge
   const Preprocessed pre = preprocess(id, sources, ignored, options);
-  std::vector<ir::CpfgFunction> out;
+  std::vector<ir::CpfgFunction>& out = data.functions;
   const fs::path dir = fs::path(view).parent_path();
   std::size_t start = 0;
   for (std::size_t end = 0; end <= pre.text.text.size(); ++end) {
@@ -145,6 +190,20 @@ std::vector<ir::CpfgFunction> read_functions(const std::string& view, SourceSet&
     const std::vector<std::string> w = words(line);
     const bool single_function = w.size() >= 2 && w[0] == "function:";
     const bool set = w.size() >= 3 && w[0] == "function" && w[1] == "set:";
+    if (w.size() >= 2 && w[0] == "curve:") {
+      const std::string file = (dir / w[1]).string();
+      ir::CpfgCurve curve;
+      if (w.size() >= 3)
+        curve.samples = static_cast<std::uint32_t>(std::clamp(std::atoi(w[2].c_str()), 2, 100000));
+      const std::string why = read_curve(file, curve);
+      if (!why.empty()) {
+        diagnostics.warning(
+            at, fmt::format("the curve file '{}': {} (the curve is 0, as in cpfg)", file, why));
+        curve.points.clear();
+      }
+      data.curves.push_back(std::move(curve));
+      continue;
+    }
     if (!single_function && !set) continue;
     const std::string file = (dir / w[set ? 2 : 1]).string();
     std::string content;
@@ -192,7 +251,7 @@ std::vector<ir::CpfgFunction> read_functions(const std::string& view, SourceSet&
     while (k < items && k < 10000 && load(100)) ++k;
     for (++k; k < items && k < 10000; ++k) out.push_back(zero());
   }
-  return out;
+  return data;
 }
 
 }  // namespace lsys::cpfg

@@ -18,10 +18,14 @@ namespace lsys::cpfg {
 // The view file of the cpfg file `lsystem`, or nullopt when there is none.
 std::optional<std::string> find_view_file(const std::string& lsystem);
 
-// The functions the view file names, read from the files beside it. A file that is missing or
+// The functions and curves the view file names (`curve: FILE [samples]` appends a curve for
+// curveX/Y/Z and curveGAL), read from the files beside it. A file that is missing or
 // malformed is reported as a warning and gives 0 everywhere, as in cpfg.
-std::vector<ir::CpfgFunction> read_functions(const std::string& view, SourceSet& sources,
-                                             Diagnostics& diagnostics,
-                                             const PreprocessOptions& options);
+struct ViewData {
+  std::vector<ir::CpfgFunction> functions;
+  std::vector<ir::CpfgCurve> curves;
+};
+ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& diagnostics,
+                   const PreprocessOptions& options);
 
 }  // namespace lsys::cpfg

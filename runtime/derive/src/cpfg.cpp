@@ -76,6 +76,7 @@ class Scan {
     formals_.resize(most);
     skip_branch_ = p.find("=", 0);
     for (const ir::CpfgFunction& f : p.functions) random_.functions.emplace_back(f);
+    for (const ir::CpfgCurve& c : p.curves) random_.curves.emplace_back(c);
     vars_.assign(p.variables.size(), 0);
     if (p.length_variable != ir::kNoExpr) vars_[p.length_variable] = p.derivation_length;
     run(p.arrays, "Define:");

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cpfg_curve.hpp"
 #include "cpfg_function.hpp"
 
 namespace lsys::derive {
@@ -50,6 +51,13 @@ struct CpfgRandom {
     return functions[static_cast<std::size_t>(id) - 1].value(x);
   }
   std::vector<SplineFunction> functions;
+  // curveX/Y/Z(id, t) (axis 0, 1, 2) and curveGAL(id) (axis 3); 0 for an id out of range.
+  double curve(std::uint32_t axis, double id, double t) const {
+    if (!(id >= 1 && id < static_cast<double>(curves.size()) + 1)) return 0;
+    const Curve& c = curves[static_cast<std::size_t>(id) - 1];
+    return axis == 3 ? c.length() : c.coordinate(static_cast<int>(axis), t);
+  }
+  std::vector<Curve> curves;
   double normal() {
     if (iset != 0) {
       iset = 0;

@@ -88,6 +88,14 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
         if constexpr (kCpfg) random->seed(stack[sp - 1]);
         stack[sp - 1] = 0;
         break;
+      case ir::Op::Curve:
+        if (in.arg == 3) {
+          if constexpr (kCpfg) stack[sp - 1] = random->curve(3, stack[sp - 1], 0);
+        } else {
+          --sp;
+          if constexpr (kCpfg) stack[sp - 1] = random->curve(in.arg, stack[sp - 1], stack[sp]);
+        }
+        break;
       case ir::Op::Func:
         --sp;
         if constexpr (kCpfg) stack[sp - 1] = random->function(stack[sp - 1], stack[sp]);

@@ -51,6 +51,7 @@ enum class Op : std::uint8_t {
   SRand,      // pop x: cpfg's srand(x), restarting ran() and nran(); push 0
   Print,      // cpfg's printf: pop arg & 31 values, print them by format strings[arg >> 5]; push 0
   Func,       // cpfg's func(id, x): pop x, id; push the value of functions[id - 1] at x
+  Curve,      // cpfg's curveX/Y/Z(id, t) (arg 0, 1, 2: pop t, id) and curveGAL(id) (arg 3)
   VarAt,      // pop k: push variables[arg + k] (an array's element; k in range)
   SetVarAt,   // pop value, k: variables[arg + k] = value
 };
@@ -149,6 +150,16 @@ struct CpfgFunction {
   std::int32_t samples = 0;
 };
 
+// A curve of a cpfg object (`curve: FILE [samples]` in its view file): control points
+// (multiplicities expanded) of a cubic B-spline, or of Bezier segments, read by arc length
+// from a table of `samples` points.
+struct CpfgCurve {
+  enum class Type : std::uint8_t { BSpline, Endpoint, Closed, Phantom, Bezier };
+  std::vector<std::array<double, 3>> points;
+  Type type = Type::BSpline;
+  std::uint32_t samples = 100;
+};
+
 struct Program {
   std::string name;
   std::vector<Symbol> symbols;
@@ -189,6 +200,7 @@ struct Program {
   std::vector<std::uint32_t> axiom_exprs;
   std::vector<std::string> strings;  // printf's formats
   std::vector<CpfgFunction> functions;
+  std::vector<CpfgCurve> curves;
 
   SymbolId find(const std::string& symbol_name, std::uint32_t arity) const {
     for (SymbolId s = 0; s < symbols.size(); ++s)
