@@ -1,0 +1,4 @@
+Lsystem: 1
+/* never closed
+Axiom: F
+endlsystem
