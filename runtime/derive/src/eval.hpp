@@ -21,7 +21,7 @@ inline double cpfg_remainder(double a, double b) {
 }
 
 // Past this many backward jumps a cpfg loop is taken to run for ever.
-inline constexpr std::uint64_t kMaxLoops = 100'000'000;
+inline constexpr std::uint64_t kMaxLoops = 10'000'000;
 
 // Throws DerivationError on a table index out of range. `Random` gives uniform() and
 // normal() draws (and, with kCpfg, cpfg's seed() and print()). With kCpfg, division and remainder
