@@ -78,9 +78,9 @@ class Curve {
     using T = ir::CpfgCurve::Type;
     if (type_ == T::Bezier) {
       const std::size_t segments = 1 + (n - 4) / 3;
-      const double width = 1.000001 / static_cast<double>(segments);
-      const auto c = std::min(static_cast<std::size_t>(tau / width), segments - 1);
-      const double s = (tau - static_cast<double>(c) / segments) * segments / 1.000001;
+      const auto count = static_cast<double>(segments);
+      const auto c = std::min(static_cast<std::size_t>(tau / (1.000001 / count)), segments - 1);
+      const double s = (tau - static_cast<double>(c) / count) * count / 1.000001;
       const double r = 1 - s;
       add(q_[3 * c], r * r * r);
       add(q_[3 * c + 1], 3 * s * r * r);
