@@ -66,6 +66,7 @@ class Lowering {
     p_.name = ctx_.name;
     p_.derivation_length = ctx_.derivation_length;
     p_.seed = ctx_.seed;
+    if (ctx_.blocks) p_.ring = ctx_.blocks->ring;
     if (ctx_.view) {
       p_.functions = ctx_.view->functions;
       p_.curves = ctx_.view->curves;
@@ -350,6 +351,13 @@ class Lowering {
           emit(e.args[0], slots);
           emit(e.args[1], slots);
           push(ir::Op::Func, 0, -1);
+          return;
+        }
+        if (e.text == "bran" || e.text == "biran") {
+          emit(e.args[0], slots);
+          emit(e.args[1], slots);
+          random_ = true;
+          push(ir::Op::Draw, e.text == "bran" ? 0 : 1, -1);
           return;
         }
         if (e.text.rfind("curve", 0) == 0) {

@@ -77,7 +77,7 @@ const FunctionInfo* find_function(std::string_view name);
 inline bool has_effect(std::string_view name) {
   return name == "rand" || name == "nrand" || name == "srand" || name == "printf" ||
          name == "func" || name == "curveX" || name == "curveY" || name == "curveZ" ||
-         name == "curveGAL";
+         name == "curveGAL" || name == "bran" || name == "biran";
 }
 
 // Evaluates a constant expression over the defines and tables; reports unknown names and

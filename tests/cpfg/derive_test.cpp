@@ -87,6 +87,15 @@ TEST_CASE("ran and nran follow cpfg's sequence; srand restarts it") {
         "A(0)");
 }
 
+TEST_CASE("bran and biran draw from the same sequence") {
+  // bran(2, 3) from the first two erand48 draws (0.170828, 0.749902), accepted at once:
+  // lambda = sqrt((12 - 5) / 3), V = log(u1 / (1 - u1)) / lambda, Y = 2 exp(V),
+  // Y / (3 + Y) = 0.1915968528, kept as the float 0.19159685.
+  CHECK(cpfg_text(lsystem("Axiom: A(bran(2, 3))\n"), 0) == "A(0.19159685)");
+  // biran(2, 0.5) counts the draws at most 0.5 of two: 0.170828 is, 0.749902 is not.
+  CHECK(cpfg_text(lsystem("Axiom: A(biran(2, 0.5), biran(0, 1))\n"), 0) == "A(1,0)");
+}
+
 TEST_CASE("decomposition applies to what each step writes, not to the axiom") {
   const std::string source = lsystem("Axiom: A\nA --> AS\ndecomposition\nS --> F[+F]\n");
   CHECK(cpfg_text(source, 0) == "A");
@@ -99,6 +108,14 @@ TEST_CASE("the homomorphism goes as deep as 'maximum depth:' allows") {
   CHECK(cpfg_text(lsystem(body + "maximum depth: 2\nA --> B\nB --> C\n"), 0, true) == "C");
   // A run of modules it writes is matched as one predecessor.
   CHECK(cpfg_text(lsystem(body + "maximum depth: 2\nA --> ST\nST --> F\n"), 0, true) == "F");
+}
+
+TEST_CASE("in a ring L-system contexts go on round the ends of the string") {
+  const std::string rules = "Axiom: ABC\nA < C --> X\nC > A --> Y\nB > A --> Z\n";
+  CHECK(cpfg_text(lsystem(rules), 1) == "ABC");
+  // C's right neighbour round the end is A (Y first, in file order: C > A comes after A < C,
+  // whose left context B is not A); A's left is C, B's right is C.
+  CHECK(cpfg_text(lsystem("ring lsystem\n" + rules), 1) == "ABY");
 }
 
 TEST_CASE("a bare '%' cuts the rest of its branch, and keeps the bracket that closes it") {

@@ -61,12 +61,10 @@ TEST_CASE("cpfg's functions: degrees, rounding trunc, sign, integer %, division 
 
 TEST_CASE("what is not supported yet is refused where it is written") {
   const std::string head = "Lsystem: 1\nAxiom: A\n";
-  CHECK(first_error(head + "A --> F(bran(1, 0.5))\nendlsystem\n") ==
-        "3:9: cpfg's function 'bran' is not supported yet");
+  CHECK(first_error(head + "A --> F(fopen(\"out.txt\", \"w\"))\nendlsystem\n") ==
+        "3:9: cpfg's function 'fopen' is not supported yet");
   CHECK(first_error(head + "endlsystem\nLsystem: 2\nAxiom: B\nendlsystem\n") ==
         "4:1: a second L-system in the file (cpfg's sub-L-systems) is not supported yet");
-  CHECK(first_error("Lsystem: 1\nring lsystem\nAxiom: A\nendlsystem\n") ==
-        "2:1: 'ring lsystem' (contexts that wrap around the string) is not supported yet");
   CHECK(first_error("Lsystem: 1\nDefine: { external x; }\nAxiom: A\nendlsystem\n") ==
         "2:11: cpfg's 'external' (an enclosing L-system's variables) is not supported yet");
   CHECK(first_error(head + "A -o> B\nendlsystem\n") ==

@@ -257,8 +257,9 @@ class Reader {
       define_block(c);
       return true;
     }
-    if (keyword_length(s, kRing) > 0) {
-      d_.error(at, "'ring lsystem' (contexts that wrap around the string) is not supported yet");
+    if (std::size_t n = keyword_length(s, kRing); n > 0) {
+      c.advance(n);
+      if (end_of_line(c)) file_.blocks.ring = true;
       return true;
     }
     return false;

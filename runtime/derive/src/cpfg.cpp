@@ -201,6 +201,7 @@ class Scan {
   }
 
   bool right(const ir::Rule& r, std::size_t j, std::uint32_t slot) {
+    bool wrapped = false;
     for (ir::SymbolId want : r.right) {
       // cpfg's '=' in a right context: on to the end of the current branch.
       if (want == skip_branch_) {
@@ -208,6 +209,11 @@ class Scan {
         continue;
       }
       for (;;) {
+        // A ring L-system's string goes on at its start (once round at most).
+        if (j >= in_->size() && p_.ring && !wrapped) {
+          j = 0;
+          wrapped = true;
+        }
         if (j >= in_->size()) return false;
         const ir::SymbolId s = in_->sym[j];
         if (p_.skipped_in_context[s]) {
@@ -236,8 +242,13 @@ class Scan {
       slot += p_.symbols[s].arity;
     }
     std::size_t j = i;
+    bool wrapped = false;
     for (std::size_t k = r.left.size(); k-- > 0;) {
       for (;;) {
+        if (j == 0 && p_.ring && !wrapped) {
+          j = in_->size();
+          wrapped = true;
+        }
         if (j == 0) return false;
         const ir::SymbolId s = in_->sym[j - 1];
         if (s == p_.right_bracket && match_[j - 1] != kNone) {

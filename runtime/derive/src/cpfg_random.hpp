@@ -3,6 +3,7 @@
 // and func().
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -36,6 +37,37 @@ struct CpfgRandom {
   int iset = 10;
   double gset = 0;
   double uniform() { return r.next(); }
+  // bran(a, b): a Beta draw by cpfg's rejection method (Cheng's), two non-zero draws a try.
+  double beta(double a, double b) {
+    const double s = a + b;
+    const double m = a < b ? a : b;
+    const double lambda = m <= 1 ? m : std::sqrt(((2 * a) * b - s) / (s - 2));
+    const double u = a + lambda;
+    double y = 0;
+    for (int tries = 0; tries < kMaxTries; ++tries) {
+      double u1 = 0, u2 = 0;
+      do u1 = uniform();
+      while (u1 == 0);
+      do u2 = uniform();
+      while (u2 == 0);
+      const double v = (1 / lambda) * std::log(u1 / (1 - u1));
+      y = a * std::exp(v);
+      const double left = (s * std::log(s / (b + y)) + u * v) - std::log(4.0);
+      if (!(left < std::log((u1 * u1) * u2))) break;
+    }
+    return y / (b + y);
+  }
+  // biran(n, p): how many of n draws (n's integer part) are at most p.
+  double binomial(double n, double p) {
+    const double count = std::isnan(n) ? 0 : std::clamp(std::trunc(n), 0.0, 1e7);
+    double hits = 0;
+    for (double k = 0; k < count; ++k) hits += uniform() <= p ? 1 : 0;
+    return hits;
+  }
+  // A rejection loop that has not accepted by then never will in reasonable time (arguments
+  // no Beta distribution has); its last draw is taken.
+  static constexpr int kMaxTries = 1'000'000;
+
   void seed(double value) {
     const double whole = std::isfinite(value) && std::fabs(value) < 1e18 ? value : 0;
     const auto x = static_cast<std::uint64_t>(static_cast<std::int64_t>(whole)) & 0xFFFFFFFFULL;

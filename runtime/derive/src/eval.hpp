@@ -96,6 +96,12 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
           if constexpr (kCpfg) stack[sp - 1] = random->curve(in.arg, stack[sp - 1], stack[sp]);
         }
         break;
+      case ir::Op::Draw:
+        --sp;
+        if constexpr (kCpfg)
+          stack[sp - 1] = in.arg == 0 ? random->beta(stack[sp - 1], stack[sp])
+                                      : random->binomial(stack[sp - 1], stack[sp]);
+        break;
       case ir::Op::Func:
         --sp;
         if constexpr (kCpfg) stack[sp - 1] = random->function(stack[sp - 1], stack[sp]);

@@ -81,6 +81,7 @@ struct ArrayDecl {
 struct Blocks {
   std::vector<Code> start, end, start_each, end_each;
   std::vector<ArrayDecl> arrays;
+  bool ring = false;  // 'ring lsystem': contexts go on round the string's ends
   bool empty() const {
     return start.empty() && end.empty() && start_each.empty() && end_each.empty() && arrays.empty();
   }

@@ -52,6 +52,7 @@ enum class Op : std::uint8_t {
   Print,      // cpfg's printf: pop arg & 31 values, print them by format strings[arg >> 5]; push 0
   Func,       // cpfg's func(id, x): pop x, id; push the value of functions[id - 1] at x
   Curve,      // cpfg's curveX/Y/Z(id, t) (arg 0, 1, 2: pop t, id) and curveGAL(id) (arg 3)
+  Draw,       // cpfg's bran(a, b) (arg 0) and biran(n, p) (arg 1): pop the two, push a draw
   VarAt,      // pop k: push variables[arg + k] (an array's element; k in range)
   SetVarAt,   // pop value, k: variables[arg + k] = value
 };
@@ -190,6 +191,7 @@ struct Program {
   // draw among the applicable productions at every position of the string.
   bool cpfg = false;
   bool stochastic = false;
+  bool ring = false;  // 'ring lsystem': contexts go on round the string's ends
   // cpfg's variables (all 0 at the start), its blocks (kNoExpr when absent), the variables
   // that hold the step number and the derivation length (kNoVariable when absent), and the
   // axiom's parameters when they read variables (one expression each, evaluated after start).
