@@ -11,6 +11,9 @@ namespace {
 
 // As the .lsys builder's bound: no pass recurses deeper than this over an expression.
 constexpr int kMaxDepth = 1000;
+// Nesting (parentheses, calls, subscripts, unary operators): each level is about ten frames
+// of the descent, so it is bounded lower.
+constexpr int kMaxNesting = 200;
 
 bool alpha(char c) {
   return std::isalpha(static_cast<unsigned char>(c)) != 0;
@@ -170,6 +173,17 @@ ast::Expr Cursor::expression(std::string_view what) {
 }
 
 ast::Expr Cursor::ternary() {
+  if (nesting_ >= kMaxNesting) {
+    error(here(), fmt::format("expression nested too deeply (more than {} levels)", kMaxNesting));
+    return number(0, here());
+  }
+  ++nesting_;
+  ast::Expr e = conditional();
+  --nesting_;
+  return e;
+}
+
+ast::Expr Cursor::conditional() {
   ast::Expr c = binary(0);
   if (failed_ || !eat("?")) return c;
   ast::Expr a = ternary();
@@ -233,15 +247,17 @@ ast::Expr Cursor::unary() {
   if ((c == '-' && rest().substr(0, 3) != "-->") || (c == '!' && peek(1) != '=')) {
     const Span at = here();
     ++pos_;
-    if (++depth_ > kMaxDepth) {
-      error(at, fmt::format("expression nested too deeply (more than {} levels)", kMaxDepth));
+    if (nesting_ >= kMaxNesting) {
+      error(at, fmt::format("expression nested too deeply (more than {} levels)", kMaxNesting));
       return number(0, at);
     }
     ast::Expr e;
     e.kind = ast::Expr::Kind::Unary;
     e.text.assign(1, c);
     e.span = at;
+    ++nesting_;
     e.args.push_back(unary());
+    --nesting_;
     return e;
   }
   return primary();
@@ -269,10 +285,6 @@ ast::Expr Cursor::primary() {
   }
   if (c == '(') {
     ++pos_;
-    if (++depth_ > kMaxDepth) {
-      error(here(), fmt::format("expression nested too deeply (more than {} levels)", kMaxDepth));
-      return number(0, here());
-    }
     ast::Expr e = ternary();
     if (!failed_ && !eat(")")) error(here(), "expected ')'");
     return e;
@@ -384,8 +396,8 @@ std::vector<ast::Code> Cursor::block() {
     error(here(), "expected '{'");
     return out;
   }
-  if (++blocks_ > kMaxDepth) {
-    error(here(), fmt::format("blocks nested too deeply (more than {} levels)", kMaxDepth));
+  if (++blocks_ > kMaxNesting) {
+    error(here(), fmt::format("blocks nested too deeply (more than {} levels)", kMaxNesting));
     return out;
   }
   while (!failed_ && !eat("}")) {

@@ -72,6 +72,7 @@ class Cursor {
  private:
   std::optional<std::pair<std::string, Span>> module_name();
   ast::Expr ternary();
+  ast::Expr conditional();
   ast::Expr binary(int level);
   ast::Expr power();
   ast::Expr unary();
@@ -86,6 +87,7 @@ class Cursor {
   int depth_ = 0;
   int blocks_ = 0;
   int in_expression_ = 0;
+  int nesting_ = 0;
 };
 
 }  // namespace lsys::cpfg
