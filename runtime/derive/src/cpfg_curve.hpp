@@ -11,6 +11,7 @@
 #include <cmath>
 #include <vector>
 
+#include "cpfg_function.hpp"
 #include "lsys/ir/program.hpp"
 
 namespace lsys::derive {
@@ -90,7 +91,8 @@ class Curve {
     }
     if (type_ == T::Endpoint) {
       const double u = tau * (static_cast<double>(n) - 3.000001);
-      for (std::size_t k = 0; k < n; ++k) add(q_[k], clamped(static_cast<int>(k), 4, u));
+      for (std::size_t k = 0; k < n; ++k)
+        add(q_[k], clamped_basis(static_cast<int>(k), 4, u, static_cast<int>(n)));
       return out;
     }
     const double u = 3 + tau * (static_cast<double>(n) - 3.000001);
@@ -101,21 +103,6 @@ class Curve {
     add(q_[i - 1], (-3 * s * s * s + 3 * s * s + 3 * s + 1) / 6);
     add(q_[i], s * s * s / 6);
     return out;
-  }
-
-  // The clamped cubic B-spline basis over knots 0,0,0,0,1,...,n-3,n-3,n-3,n-3.
-  double knot(int j) const {
-    const int n = static_cast<int>(q_.size());
-    return j < 4 ? 0 : j > n - 1 ? n - 3 : j - 3;
-  }
-  double clamped(int k, int order, double u) const {
-    if (order == 1) return knot(k) <= u && u < knot(k + 1) ? 1 : 0;
-    double s = 0;
-    if (const double d = knot(k + order - 1) - knot(k); d != 0)
-      s = (u - knot(k)) / d * clamped(k, order - 1, u);
-    if (const double d = knot(k + order) - knot(k + 1); d != 0)
-      s += (knot(k + order) - u) / d * clamped(k + 1, order - 1, u);
-    return s;
   }
 
   ir::CpfgCurve::Type type_;

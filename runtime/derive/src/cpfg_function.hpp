@@ -14,6 +14,22 @@
 
 namespace lsys::derive {
 
+// The cubic B-spline basis N_k,order(u) over the clamped integer knots of `points` control
+// points (0,0,0,0,1,...,points-3 four times), order-1 intervals half-open; a term with a zero
+// denominator left out. cpfg's functions and clamped curves share it.
+inline double clamped_basis(int k, int order, double u, int points) {
+  const auto knot = [points](int j) -> double {
+    return j < 4 ? 0 : j > points - 1 ? points - 3 : j - 3;
+  };
+  if (order == 1) return knot(k) <= u && u < knot(k + 1) ? 1 : 0;
+  double s = 0;
+  if (const double d = knot(k + order - 1) - knot(k); d != 0)
+    s = (u - knot(k)) / d * clamped_basis(k, order - 1, u, points);
+  if (const double d = knot(k + order) - knot(k + 1); d != 0)
+    s += (knot(k + order) - u) / d * clamped_basis(k + 1, order - 1, u, points);
+  return s;
+}
+
 class SplineFunction {
  public:
   explicit SplineFunction(const ir::CpfgFunction& f) : x_(f.x), y_(f.y) {
@@ -52,27 +68,12 @@ class SplineFunction {
     return y;
   }
 
-  double knot(int j) const {
-    const int n = static_cast<int>(x_.size()) - 1;
-    return j < 4 ? 0 : j > n ? n - 2 : j - 3;
-  }
-
-  double basis(int k, int order, double u) const {
-    if (order == 1) return knot(k) <= u && u < knot(k + 1) ? 1 : 0;
-    double s = 0;
-    if (const double d = knot(k + order - 1) - knot(k); d != 0)
-      s = (u - knot(k)) / d * basis(k, order - 1, u);
-    if (const double d = knot(k + order) - knot(k + 1); d != 0)
-      s += (knot(k + order) - u) / d * basis(k + 1, order - 1, u);
-    return s;
-  }
-
   std::pair<double, double> point(double d) const {
     const int n = static_cast<int>(x_.size()) - 1;
     const double u = d * (n - 2);
     double x = 0, y = 0;
     for (int k = 0; k <= n; ++k) {
-      const double b = basis(k, 4, u);
+      const double b = clamped_basis(k, 4, u, static_cast<int>(x_.size()));
       x += x_[k] * b;
       y += y_[k] * b;
     }
