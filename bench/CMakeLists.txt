@@ -28,3 +28,5 @@ target_compile_definitions(measure_bench PRIVATE LSYS_TREES_DIR="${CMAKE_CURRENT
 
 add_executable(cpfg_conformance cpfg/conformance.cpp)
 target_link_libraries(cpfg_conformance PRIVATE lsys::compiler lsys::grow fmt::fmt lsys_warnings)
+add_executable(cpfg_sheet cpfg/sheet.cpp)
+target_link_libraries(cpfg_sheet PRIVATE lsys::render lsys_warnings)

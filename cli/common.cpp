@@ -60,6 +60,12 @@ CompileOptions DeriveArgs::compile_options() const {
   return o;
 }
 
+CompileOptions GeometryArgs::compile_options() const {
+  CompileOptions o = derive.compile_options();
+  o.cpfg_window = true;
+  return o;
+}
+
 void add_dialect(CLI::App& app, std::string& dialect) {
   app.add_option("--dialect", dialect,
                  "The language of the file: auto (a file named *.l is cpfg's), lsys or cpfg")

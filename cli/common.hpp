@@ -65,6 +65,9 @@ struct GeometryArgs {
   int tube_sides = 8;
   double width_scale = 1;
   std::uint64_t max_triangles = 0;  // 0: mesh::default_max_triangles()
+
+  // The derive options' compile options, a cpfg file read as cpfg's window reads it.
+  CompileOptions compile_options() const;
 };
 
 // The derive options, then the geometry options, on `app`.

@@ -22,7 +22,7 @@ int run_mesh(const MeshCommand& c) {
         fmt::format("-o {}: the extension must be .obj, .ply, .stl, .glb or .gltf", c.output));
   check_output("-o", c.output, {c.file});
   Compilation comp;
-  if (auto status = compile(c.file, c.geometry.derive.compile_options(), comp)) return *status;
+  if (auto status = compile(c.file, c.geometry.compile_options(), comp)) return *status;
   mesh::Mesh m = mesh_of(*comp.program, c.geometry, comp.program->derivation_length);
   try {
     exporter::write(m, c.output, *format);

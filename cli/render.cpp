@@ -69,8 +69,24 @@ render::Options render_options(const RenderCommand& c) {
   o.azimuth = c.azimuth;
   o.elevation = c.elevation;
   o.projection = c.perspective ? render::Projection::Perspective : render::Projection::Orthographic;
-  o.background = parse_colour(c.background);
+  o.background = parse_colour(c.background.value_or("1,1,1"));
   o.supersample = c.supersample;
+  return o;
+}
+
+// A cpfg object is seen from its view file's viewpoint, on its colour map's background,
+// unless the command line says otherwise.
+render::Options cpfg_view(const ir::Program& p, const RenderCommand& c, render::Options o) {
+  if (!p.cpfg) return o;
+  const ir::CpfgView& v = p.view;
+  if (!c.background && !v.colours.empty()) o.background = v.background;
+  // cpfg's (X, Y, Z) is our (X, -Z, Y); the camera's angles are those of the eye's direction.
+  const double x = v.viewpoint[0] - v.target[0], y = -(v.viewpoint[2] - v.target[2]),
+               z = v.viewpoint[1] - v.target[1];
+  const double r = std::sqrt(x * x + y * y + z * z);
+  if (c.view || c.azimuth || c.elevation || !(r > 0)) return o;
+  o.azimuth = std::atan2(x, -y) * 180 / M_PI;
+  o.elevation = std::asin(z / r) * 180 / M_PI;
   return o;
 }
 
@@ -136,7 +152,7 @@ int run_render(const RenderCommand& c) {
       continue;
     }
     Compilation comp;
-    if (auto status = compile(in, c.geometry.derive.compile_options(), comp)) return *status;
+    if (auto status = compile(in, c.geometry.compile_options(), comp)) return *status;
     const ir::Program& p = *comp.program;
     if (c.steps) {
       if (c.inputs.size() != 1) throw UsageError("--steps draws one .lsys file");
@@ -154,14 +170,15 @@ int run_render(const RenderCommand& c) {
       std::vector<render::Image> panels;
       std::vector<std::string> names;
       for (std::uint32_t n = 0; n <= p.derivation_length; ++n) {
-        panels.push_back(render::render_mesh(meshes[n], o));
+        panels.push_back(render::render_mesh(meshes[n], cpfg_view(p, c, o)));
         names.push_back(fmt::format("n = {}", n));
       }
       int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(panels.size()))));
       save_png(render::contact_sheet(panels, names, columns), c.output);
       return kOk;
     }
-    images.push_back(render::render_mesh(mesh_of(p, c.geometry, p.derivation_length), o));
+    images.push_back(
+        render::render_mesh(mesh_of(p, c.geometry, p.derivation_length), cpfg_view(p, c, o)));
     labels.push_back(fs::path(in).filename().string());
   }
   save_png(images.size() == 1 ? images.front() : render::side_by_side(images, labels), c.output);

@@ -14,10 +14,10 @@ struct RenderCommand {
   std::string output;
   GeometryArgs geometry;
   std::string size = "800x800";
-  std::string view = "front";
+  std::optional<std::string> view;  // front unless given (a cpfg object's own view)
   std::optional<double> azimuth, elevation;
   bool perspective = false;
-  std::string background = "1,1,1";
+  std::optional<std::string> background;  // white unless given (a cpfg object's own)
   int supersample = 2;
   bool steps = false;         // a contact sheet of every derivation step
   bool same_scale = false;    // its panels framed alike

@@ -63,7 +63,7 @@ int run_scan(const ScanCommand& c) {
   check_output("-o", c.output, {c.file});
   check_output("--truth", c.truth, {c.file});
   Compilation comp;
-  if (auto status = compile(c.file, c.geometry.derive.compile_options(), comp)) return *status;
+  if (auto status = compile(c.file, c.geometry.compile_options(), comp)) return *status;
   write_scan(scan_tree(*comp.program, c), c);
   return kOk;
 }

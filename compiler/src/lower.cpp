@@ -70,6 +70,7 @@ class Lowering {
     if (ctx_.view) {
       p_.functions = ctx_.view->functions;
       p_.curves = ctx_.view->curves;
+      p_.view = ctx_.view->settings;
     }
     if (ctx_.cpfg) {
       // Run headless, cpfg never seeds its generator: 'Seed:' only makes the L-system
@@ -79,7 +80,7 @@ class Lowering {
       for (const ast::Statement* st : ctx_.statements)
         p_.stochastic = p_.stochastic || std::holds_alternative<ast::Seed>(st->body);
     }
-    p_.angle = ctx_.angle;
+    p_.angle = ctx_.cpfg ? p_.view.angle : ctx_.angle;
     p_.tables = ctx_.table_values;
     p_.table_names = ctx_.table_names;
     if (ctx_.tropism) {

@@ -5,7 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "companions.hpp"
 #include "lsys/core/files.hpp"
+#include "view_settings.hpp"
 
 namespace lsys::cpfg {
 
@@ -48,7 +50,7 @@ ir::CpfgFunction zero() {
 // One function from lines[i...] ("range:" legacy, or after a "fver 1 1" line); advances i.
 // Returns why it is malformed, or "".
 std::string parse_function(const std::vector<std::string>& lines, std::size_t& i,
-                           std::int32_t legacy_samples, ir::CpfgFunction& f) {
+                           std::int32_t legacy_samples, ir::CpfgFunction& f, std::string& name) {
   const auto need = [&](std::string_view label) -> std::optional<std::vector<std::string>> {
     if (i >= lines.size()) return std::nullopt;
     std::vector<std::string> w = words(lines[i]);
@@ -63,7 +65,9 @@ std::string parse_function(const std::vector<std::string>& lines, std::size_t& i
     if (i >= lines.size() || words(lines[i]) != std::vector<std::string>{"fver", "1", "1"})
       return "expected 'fver 1 1' or 'range:'";
     ++i;
-    if (!need("name:")) return "expected 'name:'";
+    const auto named = need("name:");
+    if (!named) return "expected 'name:'";
+    name = (*named)[1];
     auto samples = need("samples:");
     if (!samples) return "expected 'samples:'";
     f.samples = std::atoi((*samples)[1].c_str());
@@ -139,32 +143,47 @@ std::string read_curve(const std::string& file, ir::CpfgCurve& curve) {
   return "";
 }
 
-}  // namespace
-
-std::optional<std::string> find_view_file(const std::string& lsystem) {
-  const fs::path l(lsystem);
-  const fs::path dir = l.parent_path();
-  std::error_code ec;
-  // cpfg's command line in the object's specifications: cpfg [options] X.l X.v [X.a].
+// The cpfg command line in the object's specifications that names the L-system:
+// cpfg [options] X.l X.v [X.a], its words after "cpfg".
+std::vector<std::string> command_line(const fs::path& l) {
   std::string spec;
   try {
-    spec = core::read_file((dir / "specifications").string(), kMaxFileBytes, "specifications");
+    spec = core::read_file((l.parent_path() / "specifications").string(), kMaxFileBytes,
+                           "specifications");
   } catch (const core::ReadError&) {
   }
   for (const std::string& line : lines_of(spec)) {
     const std::vector<std::string> w = words(line);
-    bool names_it = false;
-    for (const std::string& word : w) names_it = names_it || word == l.filename().string();
-    if (!names_it || w.empty() || w[0] != "cpfg") continue;
-    for (const std::string& word : w)
-      if (fs::path(word).extension() == ".v" && fs::is_regular_file(dir / word, ec))
-        return (dir / word).string();
+    if (w.empty() || w[0] != "cpfg") continue;
+    if (std::find(w.begin(), w.end(), l.filename().string()) != w.end()) return w;
+  }
+  return {};
+}
+
+}  // namespace
+
+Companions find_companions(const std::string& lsystem) {
+  const fs::path l(lsystem);
+  const fs::path dir = l.parent_path();
+  std::error_code ec;
+  Companions c;
+  const std::vector<std::string> w = command_line(l);
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    if (fs::path(w[i]).extension() == ".v" && !c.view && fs::is_regular_file(dir / w[i], ec))
+      c.view = (dir / w[i]).string();
+    // -m FILE and -M FILE (or -m1, -M1) give the colours cpfg draws with; the last one wins.
+    if ((w[i] == "-m" || w[i] == "-m1" || w[i] == "-M" || w[i] == "-M1") && i + 1 < w.size()) {
+      c.colours = (dir / w[i + 1]).string();
+      c.materials = w[i][1] == 'M';
+    }
   }
   fs::path same = l;
   same.replace_extension(".v");
-  if (fs::is_regular_file(same, ec)) return same.string();
-  return std::nullopt;
+  if (!c.view && fs::is_regular_file(same, ec)) c.view = same.string();
+  return c;
 }
+
+namespace {
 
 ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& diagnostics,
                    const PreprocessOptions& options) {
@@ -176,6 +195,7 @@ ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& dia
     return {};
   }
   ViewData data;
+  data.settings.has_view_file = true;
   const std::uint32_t id = sources.add(view, std::move(text));
   Diagnostics ignored;  // the view file's own syntax is not lsys's to judge
   const Preprocessed pre = preprocess(id, sources, ignored, options);
@@ -190,6 +210,14 @@ ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& dia
     const std::vector<std::string> w = words(line);
     const bool single_function = w.size() >= 2 && w[0] == "function:";
     const bool set = w.size() >= 3 && w[0] == "function" && w[1] == "set:";
+    const std::size_t first = line.find_first_not_of(" \t"), colon = line.find(':');
+    if (!single_function && !set && colon != std::string::npos && first < colon &&
+        w[0] != "curve:") {
+      const std::string why = read_view_setting(line.substr(first, colon + 1 - first),
+                                                line.substr(colon + 1), dir, data.settings);
+      if (!why.empty()) diagnostics.warning(at, fmt::format("the view file: {}", why));
+      continue;
+    }
     if (w.size() >= 2 && w[0] == "curve:") {
       const std::string file = (dir / w[1]).string();
       ir::CpfgCurve curve;
@@ -215,13 +243,16 @@ ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& dia
                                           file, e.reason));
       if (set) out.clear();
       if (single_function) out.push_back(zero());
+      data.gallery_names.clear();
       continue;
     }
     const std::vector<std::string> lines = lines_of(content);
     std::size_t i = 0;
     const auto load = [&](std::int32_t legacy_samples) {
       ir::CpfgFunction f;
-      const std::string why = parse_function(lines, i, legacy_samples, f);
+      std::string name;
+      const std::string why = parse_function(lines, i, legacy_samples, f, name);
+      if (set) data.gallery_names.push_back(name);
       if (!why.empty()) {
         diagnostics.warning(
             at, fmt::format("'{}', line {}: {} (the function is 0, as in cpfg)", file, i + 1, why));
@@ -230,6 +261,7 @@ ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& dia
       out.push_back(std::move(f));
       return why.empty();
     };
+    data.gallery_names.clear();
     if (single_function) {
       load(w.size() >= 3 ? std::atoi(w[2].c_str()) : -1);
       continue;
@@ -249,7 +281,27 @@ ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& dia
     // After a malformed item the rest cannot be found: they are 0, as cpfg's missing items.
     int k = 0;
     while (k < items && k < 10000 && load(100)) ++k;
-    for (++k; k < items && k < 10000; ++k) out.push_back(zero());
+    for (++k; k < items && k < 10000; ++k) {
+      out.push_back(zero());
+      data.gallery_names.emplace_back();
+    }
+  }
+  return data;
+}
+
+}  // namespace
+
+ViewData read_companions(const std::string& lsystem, SourceSet& sources, Diagnostics& diagnostics,
+                         const PreprocessOptions& options) {
+  const Companions c = find_companions(lsystem);
+  ViewData data = c.view ? read_view(*c.view, sources, diagnostics, options) : ViewData{};
+  if (c.colours) {
+    const std::string why = c.materials ? read_materials(*c.colours, data.settings)
+                                        : read_colour_map(*c.colours, data.settings);
+    if (!why.empty())
+      diagnostics.warning(Span{},
+                          fmt::format("the {} '{}': {} (drawn in lsys's colours)",
+                                      c.materials ? "materials" : "colour map", *c.colours, why));
   }
   return data;
 }

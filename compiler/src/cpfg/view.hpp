@@ -15,17 +15,27 @@
 
 namespace lsys::cpfg {
 
-// The view file of the cpfg file `lsystem`, or nullopt when there is none.
-std::optional<std::string> find_view_file(const std::string& lsystem);
+// The companions of the cpfg file `lsystem`: its view file, and the colour map (-m) or
+// materials (-M) on the same command line.
+struct Companions {
+  std::optional<std::string> view, colours;
+  bool materials = false;
+};
+Companions find_companions(const std::string& lsystem);
 
 // The functions and curves the view file names (`curve: FILE [samples]` appends a curve for
 // curveX/Y/Z and curveGAL), read from the files beside it. A file that is missing or
 // malformed is reported as a warning and gives 0 everywhere, as in cpfg.
+// The other lines that change the picture are the turtle's settings. When the functions come
+// from a gallery (`function set:` last), cpfg's window defines each item's name as its id for
+// the L-system (`func(BR_ANGLE, x)`): `gallery_names`, "" for an item without one.
 struct ViewData {
   std::vector<ir::CpfgFunction> functions;
   std::vector<ir::CpfgCurve> curves;
+  std::vector<std::string> gallery_names;
+  ir::CpfgView settings;
 };
-ViewData read_view(const std::string& view, SourceSet& sources, Diagnostics& diagnostics,
-                   const PreprocessOptions& options);
+ViewData read_companions(const std::string& lsystem, SourceSet& sources, Diagnostics& diagnostics,
+                         const PreprocessOptions& options);
 
 }  // namespace lsys::cpfg

@@ -46,6 +46,7 @@ void find_queries(const ir::Program& p, const std::vector<const ir::TurtleSymbol
 
 // cpfg's turtle starts heading +Y with up +Z; ours heads +Z with up -Y. A cpfg file's queries
 // are answered in cpfg's frame, (x, y, z) -> (x, z, -y), as single-precision parameters.
+// cpfg's frame has the other handedness: its U is our -U.
 void answer(const detail::Turtle& t, const Query& q, double* params, bool cpfg) {
   const geom::Frame& f = t.frame();
   const geom::Vec3& v = q.action == ir::TurtleAction::QueryPosition  ? t.position()
@@ -57,10 +58,11 @@ void answer(const detail::Turtle& t, const Query& q, double* params, bool cpfg) 
   x[0] = v.x() + 0.0;
   x[1] = v.y() + 0.0;
   x[2] = v.z() + 0.0;
-  if (cpfg) {
-    x[1] = static_cast<float>(v.z()) + 0.0;
-    x[2] = static_cast<float>(-v.y()) + 0.0;
-    x[0] = static_cast<float>(x[0]);
+  if (cpfg) {  // and cpfg's up vector is our -U
+    const double sign = q.action == ir::TurtleAction::QueryUp ? -1 : 1;
+    x[0] = static_cast<float>(sign * v.x()) + 0.0;
+    x[1] = static_cast<float>(sign * v.z()) + 0.0;
+    x[2] = static_cast<float>(-sign * v.y()) + 0.0;
   }
 }
 

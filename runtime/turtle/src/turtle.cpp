@@ -31,13 +31,17 @@ Turtle::Turtle(const ir::Program& p, const Options& o, Drawing drawing)
   state_.width = o.width * o.width_scale;
   state_.colour = palette(0);
   if (p.has_tropism) tropism_ = Vec3(p.tropism[0], p.tropism[1], p.tropism[2]);
+  if (p.cpfg) cpfg_setup();
 }
 
 void Turtle::module(ir::SymbolId sym, const double* args, std::size_t position) {
   const ir::TurtleSymbol* symbol = alphabet_[sym];
   // Not a turtle module; '%', which the rewriter acts on and the turtle passes over; or a
   // query, whose parameters are the turtle's answer, not an order to it.
-  if (symbol == nullptr || symbol->action == A::Cut || ir::is_query(symbol->action)) return;
+  // A cpfg file's module may mean something else to cpfg's turtle (cpfg.cpp).
+  const bool cpfg_own = p_.cpfg && cpfg_actions_[sym] != CpfgAction::Shared;
+  if (!cpfg_own && (symbol == nullptr || symbol->action == A::Cut || ir::is_query(symbol->action)))
+    return;
   const std::uint32_t n = p_.symbols[sym].arity;
   for (std::uint32_t k = 0; k < n; ++k)
     if (!std::isfinite(args[k]))
@@ -47,7 +51,8 @@ void Turtle::module(ir::SymbolId sym, const double* args, std::size_t position) 
           p_.symbols[sym].name, position, o_.derivation_step, args[k]));
   auto arg = [&](double fallback) { return n > 0 ? args[0] : fallback; };
   geom::Frame& f = state_.frame;
-  switch (symbol->action) {
+  if (cpfg_own) cpfg_module(sym, args, n, position);
+  switch (cpfg_own ? A::Cut : symbol->action) {
     case A::Draw: draw(arg(o_.step)); break;
     case A::Move: move(arg(o_.step)); break;
     case A::TurnLeft:
@@ -63,6 +68,7 @@ void Turtle::module(ir::SymbolId sym, const double* args, std::size_t position) 
       state_.in_new_branch = true;
       break;
     case A::Pop:
+      if (stack_.empty() && p_.cpfg) break;  // cpfg ignores an unmatched ']'
       if (stack_.empty())
         throw TurtleError(fmt::format("']' at position {} closes no '['", position));
       state_ = stack_.back();

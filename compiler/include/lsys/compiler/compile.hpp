@@ -32,6 +32,10 @@ struct CompileOptions {
   // Searched by include after the including file's folder.
   std::vector<std::string> library_paths = default_library_paths();
   Dialect dialect = Dialect::Auto;
+  // Read a cpfg file as cpfg's window reads it, the view file first, so that the names of a
+  // function gallery are the functions' ids in the L-system (what the commands that draw do);
+  // otherwise as `cpfg -g` reads it, where those names are undefined and 0.
+  bool cpfg_window = false;
 };
 
 struct Compilation {

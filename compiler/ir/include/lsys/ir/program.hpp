@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "lsys/ir/cpfg_view.hpp"
+
 namespace lsys::ir {
 
 using SymbolId = std::uint32_t;
@@ -203,6 +205,7 @@ struct Program {
   std::vector<std::string> strings;  // printf's formats
   std::vector<CpfgFunction> functions;
   std::vector<CpfgCurve> curves;
+  CpfgView view;  // what the view file and its companions tell the turtle
 
   SymbolId find(const std::string& symbol_name, std::uint32_t arity) const {
     for (SymbolId s = 0; s < symbols.size(); ++s)
