@@ -12,6 +12,7 @@ add_executable(lsys_tests
   cpfg/preprocess_test.cpp
   cpfg/read_test.cpp
   cpfg/derive_test.cpp
+  cpfg/draw_test.cpp
   derive/derive_test.cpp
   derive/context_test.cpp
   derive/stochastic_test.cpp

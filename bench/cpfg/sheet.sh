@@ -25,8 +25,8 @@ for l in $(find "$dir" -name '*.l' | sort); do
   count=$((count + 1))
   png="$work/$count.png"
   label="$(basename "$(dirname "$l")")/$name"
-  if ! "$build/lsys" render "$l" -o "$png" --size "$size" --ssaa 1 > /dev/null 2> "$work/err"; then
-    echo "$label: $(tail -n 1 "$work/err")" >&2
+  if ! "$build/lsys" render "$l" -o "$png" --size "$size" > /dev/null 2> "$work/err"; then
+    echo "$label: $(head -n 1 "$work/err")" >&2
   fi
   set -- "$@" "$png" "$label"
 done

@@ -195,7 +195,7 @@ std::string read_contour(const std::string& file, ir::CpfgContour& out) {
       p[c] = *v;
     }
     const std::optional<double> m = w.size() > dimension ? number(w[dimension]) : 1.0;
-    const int times = m ? std::clamp(static_cast<int>(*m), 1, 1000) : 1;
+    const int times = m ? static_cast<int>(std::clamp(*m, 1.0, 1000.0)) : 1;
     for (int r = 0; r < times && out.points.size() < kMaxPoints; ++r) out.points.push_back(p);
   }
   if (out.points.size() < 4) return "a contour needs 4 control points or more";

@@ -88,7 +88,8 @@ std::string read_view_setting(const std::string& label, const std::string& value
     v.angle = label == "angle factor:" ? 360 / n[0] : n[0];
   } else if (label == "initial color:" || label == "color increment:") {
     if (!need(1).empty()) return need(1);
-    (label == "initial color:" ? v.colour : v.colour_step) = static_cast<std::int32_t>(n[0]);
+    (label == "initial color:" ? v.colour : v.colour_step) =
+        static_cast<std::int32_t>(std::clamp(n[0], -1e9, 1e9));
   } else if (label == "initial line width:") {
     if (!need(1).empty()) return need(1);
     v.width = n[0];
@@ -141,7 +142,7 @@ std::string read_view_setting(const std::string& label, const std::string& value
   } else if (label == "contour:") {
     if (w.size() < 2 || n.empty()) return "'contour:' needs a number and a file";
     ir::CpfgContour c;
-    c.id = static_cast<std::int32_t>(n[0]);
+    c.id = static_cast<std::int32_t>(std::clamp(n[0], -1e9, 1e9));
     const std::string file = (dir / w[1]).string();
     const std::string why = read_contour(file, c);
     if (!why.empty())

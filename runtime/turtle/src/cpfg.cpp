@@ -48,6 +48,7 @@ CpfgAction action_of(std::string_view name) {
       {"@Gc", A::SplineNext},
       {"@Ge", A::SplineEnd},
       {"@Gt", A::Tangents},
+      {"@Gr", A::RadiusTangents},
       {"@#", A::Contour},
       {"@!", A::Sides},
       {"@Ts", A::SetMovement},
@@ -145,8 +146,8 @@ void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n,
     case A::ColourUp:
     case A::ColourDown: {
       const std::int64_t step = action == A::ColourUp ? v.colour_step : -v.colour_step;
-      const std::int64_t index =
-          n > 0 ? static_cast<std::int64_t>(args[0]) : state_.colour_index + step;
+      const std::int64_t index = n > 0 ? static_cast<std::int64_t>(std::clamp(args[0], -1e9, 1e9))
+                                       : state_.colour_index + step;
       state_.colour_index = ((index % 256) + 256) % 256;
       state_.colour = cpfg_colour(state_.colour_index);
       break;
@@ -199,7 +200,7 @@ void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n,
       }
       break;
     case A::SplineStart:
-      c.spline = {true, state_.position, f, state_.width, c.leave, c.contour};
+      c.spline = {true, state_.position, f, state_.width, c.leave, c.contour, c.radius_tangents};
       break;
     case A::SplineNext:
     case A::SplineEnd: cpfg_spline_point(arg(4), action == A::SplineEnd); break;
@@ -209,15 +210,30 @@ void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n,
         c.leave = n >= 2 ? args[1] : args[0];
       }
       break;
-    case A::Contour: c.contour = n > 0 ? static_cast<std::int32_t>(args[0]) : 0; break;
+    case A::RadiusTangents: {
+      const auto polar = [](double degrees, double length) {
+        return std::array<double, 2>{std::cos(degrees * M_PI / 180) * length,
+                                     std::sin(degrees * M_PI / 180) * length};
+      };
+      if (n == 1) c.scale_radius_tangents = args[0] != 0;
+      if (n >= 2) c.radius_tangents[0] = c.radius_tangents[1] = polar(args[0], args[1]);
+      if (n >= 4) c.radius_tangents[1] = polar(args[2], args[3]);
+      break;
+    }
+    case A::Contour:
+      c.contour = n > 0 ? static_cast<std::int32_t>(std::clamp(args[0], -1e9, 1e9)) : 0;
+      break;
     case A::Sides:
       c.sides = n > 0 ? static_cast<std::uint32_t>(std::clamp(args[0], 3.0, 64.0)) : 8;
       break;
     case A::SetMovement:
     case A::IncreaseMovement:
     case A::DecreaseMovement: {
-      const auto k = static_cast<std::size_t>(arg(0)) - 1;
-      if (n == 0 || k >= v.movements.size() || k >= kMaxMovements) break;
+      const double id = std::floor(arg(0)) - 1;
+      if (n == 0 || id < 0 ||
+          id >= static_cast<double>(std::min(v.movements.size(), kMaxMovements)))
+        break;
+      const auto k = static_cast<std::size_t>(id);
       const double by = n >= 2 ? args[1] : v.movements[k].step;
       c.movements[k] = action == A::SetMovement        ? (n >= 2 ? args[1] : 0)
                        : action == A::IncreaseMovement ? c.movements[k] + by

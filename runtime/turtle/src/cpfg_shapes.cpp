@@ -153,7 +153,8 @@ const std::vector<Vec3>& Turtle::cpfg_contour(std::int32_t id, std::uint32_t sid
 void Turtle::cpfg_spline_point(double rings, bool last) {
   CpfgState& c = state_.cpfg;
   SplinePoint& from = c.spline;
-  const SplinePoint here{!last, state_.position, state_.frame, state_.width, c.leave, c.contour};
+  const SplinePoint here{!last,   state_.position, state_.frame,     state_.width,
+                         c.leave, c.contour,       c.radius_tangents};
   if (!from.open) {
     from = here;
     return;
@@ -165,7 +166,8 @@ void Turtle::cpfg_spline_point(double rings, bool last) {
     return;
   }
   const Vec3 r1 = from.frame.heading * (d * from.leave), r2 = state_.frame.heading * (d * c.arrive);
-  const int n = std::max(1, static_cast<int>(rings));
+  constexpr double kMaxRings = 10000;
+  const int n = static_cast<int>(std::clamp(rings, 1.0, kMaxRings));
   const auto at = [&](double t) {
     if (n == 1) return Vec3(p1 + (p2 - p1) * t);
     const double t2 = t * t, t3 = t2 * t;
@@ -179,6 +181,24 @@ void Turtle::cpfg_spline_point(double rings, bool last) {
                    r2 * (3 * t2 - 2 * t);
     return v.norm() > 1e-12 ? Vec3(v.normalized()) : Vec3((p2 - p1) / d);
   };
+  // The parameter t along the axis and the radius at ring r: a Hermite curve in (t, radius)
+  // from (0, half the first width) to (1, half the second), with @Gr's tangents (leaving the
+  // first point, arriving at the second; (0, 0) goes straight), their radii times the chord
+  // when @Gr(1) asked for it.
+  const double w1 = from.width / 2, w2 = state_.width / 2;
+  const auto tangent_of = [&](std::array<double, 2> g) {
+    if (g[0] == 0 && g[1] == 0) return std::array<double, 2>{1, w2 - w1};
+    if (c.scale_radius_tangents) g[1] *= d;
+    return g;
+  };
+  const std::array<double, 2> g1 = tangent_of(from.radius_tangents[1]),
+                              g2 = tangent_of(c.radius_tangents[0]);
+  const auto radius_at = [&](double r) {
+    const double r2_ = r * r, r3 = r2_ * r;
+    const double h01 = -2 * r3 + 3 * r2_, h10 = r3 - 2 * r2_ + r, h11 = r3 - r2_;
+    return std::pair<double, double>{h01 + h10 * g1[0] + h11 * g2[0],
+                                     w1 * (1 - h01) + w2 * h01 + h10 * g1[1] + h11 * g2[1]};
+  };
   const bool pixels = p_.view.line_style == ir::CpfgLineStyle::Pixel;
   const std::vector<Vec3>& c1 = cpfg_contour(from.contour, c.sides);
   const std::vector<Vec3>& c2 = cpfg_contour(c.contour, c.sides);
@@ -187,11 +207,10 @@ void Turtle::cpfg_spline_point(double rings, bool last) {
   std::vector<Vec3> previous;
   Vec3 previous_centre = p1;
   for (int i = 0; i <= n; ++i) {
-    const double t = double(i) / n;
+    const auto [t, radius] = radius_at(double(i) / n);
     const Vec3 centre = at(t);
     const Vec3 h = tangent(t);
     carry(frame, frame.heading, h);
-    const double radius = (from.width + (state_.width - from.width) * t) / 2;
     if (pixels) {
       if (i > 0 && keeps_) {
         geom::Segment s{previous_centre, centre,        frame,       frame,

@@ -25,6 +25,8 @@ struct SplinePoint {
   geom::Frame frame;
   double width = 0, leave = 1.2;
   std::int32_t contour = 0;
+  // @Gr: the (t, radius) tangents arriving at this point and leaving it, (0, 0) for linear.
+  std::array<std::array<double, 2>, 2> radius_tangents{};
 };
 
 inline constexpr std::size_t kMaxMovements = 10;
@@ -36,6 +38,8 @@ struct CpfgState {
   double scale = 1, elasticity = 0;
   std::array<double, kMaxMovements> movements{};
   double arrive = 1.2, leave = 1.2;
+  std::array<std::array<double, 2>, 2> radius_tangents{};
+  bool scale_radius_tangents = false;
   std::int32_t contour = 0;
   std::uint32_t sides = 8;
   SplinePoint spline;
@@ -66,6 +70,7 @@ enum class CpfgAction : std::uint8_t {
   SplineStart,
   SplineNext,
   SplineEnd,
+  RadiusTangents,
   Tangents,
   Contour,
   Sides,

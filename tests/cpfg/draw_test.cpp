@@ -1,0 +1,144 @@
+// cpfg's turtle and the view file's settings: each expected value is worked out by hand from
+// cpfg's rules (docs/cpfg.md, "Drawing"); cpfg's frame (X, Y, Z) is our (X, -Z, Y).
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "cpfg_support.hpp"
+#include "lsys/grow/grow.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The geometry of plant.l in `dir` after its derivation length, read as cpfg's window reads it.
+lsys::geom::Geometry draw(const fs::path& dir) {
+  lsys::CompileOptions options;
+  options.cpfg_window = true;
+  lsys::Compilation c = lsys::compile_file((dir / "plant.l").string(), options);
+  INFO(lsys::test::diagnostics_text(c));
+  REQUIRE(c.program.has_value());
+  lsys::grow::Options o;
+  o.derive.steps = c.program->derivation_length;
+  return lsys::grow::grow(*c.program, o).geometry;
+}
+
+void object(const fs::path& dir, const std::string& view, const std::string& axiom) {
+  lsys::test::write_file(dir / "plant.v", view);
+  lsys::test::write_file(dir / "plant.l", "Lsystem: 1\nAxiom: " + axiom + "\nendlsystem\n");
+}
+
+}  // namespace
+
+TEST_CASE("cpfg's view file sets the angle, the width and the step of '#' and '!'") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-widths");
+  // No unit after the width: widths are lengths (cpfg's polygon style).
+  object(dir, "angle factor: 8\ninitial line width: 2\nline width increment: 0.5\n",
+         "F # + F ! ! F");
+  const lsys::geom::Geometry g = draw(dir);
+  REQUIRE(g.segments.size() == 3);
+  CHECK(g.segments[0].radius == doctest::Approx(1));
+  CHECK(g.segments[1].radius == doctest::Approx(1.25));
+  CHECK(g.segments[2].radius == doctest::Approx(0.75));
+  // Up cpfg's +Y (our +Z), then 360/8 = 45 degrees towards its left, -X.
+  CHECK((g.segments[0].end - lsys::geom::Vec3(0, 0, 1)).norm() < 1e-12);
+  const lsys::geom::Vec3 d = g.segments[1].end - g.segments[1].start;
+  CHECK((d - lsys::geom::Vec3(-std::sqrt(0.5), 0, std::sqrt(0.5))).norm() < 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cpfg's colour indices read the colour map; ';' and ',' step by the increment") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-colours");
+  std::string map;
+  for (int i = 0; i < 256; ++i) map += {static_cast<char>(i), static_cast<char>(255 - i), '\7'};
+  lsys::test::write_file(dir / "plant.map", map);
+  lsys::test::write_file(dir / "specifications", "\tcpfg -m plant.map plant.l plant.v\n");
+  object(dir, "initial color: 10\ncolor increment: 2\n", "F ; F , , F ;(200) F , (1) F");
+  const lsys::geom::Geometry g = draw(dir);
+  REQUIRE(g.segments.size() == 5);
+  const int expected[] = {10, 12, 8, 200, 1};
+  for (int k = 0; k < 5; ++k) {
+    CHECK(g.segments[k].color.r == doctest::Approx(expected[k] / 255.0));
+    CHECK(g.segments[k].color.g == doctest::Approx((255 - expected[k]) / 255.0));
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a cpfg surface is drawn in the turtle's frame, scaled, and moves it to its end") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-surface");
+  // One flat patch: x from -0.5 to 0.5 across, y from 0 to 1 along the heading; end point
+  // at y = 1. SIZE 1 becomes 2 in the view file, times 3 in the string: 6 long, 6 wide.
+  std::string s =
+      "-0.5 0.5 0 1 0 0\nCONTACT POINT X: 0 Y: 0 Z: 0\nEND POINT X: 0 Y: 1 Z: 0\n"
+      "HEADING X: 0 Y: 1 Z: 0\nUP X: 0 Y: 0 Z: -1\nSIZE: 1\nleaf\n"
+      "TOP COLOR: 0 DIFFUSE: 0 BOTTOM COLOR: 0 DIFFUSE: 0\nAL: ~ A: ~ AR: ~\nL: ~ R: ~\n"
+      "BL: ~ B: ~ BR: ~\n";
+  for (int i = 0; i < 4; ++i, s += "\n")
+    for (int j = 0; j < 4; ++j)
+      s += std::to_string(-0.5 + j / 3.0) + " " + std::to_string(i / 3.0) + " 0 ";
+  lsys::test::write_file(dir / "leaf.s", s);
+  object(dir, "surface: s leaf.s 2 2 2\n", "~s(3) F");
+  const lsys::geom::Geometry g = draw(dir);
+  REQUIRE(g.polygons.size() == 4);  // 2 x 2 quadrilaterals
+  double lo = 1e9, hi = -1e9, wide = 0;
+  for (const auto& p : g.polygons)
+    for (const auto& v : p.vertices) {
+      CHECK(std::abs(v.y()) < 1e-9);  // in cpfg's X-Y plane
+      lo = std::min(lo, v.z());
+      hi = std::max(hi, v.z());
+      wide = std::max(wide, std::abs(v.x()));
+    }
+  CHECK(lo == doctest::Approx(0).epsilon(1e-6));
+  CHECK(hi == doctest::Approx(6).epsilon(1e-6));
+  CHECK(wide == doctest::Approx(3).epsilon(1e-6));
+  REQUIRE(g.segments.size() == 1);
+  CHECK((g.segments[0].start - lsys::geom::Vec3(0, 0, 6)).norm() < 1e-9);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("@Gs, @Gc(n), @Ge(n): n rings of quadrilaterals round the contour between points") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-cylinder");
+  object(dir, "initial line width: 1\nline style: cylinder\ncontour sides: 6\n",
+         "@Gs f(2) @Gc(3) f(2) @Ge(2)");
+  const lsys::geom::Geometry g = draw(dir);
+  CHECK(g.segments.empty());  // f moves; the cylinder is its own surface
+  CHECK(g.polygons.size() == (3 + 2) * 6);
+  for (const auto& p : g.polygons)
+    for (const auto& v : p.vertices) {
+      CHECK(std::hypot(v.x(), v.y()) == doctest::Approx(0.5));  // width 1 round a straight axis
+      CHECK(v.z() >= -1e-9);
+      CHECK(v.z() <= 4 + 1e-9);
+    }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cpfg's queries answer in cpfg's frame: H is +Y, L is -X and U is -Z at the start") {
+  lsys::Compilation c = lsys::test::compile_cpfg(
+      "Lsystem: 1\nAxiom: ?H(0,0,0)?U(0,0,0)?L(0,0,0)\n?H(x,y,z) --> H(x,y,z)\n"
+      "?U(x,y,z) --> U(x,y,z)\n?L(x,y,z) --> L(x,y,z)\nendlsystem\n");
+  REQUIRE(c.program.has_value());
+  lsys::grow::Options o;
+  o.derive.steps = 1;
+  std::ostringstream s;
+  lsys::derive::write_text(s, *c.program, lsys::grow::derive(*c.program, o).string);
+  CHECK(lsys::test::without_blanks(s.str()) == "H(0,1,0)U(0,0,-1)L(-1,0,0)");
+}
+
+TEST_CASE("a gallery's names are function ids where cpfg's window draws, 0 under cpfg -g") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-gallery");
+  lsys::test::write_file(dir / "one.fset",
+                         "funcgalleryver 1 1\nitems: 1\nfver 1 1\nname: grow\nsamples: 0\n"
+                         "flip: off\npoints: 4\n0 1\n0.333333 1\n0.666667 1\n1 1\n");
+  lsys::test::write_file(dir / "plant.v", "function set: one.fset\n");
+  lsys::test::write_file(dir / "plant.l", "Lsystem: 1\nAxiom: A(func(grow, 0.5))\nendlsystem\n");
+  for (const bool window : {false, true}) {
+    lsys::CompileOptions options;
+    options.cpfg_window = window;
+    lsys::Compilation c = lsys::compile_file((dir / "plant.l").string(), options);
+    REQUIRE(c.program.has_value());
+    std::ostringstream s;
+    lsys::derive::write_text(s, *c.program, lsys::derive::derive(*c.program, {}).string);
+    CHECK(lsys::test::without_blanks(s.str()) == (window ? "A(1)" : "A(0)"));
+  }
+  fs::remove_all(dir);
+}
