@@ -34,15 +34,19 @@ Inputs inputs_of(const CompareCommand& c) {
   const bool cloud_a = a != ".csv" && is_cloud(c.first);
   const bool cloud_b = b != ".csv" && is_cloud(c.second);
   if (cloud_a && cloud_b) return Inputs::Clouds;
-  if (cloud_a && b == ".lsys") return Inputs::CloudAndGrammar;
-  if (a == ".lsys" && cloud_b)
+  const Dialect dialect = dialect_of(c.derive.dialect);
+  const auto grammar = [&](const std::string& path, const std::string& ext) {
+    return ext == ".lsys" || is_cpfg(path, dialect);
+  };
+  if (cloud_a && grammar(c.second, b)) return Inputs::CloudAndGrammar;
+  if (grammar(c.first, a) && cloud_b)
     throw UsageError(
         fmt::format("compare {} {}: the cloud comes first (lsys compare CLOUD "
                     "GRAMMAR.lsys)",
                     c.first, c.second));
   throw UsageError(fmt::format(
       "compare {} {}: compare two skeletons (.csv), two point clouds (.xyz .txt .asc .pts .ptx "
-      ".ply .las .laz .e57), or a point cloud and a .lsys grammar",
+      ".ply .las .laz .e57), or a point cloud and a grammar (.lsys, or cpfg's .l)",
       c.first, c.second));
 }
 
@@ -77,7 +81,9 @@ int run_clouds(const CompareCommand& c) {
 int run_fidelity(const CompareCommand& c) {
   const core::PointCloud reference = read(c, c.first);
   Compilation comp;
-  if (auto status = compile(c.second, c.derive.compile_options(), comp)) return *status;
+  CompileOptions options = c.derive.compile_options();
+  options.cpfg_window = true;  // the grammar is drawn
+  if (auto status = compile(c.second, options, comp)) return *status;
   scan::FidelityOptions o = c.fidelity;
   o.threads = c.derive.threads;
   try {
@@ -157,7 +163,8 @@ std::function<int()> add_flags(CLI::App& app) {
   app.add_option("first", c->first, "TRUTH.csv (a skeleton) or the reference point cloud")
       ->required();
   app.add_option("second", c->second,
-                 "OTHER.csv (a skeleton), a point cloud, or a GRAMMAR.lsys to regrow, scan and "
+                 "OTHER.csv (a skeleton), a point cloud, or a GRAMMAR.lsys (or cpfg .l) to regrow, "
+                 "scan and "
                  "compare with the reference cloud")
       ->required();
   add_skeleton_flags(app, *c);

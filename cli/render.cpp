@@ -123,7 +123,9 @@ std::function<int()> add_flags(CLI::App& app) {
   app.add_option("--ssaa", c->supersample, "Supersampling factor")->check(CLI::Range(1, 4));
   add_choice<core::Up>(app, "--up", c->up, up_axes(),
                        "A point cloud's up axis, as for extract: z (default), y or x");
-  app.add_flag("--steps", c->steps, "Draw every derivation step 0..n into one contact sheet");
+  app.add_flag("--steps", c->steps,
+               "Draw every derivation step 0..n into one contact sheet (a cpfg object's "
+               "animate file's frames)");
   app.add_flag("--same-scale", c->same_scale,
                "With --steps: frame every panel like the last step, to show growth");
   add_geometry(app, c->geometry);
@@ -156,22 +158,26 @@ int run_render(const RenderCommand& c) {
     const ir::Program& p = *comp.program;
     if (c.steps) {
       if (c.inputs.size() != 1) throw UsageError("--steps draws one .lsys file");
-      constexpr std::uint32_t kMaxPanels = 100;
-      if (p.derivation_length >= kMaxPanels)
-        throw UsageError(
-            fmt::format("--steps draws at most {} panels (steps 0 to {}); '{}' "
-                        "derives {} steps: choose fewer with -n",
-                        kMaxPanels, kMaxPanels - 1, in, p.derivation_length));
+      // Every step, or a cpfg object's animation frames.
+      std::vector<std::uint32_t> steps = p.view.frames;
+      if (steps.empty())
+        for (std::uint32_t n = 0; n <= p.derivation_length; ++n) steps.push_back(n);
+      constexpr std::size_t kMaxPanels = 100;
+      if (steps.size() > kMaxPanels)
+        throw UsageError(fmt::format(
+            "--steps draws at most {} panels; '{}' gives {} (steps {} to {}{}): choose fewer "
+            "with -n",
+            kMaxPanels, in, steps.size(), steps.front(), steps.back(),
+            p.view.frames.empty() ? "" : ", its animate file's frames"));
       // Each panel is framed by itself, or, with --same-scale, like the last step.
       std::vector<mesh::Mesh> meshes;
-      for (std::uint32_t n = 0; n <= p.derivation_length; ++n)
-        meshes.push_back(mesh_of(p, c.geometry, n));
+      for (const std::uint32_t n : steps) meshes.push_back(mesh_of(p, c.geometry, n));
       if (c.same_scale) o.frame = box_of(meshes.back());
       std::vector<render::Image> panels;
       std::vector<std::string> names;
-      for (std::uint32_t n = 0; n <= p.derivation_length; ++n) {
-        panels.push_back(render::render_mesh(meshes[n], cpfg_view(p, c, o)));
-        names.push_back(fmt::format("n = {}", n));
+      for (std::size_t k = 0; k < steps.size(); ++k) {
+        panels.push_back(render::render_mesh(meshes[k], cpfg_view(p, c, o)));
+        names.push_back(fmt::format("n = {}", steps[k]));
       }
       int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(panels.size()))));
       save_png(render::contact_sheet(panels, names, columns), c.output);

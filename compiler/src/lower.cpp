@@ -71,6 +71,8 @@ class Lowering {
       p_.functions = ctx_.view->functions;
       p_.curves = ctx_.view->curves;
       p_.view = ctx_.view->settings;
+      if (ctx_.view->animation)
+        p_.view.frames = cpfg::frames_of(*ctx_.view->animation, p_.derivation_length);
     }
     if (ctx_.cpfg) {
       // Run headless, cpfg never seeds its generator: 'Seed:' only makes the L-system

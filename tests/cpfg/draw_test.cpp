@@ -96,18 +96,33 @@ TEST_CASE("a cpfg surface is drawn in the turtle's frame, scaled, and moves it t
   fs::remove_all(dir);
 }
 
-TEST_CASE("@Gs, @Gc(n), @Ge(n): n rings of quadrilaterals round the contour between points") {
+TEST_CASE("@Gs, @Gc(n), @Ge(n): n pieces between points, round ones a chain of segments") {
   const fs::path dir = lsys::test::fresh_dir("cpfg-cylinder");
   object(dir, "initial line width: 1\nline style: cylinder\ncontour sides: 6\n",
          "@Gs f(2) @Gc(3) f(2) @Ge(2)");
-  const lsys::geom::Geometry g = draw(dir);
-  CHECK(g.segments.empty());  // f moves; the cylinder is its own surface
+  lsys::geom::Geometry g = draw(dir);
+  CHECK(g.polygons.empty());
+  REQUIRE(g.segments.size() == 3 + 2);  // f moves; the cylinder draws
+  for (std::size_t k = 0; k < g.segments.size(); ++k) {
+    CHECK(g.segments[k].radius == doctest::Approx(0.5));
+    CHECK(g.segments[k].parent == static_cast<std::int32_t>(k) - 1);  // one tube
+    CHECK(std::hypot(g.segments[k].end.x(), g.segments[k].end.y()) < 1e-9);
+  }
+  CHECK(g.segments.back().end.z() == doctest::Approx(4));
+  // With a contour (a closed B-spline on the diamond of radius 1): 6 quadrilaterals a ring,
+  // each point inside the control points' hull, scaled by the radius 0.5.
+  lsys::test::write_file(dir / "c.con",
+                         "cver 1 1\nname: c\npoints: 4 4\ntype: closed\n1 0 0 1\n0 1 0 1\n"
+                         "-1 0 0 1\n0 -1 0 1\n");
+  object(dir, "initial line width: 1\nline style: cylinder\ncontour sides: 6\ncontour: 1 c.con\n",
+         "@#(1) @Gs f(2) @Gc(3) f(2) @Ge(2)");
+  g = draw(dir);
+  CHECK(g.segments.empty());
   CHECK(g.polygons.size() == (3 + 2) * 6);
   for (const auto& p : g.polygons)
     for (const auto& v : p.vertices) {
-      CHECK(std::hypot(v.x(), v.y()) == doctest::Approx(0.5));  // width 1 round a straight axis
-      CHECK(v.z() >= -1e-9);
-      CHECK(v.z() <= 4 + 1e-9);
+      CHECK(std::abs(v.x()) + std::abs(v.y()) <= 0.5 + 1e-9);
+      CHECK(std::hypot(v.x(), v.y()) >= 0.5 / 6);  // the B-spline of the diamond stays out
     }
   fs::remove_all(dir);
 }
@@ -140,5 +155,25 @@ TEST_CASE("a gallery's names are function ids where cpfg's window draws, 0 under
     lsys::derive::write_text(s, *c.program, lsys::derive::derive(*c.program, {}).string);
     CHECK(lsys::test::without_blanks(s.str()) == (window ? "A(1)" : "A(0)"));
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("an animate file's frames are the derivation steps render --steps draws") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-animate");
+  lsys::test::write_file(dir / "plant.l",
+                         "Lsystem: 1\nderivation length: 10\nAxiom: F\nendlsystem\n");
+  const auto frames = [&](const std::string& animate) {
+    lsys::test::write_file(dir / "plant.a", animate);
+    lsys::Compilation c = lsys::compile_file((dir / "plant.l").string());
+    REQUIRE(c.program.has_value());
+    return c.program->view.frames;
+  };
+  using F = std::vector<std::uint32_t>;
+  // From 2 by 3 up to the derivation length (-1).
+  CHECK(frames("double buffer: on\nfirst frame: 2\nlast frame: -1\nstep: 3\n") == F{2, 5, 8});
+  // A last frame past the derivation length stops at it; one before the first is the first.
+  CHECK(frames("first frame: 9\nlast frame: 40\n") == F{9, 10});
+  CHECK(frames("first frame: 4\nlast frame: 1\n") == F{4});
+  CHECK(frames("frame intervals: 1-4 step 2, 7 rotate 0 10 0\n") == F{1, 3, 7});
   fs::remove_all(dir);
 }

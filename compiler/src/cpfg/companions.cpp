@@ -236,4 +236,66 @@ std::string read_materials(const std::string& file, ir::CpfgView& view) {
   return "";
 }
 
+std::string read_animation(const std::string& file, Animation& out) {
+  std::string why;
+  const std::optional<std::string> text = contents(file, "an animate file", why);
+  if (!text) return why;
+  std::istringstream in(*text);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const std::string key = line.substr(0, colon);
+    std::string value = line.substr(colon + 1);
+    const auto integer = [&]() -> std::optional<std::int64_t> {
+      const std::optional<double> v = Words(value).take_number();
+      if (!v) return std::nullopt;
+      return static_cast<std::int64_t>(std::clamp(*v, -1e9, 1e9));
+    };
+    if (key == "first frame" || key == "last frame" || key == "step") {
+      const std::optional<std::int64_t> v = integer();
+      if (!v) return fmt::format("'{}:' has no number", key);
+      (key == "first frame" ? out.first : key == "last frame" ? out.last : out.step) = *v;
+    } else if (key == "frame intervals") {
+      std::replace(value.begin(), value.end(), ',', ' ');
+      std::replace(value.begin(), value.end(), '-', ' ');
+      Words w(value);
+      while (!w.done()) {
+        const std::optional<double> a = w.take_number();
+        if (!a) return "'frame intervals:' items are 'a-b [step s]' or 'a'";
+        std::array<std::int64_t, 3> item{static_cast<std::int64_t>(std::clamp(*a, 0.0, 1e9)), 0, 0};
+        const std::optional<double> b = w.take_number();
+        item[1] = b ? static_cast<std::int64_t>(std::clamp(*b, 0.0, 1e9)) : item[0];
+        if (!w.done() && w.peek() == "step") {
+          w.take();
+          const std::optional<double> st = w.take_number();
+          if (!st) return "'step' in 'frame intervals:' has no number";
+          item[2] = static_cast<std::int64_t>(std::clamp(*st, 0.0, 1e9));
+        }
+        if (!w.done() && (w.peek() == "rotate" || w.peek() == "scale")) {
+          w.take();  // the object's motion between frames, not lsys's to draw
+          for (int k = 0; k < 3; ++k) w.take();
+        }
+        out.intervals.push_back(item);
+      }
+    }
+  }
+  return "";
+}
+
+std::vector<std::uint32_t> frames_of(const Animation& a, std::uint32_t length) {
+  const auto clamp = [&](std::int64_t f) { return std::clamp<std::int64_t>(f, 0, length); };
+  std::vector<std::uint32_t> out;
+  const auto run = [&](std::int64_t first, std::int64_t last, std::int64_t step) {
+    first = clamp(first);
+    last = last < 0 ? length : clamp(std::max(last, first));
+    for (std::int64_t f = first; f <= last; f += std::max<std::int64_t>(step, 1))
+      out.push_back(static_cast<std::uint32_t>(f));
+  };
+  if (a.intervals.empty()) run(a.first, a.last, a.step);
+  for (const auto& [first, last, step] : a.intervals) run(first, last, step > 0 ? step : a.step);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 }  // namespace lsys::cpfg

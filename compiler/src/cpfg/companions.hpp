@@ -3,7 +3,10 @@
 // file cannot be used, or "" (the caller warns and goes on without it, as cpfg does).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "lsys/ir/cpfg_view.hpp"
 
@@ -17,6 +20,20 @@ std::string read_surface(const std::string& file, double size, std::uint32_t s, 
 
 // `contour: N FILE`: versions 1.1 to 1.3 ('cver 1 x') and the older 'N DIM open|closed' head.
 std::string read_contour(const std::string& file, ir::CpfgContour& out);
+
+// An animate file (.a): `first frame:`, `last frame:` (-1: the derivation length), `step:`,
+// or `frame intervals: a-b [step s], ...` instead; frames are derivation steps.
+struct Animation {
+  std::int64_t first = 1, last = 1, step = 1;
+  std::vector<std::array<std::int64_t, 3>> intervals;  // a, b, step (0: the file's step)
+};
+
+// The frames of an animation of a derivation of `length` steps, ascending, each at most
+// `length`.
+std::vector<std::uint32_t> frames_of(const Animation& a, std::uint32_t length);
+
+// An animate file: `keyword: value` lines, those lsys does not use passed over.
+std::string read_animation(const std::string& file, Animation& out);
 
 // A colour map: 256 RGB byte triples. Materials: 15-byte records (index, transparency,
 // ambient, diffuse, emission, specular RGB, shininess); a material's colour is its diffuse

@@ -169,8 +169,11 @@ Companions find_companions(const std::string& lsystem) {
   Companions c;
   const std::vector<std::string> w = command_line(l);
   for (std::size_t i = 1; i < w.size(); ++i) {
-    if (fs::path(w[i]).extension() == ".v" && !c.view && fs::is_regular_file(dir / w[i], ec))
+    const fs::path ext = fs::path(w[i]).extension();
+    if (ext == ".v" && !c.view && fs::is_regular_file(dir / w[i], ec))
       c.view = (dir / w[i]).string();
+    if (ext == ".a" && !c.animation && fs::is_regular_file(dir / w[i], ec))
+      c.animation = (dir / w[i]).string();
     // -m FILE and -M FILE (or -m1, -M1) give the colours cpfg draws with; the last one wins.
     if ((w[i] == "-m" || w[i] == "-m1" || w[i] == "-M" || w[i] == "-M1") && i + 1 < w.size()) {
       c.colours = (dir / w[i + 1]).string();
@@ -180,6 +183,8 @@ Companions find_companions(const std::string& lsystem) {
   fs::path same = l;
   same.replace_extension(".v");
   if (!c.view && fs::is_regular_file(same, ec)) c.view = same.string();
+  same.replace_extension(".a");
+  if (!c.animation && fs::is_regular_file(same, ec)) c.animation = same.string();
   return c;
 }
 
@@ -295,6 +300,16 @@ ViewData read_companions(const std::string& lsystem, SourceSet& sources, Diagnos
                          const PreprocessOptions& options) {
   const Companions c = find_companions(lsystem);
   ViewData data = c.view ? read_view(*c.view, sources, diagnostics, options) : ViewData{};
+  if (c.animation) {
+    Animation a;
+    const std::string why = read_animation(*c.animation, a);
+    if (why.empty())
+      data.animation = a;
+    else
+      diagnostics.warning(Span{}, fmt::format("the animate file '{}': {} (render --steps draws "
+                                              "every step)",
+                                              *c.animation, why));
+  }
   if (c.colours) {
     const std::string why = c.materials ? read_materials(*c.colours, data.settings)
                                         : read_colour_map(*c.colours, data.settings);

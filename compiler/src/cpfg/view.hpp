@@ -4,10 +4,13 @@
 // cpfg's command line with the .l file, else the .v file of the same name beside it.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "companions.hpp"
 #include "lsys/compiler/diagnostics.hpp"
 #include "lsys/compiler/source.hpp"
 #include "lsys/ir/program.hpp"
@@ -15,10 +18,10 @@
 
 namespace lsys::cpfg {
 
-// The companions of the cpfg file `lsystem`: its view file, and the colour map (-m) or
-// materials (-M) on the same command line.
+// The companions of the cpfg file `lsystem`: its view file and animate file (else X.v and X.a
+// beside it), and the colour map (-m) or materials (-M) on the same command line.
 struct Companions {
-  std::optional<std::string> view, colours;
+  std::optional<std::string> view, animation, colours;
   bool materials = false;
 };
 Companions find_companions(const std::string& lsystem);
@@ -33,6 +36,7 @@ struct ViewData {
   std::vector<ir::CpfgFunction> functions;
   std::vector<ir::CpfgCurve> curves;
   std::vector<std::string> gallery_names;
+  std::optional<Animation> animation;
   ir::CpfgView settings;
 };
 ViewData read_companions(const std::string& lsystem, SourceSet& sources, Diagnostics& diagnostics,

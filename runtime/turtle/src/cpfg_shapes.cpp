@@ -153,8 +153,8 @@ const std::vector<Vec3>& Turtle::cpfg_contour(std::int32_t id, std::uint32_t sid
 void Turtle::cpfg_spline_point(double rings, bool last) {
   CpfgState& c = state_.cpfg;
   SplinePoint& from = c.spline;
-  const SplinePoint here{!last,   state_.position, state_.frame,     state_.width,
-                         c.leave, c.contour,       c.radius_tangents};
+  SplinePoint here{!last,   state_.position, state_.frame,     state_.width,
+                   c.leave, c.contour,       c.radius_tangents};
   if (!from.open) {
     from = here;
     return;
@@ -199,7 +199,17 @@ void Turtle::cpfg_spline_point(double rings, bool last) {
     return std::pair<double, double>{h01 + h10 * g1[0] + h11 * g2[0],
                                      w1 * (1 - h01) + w2 * h01 + h10 * g1[1] + h11 * g2[1]};
   };
-  const bool pixels = p_.view.line_style == ir::CpfgLineStyle::Pixel;
+  // A round cylinder (no contour at either end, or cpfg's pixel lines) is a chain of segments,
+  // which the mesher makes one tube of (and the scanner reads as wood); one with a contour
+  // (a leaf, a calyx) is its own surface of quadrilaterals.
+  const auto& contours = p_.view.contours;
+  const auto shaped = [&](std::int32_t id) {
+    return id != 0 && std::any_of(contours.begin(), contours.end(),
+                                  [&](const ir::CpfgContour& k) { return k.id == id; });
+  };
+  const bool round = p_.view.line_style == ir::CpfgLineStyle::Pixel ||
+                     (!shaped(from.contour) && !shaped(c.contour));
+  std::int32_t tube = from.tube;
   const std::vector<Vec3>& c1 = cpfg_contour(from.contour, c.sides);
   const std::vector<Vec3>& c2 = cpfg_contour(c.contour, c.sides);
   geom::Frame frame = from.frame;
@@ -211,12 +221,13 @@ void Turtle::cpfg_spline_point(double rings, bool last) {
     const Vec3 centre = at(t);
     const Vec3 h = tangent(t);
     carry(frame, frame.heading, h);
-    if (pixels) {
+    if (round) {
       if (i > 0 && keeps_) {
-        geom::Segment s{previous_centre, centre,        frame,       frame,
-                        radius,          state_.colour, state_.last, false};
-        add(geometry_.segments, s);
-        state_.last = static_cast<std::int32_t>(geometry_.segments.size() - 1);
+        const bool lateral = state_.in_new_branch && tube != geom::kNone;
+        add(geometry_.segments, geom::Segment{previous_centre, centre, frame, frame,
+                                              std::abs(radius), state_.colour, tube, lateral});
+        tube = static_cast<std::int32_t>(geometry_.segments.size() - 1);
+        state_.in_new_branch = false;
       }
       previous_centre = centre;
       continue;
@@ -231,6 +242,8 @@ void Turtle::cpfg_spline_point(double rings, bool last) {
         quad(previous[j], ring[j], ring[j + 1], previous[j + 1]);
     previous = std::move(ring);
   }
+  here.tube = round ? tube : geom::kNone;
+  if (round) state_.last = tube;
   from = here;
 }
 

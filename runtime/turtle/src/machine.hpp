@@ -27,6 +27,7 @@ struct SplinePoint {
   std::int32_t contour = 0;
   // @Gr: the (t, radius) tangents arriving at this point and leaving it, (0, 0) for linear.
   std::array<std::array<double, 2>, 2> radius_tangents{};
+  std::int32_t tube = geom::kNone;  // the last segment of a round cylinder that ends here
 };
 
 inline constexpr std::size_t kMaxMovements = 10;

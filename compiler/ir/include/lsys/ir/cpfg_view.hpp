@@ -60,6 +60,8 @@ struct CpfgView {
   std::array<float, 3> background{0, 0, 0};
   Point3 viewpoint{0, 0, 1}, target{0, 0, 0};  // `viewpoint:`, `view reference point:`
   bool has_view_file = false;
+  // The animate file's frames, the derivation steps `render --steps` draws; empty without one.
+  std::vector<std::uint32_t> frames;
 };
 
 }  // namespace lsys::ir
