@@ -1,5 +1,6 @@
 // A cpfg file as .lsys text: its AST printed by the canonical printer, where nothing in it
 // needs what only cpfg's derivation does.
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -127,6 +128,15 @@ Conversion convert_cpfg(const std::string& path, const CompileOptions& options) 
                               "grammar is stochastic as this one, with other draws");
   }
   if (out.diagnostics.has_errors()) return out;
+  // The angle of `+ - & ^ / \` is the view file's (45 without one): written out, since
+  // .lsys's own default is 90. The view file's other drawing settings stay in cpfg's files.
+  std::vector<ast::Statement>& st = parsed.file.statements;
+  const auto axiom = std::find_if(st.begin(), st.end(), [](const ast::Statement& s) {
+    return std::holds_alternative<ast::Axiom>(s.body);
+  });
+  ast::Statement angle{ast::Angle{ast::Expr::make_number(p.angle)}, {}, {}, {}};
+  angle.comment = p.view.has_view_file ? "from the view file" : "cpfg's, without a view file";
+  st.insert(axiom, std::move(angle));
   parsed.file.statements.front().lines_before.push_back(
       ast::Line{false, fmt::format("Converted from the cpfg file {} by lsys convert",
                                    std::filesystem::path(path).filename().string())});
