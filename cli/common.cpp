@@ -60,6 +60,13 @@ CompileOptions DeriveArgs::compile_options() const {
   return o;
 }
 
+GeometryArgs GeometryArgs::beside(const std::string& output) const {
+  GeometryArgs g = *this;
+  const std::string folder = std::filesystem::path(output).parent_path().string();
+  g.derive.output_folder = folder.empty() ? "." : folder;
+  return g;
+}
+
 CompileOptions GeometryArgs::compile_options() const {
   CompileOptions o = derive.compile_options();
   o.cpfg_window = true;
@@ -82,6 +89,7 @@ derive::Options DeriveArgs::derive_options(const ir::Program& p) const {
   o.seed = p.seed;
   o.threads = threads;
   o.max_modules = max_modules;
+  o.output_folder = output_folder;
   // Progress on a terminal, once a derivation has run for half a second.
   if (isatty(STDERR_FILENO)) {
     auto start = std::chrono::steady_clock::now();

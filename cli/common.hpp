@@ -51,6 +51,9 @@ struct DeriveArgs {
   unsigned threads = 0;
   std::uint64_t max_modules = 0;
   std::string dialect = "auto";
+  // Where a cpfg file's fopen writes: the folder of the command's output (derive's is the
+  // current folder).
+  std::string output_folder = ".";
 
   void add_to(CLI::App& app);
   CompileOptions compile_options() const;
@@ -68,6 +71,8 @@ struct GeometryArgs {
 
   // The derive options' compile options, a cpfg file read as cpfg's window reads it.
   CompileOptions compile_options() const;
+  // The same, writing a cpfg file's files beside `output`.
+  GeometryArgs beside(const std::string& output) const;
 };
 
 // The derive options, then the geometry options, on `app`.

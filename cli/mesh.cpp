@@ -23,7 +23,8 @@ int run_mesh(const MeshCommand& c) {
   check_output("-o", c.output, {c.file});
   Compilation comp;
   if (auto status = compile(c.file, c.geometry.compile_options(), comp)) return *status;
-  mesh::Mesh m = mesh_of(*comp.program, c.geometry, comp.program->derivation_length);
+  mesh::Mesh m =
+      mesh_of(*comp.program, c.geometry.beside(c.output), comp.program->derivation_length);
   try {
     exporter::write(m, c.output, *format);
   } catch (const exporter::ExportError& e) {

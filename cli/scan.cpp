@@ -69,7 +69,7 @@ int run_scan(const ScanCommand& c) {
 }
 
 Scanned scan_tree(const ir::Program& p, const ScanCommand& c) {
-  geom::Geometry g = geometry_of(p, c.geometry, p.derivation_length);
+  geom::Geometry g = geometry_of(p, c.geometry.beside(c.output), p.derivation_length);
   scan::FoliageOptions f = c.foliage;
   f.seed = p.seed;
   // Leaves are the polygons (the grammar's or synthetic); segments and spheres are wood.

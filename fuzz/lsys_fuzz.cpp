@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -32,6 +33,10 @@ void run(const lsys::ir::Program& program) {
   o.derive.seed = program.seed;
   o.derive.threads = 1;
   o.derive.max_modules = 5000;
+  // A cpfg file's fopen writes here, never beside the fuzzer.
+  const std::filesystem::path files = std::filesystem::temp_directory_path() / "lsys-fuzz-files";
+  std::filesystem::create_directories(files);
+  o.derive.output_folder = files.string();
   std::ostringstream text;
   lsys::derive::write_json(text, program, lsys::grow::derive(program, o).string);
   o.turtle.max_elements = 5000;

@@ -215,6 +215,7 @@ Compilation compile(const std::string& path, Text text, const CompileOptions& op
   passes::probabilities(ctx);
   if (c.diagnostics.has_errors() || !c.unknown_defines.empty()) return c;
   c.program = passes::lower(ctx);
+  if (cpfg) c.program->source_folder = std::filesystem::path(path).parent_path().string();
   // Lowering folds the constant parts of productions, which can still fail (a constant
   // table index out of range): then there is no program.
   if (c.diagnostics.has_errors()) c.program.reset();

@@ -350,6 +350,36 @@ class Lowering {
                1 - static_cast<int>(n));
           return;
         }
+        if (e.text == "fopen") {
+          p_.strings.push_back(e.args[0].text);
+          p_.strings.push_back(e.args[1].text);
+          push(ir::Op::FileOpen, static_cast<std::uint32_t>(p_.strings.size() - 2), 1);
+          return;
+        }
+        if (e.text == "fprintf") {
+          for (std::size_t i = 0; i < e.args.size(); ++i)
+            if (i != 1) emit(e.args[i], slots);
+          p_.strings.push_back(e.args[1].text);
+          const auto n = static_cast<std::uint32_t>(e.args.size() - 2);
+          push(ir::Op::FilePrint, static_cast<std::uint32_t>(p_.strings.size() - 1) << 5 | n,
+               -static_cast<int>(n));
+          return;
+        }
+        if (e.text == "fclose" || e.text == "fflush") {
+          emit(e.args[0], slots);
+          push(ir::Op::FileClose, e.text == "fflush" ? 1 : 0, 0);
+          return;
+        }
+        if (e.text == "fscanf") {
+          emit(e.args[0], slots);
+          p_.strings.push_back(e.args[1].text);
+          ir::Program::Scan scan{static_cast<std::uint32_t>(p_.strings.size() - 1), {}};
+          for (std::size_t i = 2; i < e.args.size(); ++i)
+            scan.targets.push_back(variable(e.args[i].args[0].text));
+          p_.scans.push_back(std::move(scan));
+          push(ir::Op::FileScan, static_cast<std::uint32_t>(p_.scans.size() - 1), 0);
+          return;
+        }
         if (e.text == "func") {
           emit(e.args[0], slots);
           emit(e.args[1], slots);

@@ -32,8 +32,62 @@ void check_element(std::string_view name, std::size_t subscripts, Span at, Conte
                         subscripts == 1 ? "" : "s"));
 }
 
+void check(const ast::Expr& e, const Formals& formals, Context& ctx);
+
+// fopen("name", "mode"); fprintf(file, "format", values...) with at most 20; fscanf(file,
+// "format", &variable...) with at most 10; fclose(file), fflush(file).
+void check_file_call(const ast::Expr& e, const Formals& formals, Context& ctx) {
+  using K = ast::Expr::Kind;
+  const auto is_string = [&](std::size_t i) {
+    return i < e.args.size() && e.args[i].kind == K::String;
+  };
+  if (e.text == "fopen") {
+    if (e.args.size() != 2 || !is_string(0) || !is_string(1))
+      ctx.diagnostics.error(e.span, "fopen takes a file name and a mode, two strings");
+    return;
+  }
+  if (e.args.empty() || e.args[0].kind == K::String) {
+    ctx.diagnostics.error(e.span, fmt::format("{}'s first argument is a file fopen gave", e.text));
+    return;
+  }
+  if (e.text == "fclose" || e.text == "fflush") {
+    if (e.args.size() != 1)
+      ctx.diagnostics.error(e.span, fmt::format("{} takes one argument, a file", e.text));
+    check(e.args[0], formals, ctx);
+    return;
+  }
+  const bool scan = e.text == "fscanf";
+  if (!is_string(1))
+    ctx.diagnostics.error(e.span,
+                          fmt::format("{}'s second argument is its format, a string", e.text));
+  if (e.args.size() > (scan ? 12u : 22u))
+    ctx.diagnostics.error(
+        e.span, scan ? "fscanf reads at most 10 values" : "fprintf prints at most 20 values");
+  check(e.args[0], formals, ctx);
+  for (std::size_t i = 2; i < e.args.size(); ++i) {
+    const ast::Expr& a = e.args[i];
+    if (!scan) {
+      if (a.kind == K::String)
+        ctx.diagnostics.error(a.span, "fprintf prints numbers after its format");
+      check(a, formals, ctx);
+      continue;
+    }
+    const bool address = a.kind == K::Unary && a.text == "&";
+    if (!address || a.args[0].kind != K::Variable)
+      ctx.diagnostics.error(a.span, address ? "fscanf reads into variables (&name); an array's "
+                                              "element is not supported yet"
+                                            : "fscanf reads into addresses of variables (&name)");
+    else if (formals.count(a.args[0].text) != 0)
+      ctx.diagnostics.error(a.span, "fscanf reads into variables, not a production's parameters");
+  }
+}
+
 void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
   using K = ast::Expr::Kind;
+  if (ctx.cpfg && e.kind == K::Call && is_file_call(e.text)) {
+    check_file_call(e, formals, ctx);
+    return;
+  }
   for (const ast::Expr& a : e.args) check(a, formals, ctx);
   switch (e.kind) {
     case K::Variable:
@@ -56,6 +110,10 @@ void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
       }
       if (ctx.tables.count(e.text) == 0 && ctx.unresolved.count(e.text) == 0)
         ctx.diagnostics.error(e.span, fmt::format("unknown table '{}'", e.text));
+      break;
+    case K::Unary:
+      if (e.text == "&")
+        ctx.diagnostics.error(e.span, "'&' (an address) is only an argument of fscanf");
       break;
     case K::Call: {
       std::uint32_t arity = 0;

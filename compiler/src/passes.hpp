@@ -74,10 +74,16 @@ struct FunctionInfo {
 };
 const FunctionInfo* find_function(std::string_view name);
 // Whether a call draws a random number or acts (cpfg's srand and printf): it is never folded.
+// cpfg's file functions.
+inline bool is_file_call(std::string_view name) {
+  return name == "fopen" || name == "fprintf" || name == "fscanf" || name == "fclose" ||
+         name == "fflush";
+}
+
 inline bool has_effect(std::string_view name) {
   return name == "rand" || name == "nrand" || name == "srand" || name == "printf" ||
          name == "func" || name == "curveX" || name == "curveY" || name == "curveZ" ||
-         name == "curveGAL" || name == "bran" || name == "biran";
+         name == "curveGAL" || name == "bran" || name == "biran" || is_file_call(name);
 }
 
 // Evaluates a constant expression over the defines and tables; reports unknown names and

@@ -64,11 +64,6 @@ constexpr double kDegreesPerRadian = 57.295779513082323;
 // cpfg's functions that lsys does not evaluate yet, with what they need.
 constexpr std::string_view kUnsupported[] = {"tfunc",
 
-                                             "fprintf",
-                                             "fopen",
-                                             "fclose",
-                                             "fflush",
-                                             "fscanf",
                                              "inblob",
                                              "stop",
                                              "play",
@@ -244,7 +239,9 @@ ast::Expr Cursor::power() {
 ast::Expr Cursor::unary() {
   skip_blanks();
   const char c = peek();
-  if ((c == '-' && rest().substr(0, 3) != "-->") || (c == '!' && peek(1) != '=')) {
+  // '&' before a name is its address, for fscanf (the names pass allows it nowhere else).
+  if ((c == '-' && rest().substr(0, 3) != "-->") || (c == '!' && peek(1) != '=') ||
+      (c == '&' && peek(1) != '&')) {
     const Span at = here();
     ++pos_;
     if (nesting_ >= kMaxNesting) {

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "cpfg_files.hpp"
 #include "cpfg_random.hpp"
 #include "eval.hpp"
 #include "lsys/core/limits.hpp"
@@ -69,7 +70,8 @@ class Scan {
         // A module of the scan's strings takes a symbol, a parameter offset and (about) a
         // parameter: 24 bytes, in two strings at once.
         max_modules_(std::min(o.max_modules ? o.max_modules : default_max_modules(),
-                              core::items_in_memory(2, 2 * 24))) {
+                              core::items_in_memory(2, 2 * 24))),
+        files_(p.source_folder.empty() ? "." : p.source_folder, o.output_folder) {
     std::uint32_t most = 0;
     for (const ir::RuleSet* set : {&p.productions, &p.decomposition, &p.interpretation})
       for (const ir::Rule& r : set->rules) most = std::max(most, r.formal_count);
@@ -77,11 +79,14 @@ class Scan {
     skip_branch_ = p.find("=", 0);
     for (const ir::CpfgFunction& f : p.functions) random_.functions.emplace_back(f);
     for (const ir::CpfgCurve& c : p.curves) random_.curves.emplace_back(c);
+    random_.files = &files_;
     vars_.assign(p.variables.size(), 0);
     if (p.length_variable != ir::kNoExpr) vars_[p.length_variable] = p.derivation_length;
     run(p.arrays, "Define:");
     run(p.start, "Start:");
   }
+
+  void commit() { files_.commit(); }  // writes the files the derivation wrote
 
   Modules axiom() {
     Modules m;
@@ -443,6 +448,7 @@ class Scan {
   Rand48 select_;
   CpfgRandom random_;
   std::uint64_t max_modules_;
+  CpfgFiles files_;
   std::uint32_t step_ = 0;
   const Modules* in_ = nullptr;
   Modules* out_ = nullptr;
@@ -480,12 +486,13 @@ Result derive_cpfg(const ir::Program& p, const Options& o) {
   r.stats.modules = s.size();
   r.stats.steps = o.steps;
   r.string = to_string(p, s);
+  scan.commit();
   return r;
 }
 
 String interpret_cpfg(const ir::Program& p, const String& string, const Options& o,
                       std::vector<std::uint64_t>* marks) {
-  Scan scan(p, o);
+  Scan scan(p, o);  // never committed: the files are the derivation's, not the homomorphism's
   return to_string(p, scan.interpret(from_string(p, string), marks));
 }
 

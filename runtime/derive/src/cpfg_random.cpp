@@ -5,7 +5,7 @@
 
 namespace lsys::derive {
 
-void cpfg_print(const std::string& format, const double* values, std::uint32_t n) {
+std::string cpfg_format(const std::string& format, const double* values, std::uint32_t n) {
   std::string out;
   std::uint32_t used = 0;
   for (std::size_t i = 0; i < format.size(); ++i) {
@@ -42,7 +42,7 @@ void cpfg_print(const std::string& format, const double* values, std::uint32_t n
     out += buffer;
     i = j;
   }
-  std::fputs(out.c_str(), stderr);
+  return out;
 }
 
 }  // namespace lsys::derive

@@ -6,17 +6,20 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "cpfg_curve.hpp"
+#include "cpfg_files.hpp"
 #include "cpfg_function.hpp"
+#include "lsys/ir/program.hpp"
 
 namespace lsys::derive {
 
-// cpfg's printf: each conversion of the format takes the next value (integer conversions its
-// integer part), written to standard error.
-void cpfg_print(const std::string& format, const double* values, std::uint32_t n);
+// cpfg's printf and fprintf: each conversion of the format takes the next value (integer
+// conversions its integer part); printf writes the text to standard error.
+std::string cpfg_format(const std::string& format, const double* values, std::uint32_t n);
 
 constexpr std::uint64_t kMask48 = (std::uint64_t{1} << 48) - 1;
 
@@ -75,7 +78,27 @@ struct CpfgRandom {
     iset = 0;
   }
   static void print(const std::string& format, const double* values, std::uint32_t n) {
-    cpfg_print(format, values, n);
+    std::fputs(cpfg_format(format, values, n).c_str(), stderr);
+  }
+  // cpfg's files (cpfg_files.hpp), when the derivation has them.
+  CpfgFiles* files = nullptr;
+  double open(const std::string& name, const std::string& mode) {
+    return files ? files->open(name, mode) : -1;
+  }
+  void file_print(double file, const std::string& format, const double* values, std::uint32_t n) {
+    if (files) files->print(file, cpfg_format(format, values, n));
+  }
+  void close(double file) {
+    if (files) files->close(file);
+  }
+  double scan(double file, const ir::Program::Scan& s, const std::string& format, double* vars) {
+    if (!files) return -1;
+    double values[10];
+    const std::size_t n = std::min<std::size_t>(s.targets.size(), 10);
+    const double read = files->scan(file, format, values, n);
+    for (std::size_t k = 0; k < n && static_cast<double>(k) < read; ++k)
+      vars[s.targets[k]] = values[k];
+    return read;
   }
   // func(id, x): the function id (from 1, its integer part); 0 for an id out of range.
   double function(double id, double x) const {

@@ -113,6 +113,27 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
         stack[sp++] = 0;
         break;
       }
+      case ir::Op::FileOpen:
+        if constexpr (kCpfg) stack[sp++] = random->open(p.strings[in.arg], p.strings[in.arg + 1]);
+        break;
+      case ir::Op::FilePrint: {
+        const std::uint32_t n = in.arg & 31;
+        sp -= n;
+        if constexpr (kCpfg)
+          random->file_print(stack[sp - 1], p.strings[in.arg >> 5], &stack[sp], n);
+        stack[sp - 1] = 0;
+        break;
+      }
+      case ir::Op::FileClose:  // fflush (arg 1) has nothing to do: files are written at the end
+        if constexpr (kCpfg)
+          if (in.arg == 0) random->close(stack[sp - 1]);
+        stack[sp - 1] = 0;
+        break;
+      case ir::Op::FileScan:
+        if constexpr (kCpfg)
+          stack[sp - 1] = random->scan(stack[sp - 1], p.scans[in.arg],
+                                       p.strings[p.scans[in.arg].format], variables);
+        break;
       case ir::Op::JumpIfFalse:
         if (stack[--sp] == 0) pc = in.arg - 1;
         break;

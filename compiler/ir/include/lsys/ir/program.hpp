@@ -57,6 +57,14 @@ enum class Op : std::uint8_t {
   Draw,       // cpfg's bran(a, b) (arg 0) and biran(n, p) (arg 1): pop the two, push a draw
   VarAt,      // pop k: push variables[arg + k] (an array's element; k in range)
   SetVarAt,   // pop value, k: variables[arg + k] = value
+  // cpfg's files: fopen(strings[arg], strings[arg + 1]) pushes a file (-1 when it cannot be
+  // opened); fprintf pops arg & 31 values and the file, prints by strings[arg >> 5], pushes 0;
+  // fclose (arg 0) and fflush (arg 1) pop the file, push 0; fscanf pops the file, reads by
+  // scans[arg] into its variables, pushes how many it read (-1 at the end of the file).
+  FileOpen,
+  FilePrint,
+  FileClose,
+  FileScan,
 };
 
 enum class Function : std::uint8_t {
@@ -202,7 +210,13 @@ struct Program {
   std::uint32_t arrays = kNoExpr;  // sets the arrays' values, before start
   std::uint32_t step_variable = kNoExpr, length_variable = kNoExpr;
   std::vector<std::uint32_t> axiom_exprs;
-  std::vector<std::string> strings;  // printf's formats
+  std::vector<std::string> strings;  // printf's formats, fopen's names and modes
+  struct Scan {
+    std::uint32_t format;                // into strings
+    std::vector<std::uint32_t> targets;  // the variables fscanf reads into, in order
+  };
+  std::vector<Scan> scans;
+  std::string source_folder;  // a cpfg file's folder: where fopen(NAME, "r") reads
   std::vector<CpfgFunction> functions;
   std::vector<CpfgCurve> curves;
   CpfgView view;  // what the view file and its companions tell the turtle

@@ -105,6 +105,9 @@ struct Options {
   // the next step reads them. It may change parameters, never modules. runtime/grow sets it,
   // since the answers come from the turtle, which sits above the engine.
   std::function<void(String&, std::uint32_t)> environment;
+  // Where a cpfg file's fopen(NAME, "w" or "a") writes: NAME is relative to it and may not
+  // leave it. The files appear (each written whole, then renamed) when the derivation ends.
+  std::string output_folder = ".";
 };
 
 struct Stats {
