@@ -141,6 +141,7 @@ int run_render(const RenderCommand& c) {
     throw UsageError(fmt::format("-o {}: the output is a .png file", c.output));
   check_output("-o", c.output, c.inputs);
   render::Options o = render_options(c);
+  const GeometryArgs geometry = c.geometry.beside(c.output);
   std::vector<render::Image> images;
   std::vector<std::string> labels;
   for (const std::string& in : c.inputs) {
@@ -171,8 +172,7 @@ int run_render(const RenderCommand& c) {
             p.view.frames.empty() ? "" : ", its animate file's frames"));
       // Each panel is framed by itself, or, with --same-scale, like the last step.
       std::vector<mesh::Mesh> meshes;
-      for (const std::uint32_t n : steps)
-        meshes.push_back(mesh_of(p, c.geometry.beside(c.output), n));
+      for (const std::uint32_t n : steps) meshes.push_back(mesh_of(p, geometry, n));
       if (c.same_scale) o.frame = box_of(meshes.back());
       std::vector<render::Image> panels;
       std::vector<std::string> names;
@@ -184,8 +184,8 @@ int run_render(const RenderCommand& c) {
       save_png(render::contact_sheet(panels, names, columns), c.output);
       return kOk;
     }
-    images.push_back(render::render_mesh(
-        mesh_of(p, c.geometry.beside(c.output), p.derivation_length), cpfg_view(p, c, o)));
+    images.push_back(
+        render::render_mesh(mesh_of(p, geometry, p.derivation_length), cpfg_view(p, c, o)));
     labels.push_back(fs::path(in).filename().string());
   }
   save_png(images.size() == 1 ? images.front() : render::side_by_side(images, labels), c.output);

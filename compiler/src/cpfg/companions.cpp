@@ -93,6 +93,13 @@ ir::Point3 unit(const ir::Point3& a) {
 
 }  // namespace
 
+std::vector<std::string> words(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
 std::string read_surface(const std::string& file, double size, std::uint32_t s, std::uint32_t t,
                          ir::CpfgSurface& out) {
   std::string why;
@@ -160,9 +167,7 @@ std::string read_contour(const std::string& file, ir::CpfgContour& out) {
   std::istringstream in(*text);
   std::vector<std::vector<std::string>> lines;
   for (std::string line; std::getline(in, line);) {
-    std::istringstream words(line);
-    std::vector<std::string> w;
-    for (std::string x; words >> x;) w.push_back(x);
+    std::vector<std::string> w = words(line);
     if (!w.empty()) lines.push_back(std::move(w));
   }
   if (lines.empty()) return "it is empty";

@@ -12,6 +12,9 @@
 
 namespace lsys::cpfg {
 
+// The blank-separated words of `text`.
+std::vector<std::string> words(const std::string& text);
+
 // `surface: X FILE SIZE [S T]`: the patches of FILE scaled so that its SIZE becomes `size`.
 // `s` and `t` of 0 take the file's PRECISION line (both its S value, as cpfg reads it; 5
 // without one), clamped to 1..10.

@@ -23,13 +23,6 @@ std::vector<double> numbers(std::string text) {
   return out;
 }
 
-std::vector<std::string> words(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<std::string> out;
-  for (std::string w; in >> w;) out.push_back(w);
-  return out;
-}
-
 std::optional<ir::Point3> vector3(const std::string& text) {
   const std::vector<double> v = numbers(text);
   if (v.size() < 3) return std::nullopt;

@@ -94,8 +94,7 @@ geom::Color Turtle::cpfg_colour(std::int64_t index) const {
   return {c[0], c[1], c[2]};
 }
 
-void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n,
-                         std::size_t position) {
+void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n) {
   const ir::CpfgView& v = p_.view;
   CpfgState& c = state_.cpfg;
   geom::Frame& f = state_.frame;
@@ -117,18 +116,8 @@ void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n,
         if (action == A::Draw || action == A::Move) vertex();
       } else if (!draws) {
         state_.last = geom::kNone;
-      } else if (keeps_) {
-        geom::Segment s{start,
-                        state_.position,
-                        frame_start,
-                        f,
-                        state_.width / 2,
-                        state_.colour,
-                        state_.last,
-                        state_.in_new_branch && state_.last != geom::kNone};
-        add(geometry_.segments, s);
-        state_.last = static_cast<std::int32_t>(geometry_.segments.size() - 1);
-        state_.in_new_branch = false;
+      } else {
+        segment(start, frame_start);
       }
       break;
     }
@@ -252,7 +241,6 @@ void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n,
     case A::Shared:
     case A::None: break;
   }
-  (void)position;
 }
 
 // The view file's tropisms, before every step: the heading turns towards the sum V of their

@@ -125,6 +125,8 @@ class Turtle {
   template <typename T>
   void add(std::vector<T>& v, T x);
   void draw(double length);
+  // A segment from `start` (the frame there) to where the turtle stands, continuing `last`.
+  void segment(const geom::Vec3& start, const geom::Frame& frame_start);
   void move(double length);
   void vertex();
   void bend();
@@ -132,7 +134,7 @@ class Turtle {
   void leaf(double s);
   // cpfg's turtle (cpfg.cpp): its module, colours, tropisms, surfaces and cylinders.
   void cpfg_setup();
-  void cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n, std::size_t position);
+  void cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n);
   geom::Color cpfg_colour(std::int64_t index) const;
   void cpfg_tropisms();
   void cpfg_bend();

@@ -51,56 +51,57 @@ void Turtle::module(ir::SymbolId sym, const double* args, std::size_t position) 
           p_.symbols[sym].name, position, o_.derivation_step, args[k]));
   auto arg = [&](double fallback) { return n > 0 ? args[0] : fallback; };
   geom::Frame& f = state_.frame;
-  if (cpfg_own) cpfg_module(sym, args, n, position);
-  switch (cpfg_own ? A::Cut : symbol->action) {
-    case A::Draw: draw(arg(o_.step)); break;
-    case A::Move: move(arg(o_.step)); break;
-    case A::TurnLeft:
-    case A::TurnRight:
-    case A::PitchDown:
-    case A::PitchUp:
-    case A::RollLeft:
-    case A::RollRight:
-    case A::TurnAround:
-    case A::RollHorizontal: turn(f, symbol->action, arg(angle_)); break;
-    case A::Push:
-      stack_.push_back(state_);
-      state_.in_new_branch = true;
-      break;
-    case A::Pop:
-      if (stack_.empty() && p_.cpfg) break;  // cpfg ignores an unmatched ']'
-      if (stack_.empty())
-        throw TurtleError(fmt::format("']' at position {} closes no '['", position));
-      state_ = stack_.back();
-      stack_.pop_back();
-      break;
-    case A::Width: state_.width = n > 0 ? args[0] * o_.width_scale : state_.width * 0.7; break;
-    case A::Colour: colour(args, n); break;
-    case A::NextColour: state_.colour = palette(++state_.colour_index); break;
-    case A::PolygonStart:
-      polygons_.push_back({{}, state_.colour});
-      vertex();
-      break;
-    case A::PolygonVertex: vertex(); break;
-    case A::PolygonEnd:
-      if (polygons_.empty())
-        throw TurtleError(fmt::format("'}}' at position {} closes no '{{'", position));
-      if (polygons_.back().vertices.size() >= 3) add(geometry_.polygons, polygons_.back());
-      polygons_.pop_back();
-      break;
-    case A::Leaf:
-      if (keeps_) leaf(arg(1));
-      break;
-    case A::Sphere:
-      if (keeps_)
-        add(geometry_.spheres, geom::Sphere{state_.position, arg(state_.width) / 2, state_.colour});
-      break;
-    case A::Cut:
-    case A::QueryPosition:
-    case A::QueryHeading:
-    case A::QueryLeft:
-    case A::QueryUp: break;
-  }
+  if (cpfg_own) cpfg_module(sym, args, n);
+  if (!cpfg_own) switch (symbol->action) {
+      case A::Draw: draw(arg(o_.step)); break;
+      case A::Move: move(arg(o_.step)); break;
+      case A::TurnLeft:
+      case A::TurnRight:
+      case A::PitchDown:
+      case A::PitchUp:
+      case A::RollLeft:
+      case A::RollRight:
+      case A::TurnAround:
+      case A::RollHorizontal: turn(f, symbol->action, arg(angle_)); break;
+      case A::Push:
+        stack_.push_back(state_);
+        state_.in_new_branch = true;
+        break;
+      case A::Pop:
+        if (stack_.empty() && p_.cpfg) break;  // cpfg ignores an unmatched ']'
+        if (stack_.empty())
+          throw TurtleError(fmt::format("']' at position {} closes no '['", position));
+        state_ = stack_.back();
+        stack_.pop_back();
+        break;
+      case A::Width: state_.width = n > 0 ? args[0] * o_.width_scale : state_.width * 0.7; break;
+      case A::Colour: colour(args, n); break;
+      case A::NextColour: state_.colour = palette(++state_.colour_index); break;
+      case A::PolygonStart:
+        polygons_.push_back({{}, state_.colour});
+        vertex();
+        break;
+      case A::PolygonVertex: vertex(); break;
+      case A::PolygonEnd:
+        if (polygons_.empty())
+          throw TurtleError(fmt::format("'}}' at position {} closes no '{{'", position));
+        if (polygons_.back().vertices.size() >= 3) add(geometry_.polygons, polygons_.back());
+        polygons_.pop_back();
+        break;
+      case A::Leaf:
+        if (keeps_) leaf(arg(1));
+        break;
+      case A::Sphere:
+        if (keeps_)
+          add(geometry_.spheres,
+              geom::Sphere{state_.position, arg(state_.width) / 2, state_.colour});
+        break;
+      case A::Cut:
+      case A::QueryPosition:
+      case A::QueryHeading:
+      case A::QueryLeft:
+      case A::QueryUp: break;
+    }
   if (!state_.position.allFinite() || !std::isfinite(state_.width))
     throw TurtleError(fmt::format(
         "module {} at position {} of the string after step {} takes the turtle to a {} that "
@@ -127,17 +128,14 @@ void Turtle::draw(double length) {
   const geom::Frame frame_start = state_.frame;
   state_.position += state_.frame.heading * length;
   bend();
+  segment(start, frame_start);
+}
+
+void Turtle::segment(const Vec3& start, const geom::Frame& frame_start) {
   if (!keeps_) return;
-  geom::Segment s;
-  s.start = start;
-  s.frame_start = frame_start;
-  s.end = state_.position;
-  s.frame_end = state_.frame;
-  s.radius = state_.width / 2;
-  s.color = state_.colour;
-  s.parent = state_.last;
-  s.lateral = state_.in_new_branch && state_.last != geom::kNone;
-  add(geometry_.segments, s);
+  add(geometry_.segments, geom::Segment{start, state_.position, frame_start, state_.frame,
+                                        state_.width / 2, state_.colour, state_.last,
+                                        state_.in_new_branch && state_.last != geom::kNone});
   state_.last = static_cast<std::int32_t>(geometry_.segments.size() - 1);
   state_.in_new_branch = false;
 }
