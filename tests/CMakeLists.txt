@@ -14,6 +14,7 @@ add_executable(lsys_tests
   cpfg/derive_test.cpp
   cpfg/draw_test.cpp
   cpfg/files_test.cpp
+  cpfg/sub_lsystems_test.cpp
   derive/derive_test.cpp
   derive/context_test.cpp
   derive/stochastic_test.cpp

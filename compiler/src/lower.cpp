@@ -111,8 +111,11 @@ class Lowering {
       ir::RuleSet& set = ref.section == ast::Section::Productions     ? p_.productions
                          : ref.section == ast::Section::Decomposition ? p_.decomposition
                                                                       : p_.interpretation;
+      sub_rule_ = ref.lsystem != 0;
       set.rules.push_back(rule(*ref.production, ref.span.line));
+      set.rules.back().lsystem = ref.lsystem;
     }
+    sub_rule_ = false;
     p_.decomposition.maximum_depth = ctx_.depth_decomposition;
     p_.interpretation.maximum_depth = ctx_.depth_interpretation;
     p_.left_bracket = structural(ir::TurtleAction::Push);
@@ -123,16 +126,12 @@ class Lowering {
       for (std::uint32_t i = 0; i < set->rules.size(); ++i)
         set->by_symbol[set->rules[i].predecessor].push_back(i);
     }
-    p_.skipped_in_context.assign(p_.symbols.size(), false);
-    if (const ast::SymbolList* list = ctx_.context_list) {
-      std::set<std::string, std::less<>> named;
-      for (const ast::Pattern& s : list->symbols) named.insert(s.name);
-      for (ir::SymbolId s = 0; s < p_.symbols.size(); ++s) {
-        const std::string& n = p_.symbols[s].name;
-        if (!ctx_.cpfg && (s == p_.left_bracket || s == p_.right_bracket)) continue;
-        p_.skipped_in_context[s] = (named.count(n) != 0) != list->consider;
-      }
-    }
+    p_.skipped_in_context = skipped_in_context(p_, ctx_.context_list, ctx_.cpfg);
+    p_.number = ctx_.number;
+    for (const SubLsystem& l : ctx_.sub_lsystems)
+      p_.sub_lsystems.push_back({l.number, skipped_in_context(p_, l.context_list, true),
+                                 l.depth_decomposition, l.depth_interpretation, l.stochastic,
+                                 l.ring});
     return std::move(p_);
   }
 
@@ -191,8 +190,11 @@ class Lowering {
     }
   }
 
+  // A sub-L-system's rules see none of the first L-system's variables but Q and Z.
   std::uint32_t variable(const std::string& name) {
-    if (auto g = globals_.find(name); g != globals_.end()) return g->second;
+    if (auto g = globals_.find(name);
+        g != globals_.end() && (!sub_rule_ || name == "Q" || name == "Z"))
+      return g->second;
     auto& scope = locals_ ? *locals_ : globals_;
     auto [it, inserted] = scope.try_emplace(name, static_cast<std::uint32_t>(p_.variables.size()));
     if (inserted) p_.variables.push_back(locals_ ? fmt::format("{} (line {})", name, line_) : name);
@@ -480,6 +482,7 @@ class Lowering {
   };
   std::map<std::string, Array, std::less<>> arrays_;
   std::map<std::string, std::uint32_t, std::less<>>* locals_ = nullptr;  // of the rule lowered
+  bool sub_rule_ = false;  // the rule lowered is a sub-L-system's
   std::uint32_t line_ = 0;
   std::uint32_t depth_ = 0, max_depth_ = 0;
   bool random_ = false;

@@ -20,6 +20,16 @@ struct ProductionRef {
   const ast::Production* production;
   ast::Section section;
   Span span;
+  std::uint32_t lsystem = 0;  // 0, or 1 + its index in Context::sub_lsystems
+};
+
+// A cpfg file's L-system after the first: what its own lines set.
+struct SubLsystem {
+  double number;  // cpfg's id of it: its name read as a number, as '?(n)' names it
+  Span at;
+  const ast::SymbolList* context_list = nullptr;
+  std::uint32_t depth_interpretation = 1, depth_decomposition = 1;
+  bool stochastic = false, ring = false;
 };
 
 struct Context {
@@ -56,6 +66,8 @@ struct Context {
   std::optional<std::array<double, 4>> tropism;
   const ast::SymbolList* context_list = nullptr;
   std::vector<ProductionRef> productions;
+  std::vector<SubLsystem> sub_lsystems;
+  double number = 0;  // the first L-system's id (its name read as a number)
 
   // modules: the arity of every module name (declared or inferred from first use).
   struct Arity {
@@ -92,6 +104,10 @@ std::optional<double> fold(const ast::Expr& e, const Context& ctx, std::string_v
 
 // The value of a binary operator on constant arguments.
 double binary(std::string_view op, double lhs, double rhs);
+
+// Per symbol of `p`, whether contexts skip it under `list` (an ignore: or consider: line, or
+// none); in a .lsys file brackets are never skipped.
+std::vector<bool> skipped_in_context(const ir::Program& p, const ast::SymbolList* list, bool cpfg);
 
 // The passes, in order.
 // settings: needs the statements; fixes name, defines, tables, axiom, lengths, seed, angle,

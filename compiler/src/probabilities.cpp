@@ -25,7 +25,8 @@ void probabilities(Context& ctx) {
     ast::Production key = p;
     key.successor.clear();
     key.probability.reset();
-    std::string k = fmt::format("{}|{}", static_cast<int>(ref.section), print_production(key));
+    std::string k =
+        fmt::format("{}|{}|{}", ref.lsystem, static_cast<int>(ref.section), print_production(key));
     auto [it, inserted] = groups.try_emplace(k);
     if (inserted) {
       it->second.first = p.predecessor.span;

@@ -1,5 +1,6 @@
 // Pass "settings": the value of every statement that is not a production, in file order.
 #include <cmath>
+#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -45,7 +46,18 @@ struct Seen {
   ast::Section section = ast::Section::Productions;
   const ast::Statement* depth_at[3] = {nullptr, nullptr, nullptr};
   std::uint32_t context_line = 0;  // of the ignore: or consider: statement
+  std::uint32_t lsystem = 0;       // 0, or 1 + the sub-L-system's index
 };
+
+// The sub-L-system the statements are in, or null in the first L-system.
+SubLsystem* sub(Context& ctx, const Seen& seen) {
+  return seen.lsystem == 0 ? nullptr : &ctx.sub_lsystems[seen.lsystem - 1];
+}
+
+// cpfg's id of an L-system: its name read as a number, as atof reads it.
+double lsystem_number(const std::string& name) {
+  return std::strtod(name.c_str(), nullptr);
+}
 
 // Whether `st` is the first statement of its kind; an error at it when it is not.
 bool once(Context& ctx, const ast::Statement*& seen, const ast::Statement& st,
@@ -81,7 +93,18 @@ template <typename Statement>
 void setting(Context&, Seen&, const ast::Statement&, const Statement&) {}
 
 void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::LsystemName& s) {
-  if (once(ctx, seen.lsystem_at, st, "lsystem:")) ctx.name = s.name;
+  if (s.sub) {
+    ctx.sub_lsystems.push_back(SubLsystem{lsystem_number(s.name), st.span});
+    ctx.sub_lsystems.back().ring = s.ring;
+    const auto lsystem_at = seen.lsystem_at;
+    seen = Seen{seen.define_at, seen.overrides, seen.used_override};
+    seen.lsystem_at = lsystem_at;
+    seen.lsystem = static_cast<std::uint32_t>(ctx.sub_lsystems.size());
+    return;
+  }
+  if (!once(ctx, seen.lsystem_at, st, "lsystem:")) return;
+  ctx.name = s.name;
+  ctx.number = lsystem_number(s.name);
 }
 
 void setting(Context& ctx, Seen& seen, const ast::Statement&, const ast::Define& s) {
@@ -110,12 +133,14 @@ void setting(Context& ctx, Seen& seen, const ast::Statement&, const ast::Define&
 }
 
 void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::DerivationLength& s) {
+  if (sub(ctx, seen)) return;  // cpfg derives every L-system by the first one's length
   if (!once(ctx, seen.length_at, st, "derivation length:")) return;
   if (auto v = whole(ctx, s.value, "the derivation length", 0, 1e9))
     ctx.derivation_length = static_cast<std::uint32_t>(*v);
 }
 
-void setting(Context& ctx, Seen&, const ast::Statement& st, const ast::Axiom& s) {
+void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::Axiom& s) {
+  if (sub(ctx, seen)) return;  // a sub-L-system's axiom is never used
   if (ctx.axiom) {
     ctx.diagnostics.error(
         st.span, fmt::format("duplicate 'axiom:' (first at line {})", ctx.axiom_span.line));
@@ -126,6 +151,10 @@ void setting(Context& ctx, Seen&, const ast::Statement& st, const ast::Axiom& s)
 }
 
 void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::Seed& s) {
+  if (SubLsystem* l = sub(ctx, seen)) {  // it makes the sub-L-system stochastic, no more
+    l->stochastic = true;
+    return;
+  }
   if (!once(ctx, seen.seed_at, st, "seed:")) return;
   if (auto v = whole(ctx, s.value, "the seed", 0, 9007199254740992.0))
     ctx.seed = static_cast<std::uint64_t>(*v);
@@ -138,21 +167,22 @@ void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::Angl
 
 // `ignore:` or `consider:`, at most one of them, once.
 void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::SymbolList& s) {
-  if (ctx.context_list && ctx.context_list->consider == s.consider) {
+  const ast::SymbolList*& list = sub(ctx, seen) ? sub(ctx, seen)->context_list : ctx.context_list;
+  if (list && list->consider == s.consider) {
     ctx.diagnostics.error(st.span,
                           fmt::format("duplicate '{}' (first at line {})",
                                       s.consider ? "consider:" : "ignore:", seen.context_line));
     return;
   }
-  if (ctx.context_list) {
-    ctx.diagnostics.error(st.span, fmt::format("'{}' cannot be used with '{}' (line {}): a file "
-                                               "has at most one of the two",
-                                               s.consider ? "consider:" : "ignore:",
-                                               ctx.context_list->consider ? "consider:" : "ignore:",
-                                               seen.context_line));
+  if (list) {
+    ctx.diagnostics.error(st.span,
+                          fmt::format("'{}' cannot be used with '{}' (line {}): a file "
+                                      "has at most one of the two",
+                                      s.consider ? "consider:" : "ignore:",
+                                      list->consider ? "consider:" : "ignore:", seen.context_line));
     return;
   }
-  ctx.context_list = &s;
+  list = &s;
   seen.context_line = st.span.line;
 }
 
@@ -179,8 +209,10 @@ void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::Maxi
   seen.depth_at[k] = &st;
   if (auto v = whole(ctx, s.value, "the maximum depth", 1, 1e6)) {
     auto depth = static_cast<std::uint32_t>(*v);
-    (seen.section == ast::Section::Interpretation ? ctx.depth_interpretation
-                                                  : ctx.depth_decomposition) = depth;
+    SubLsystem* l = sub(ctx, seen);
+    const bool homomorphism = seen.section == ast::Section::Interpretation;
+    (homomorphism ? (l ? l->depth_interpretation : ctx.depth_interpretation)
+                  : (l ? l->depth_decomposition : ctx.depth_decomposition)) = depth;
   }
 }
 
@@ -198,7 +230,7 @@ void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::Trop
 }
 
 void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::Production& s) {
-  ctx.productions.push_back({&s, seen.section, st.span});
+  ctx.productions.push_back({&s, seen.section, st.span, seen.lsystem});
 }
 
 }  // namespace

@@ -63,8 +63,6 @@ TEST_CASE("what is not supported yet is refused where it is written") {
   const std::string head = "Lsystem: 1\nAxiom: A\n";
   CHECK(first_error(head + "A --> F(tfunc(1, 2))\nendlsystem\n") ==
         "3:9: cpfg's function 'tfunc' is not supported yet");
-  CHECK(first_error(head + "endlsystem\nLsystem: 2\nAxiom: B\nendlsystem\n") ==
-        "4:1: a second L-system in the file (cpfg's sub-L-systems) is not supported yet");
   CHECK(first_error("Lsystem: 1\nDefine: { external x; }\nAxiom: A\nendlsystem\n") ==
         "2:11: cpfg's 'external' (an enclosing L-system's variables) is not supported yet");
   CHECK(first_error(head + "A -o> B\nendlsystem\n") ==

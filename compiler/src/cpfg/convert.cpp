@@ -62,6 +62,10 @@ class Obstacles {
     if (!code.empty()) cannot(code.front().span, "a statement block");
   }
 
+  void cannot(Span at, const std::string& what) {
+    d_.error(at, fmt::format("cannot be written in .lsys: {}", what));
+  }
+
  private:
   static bool is_formal(const std::string& name, const std::vector<ast::Pattern>* formals) {
     if (formals == nullptr) return false;
@@ -76,10 +80,6 @@ class Obstacles {
     if (t != nullptr && ir::is_query(t->action))
       cannot(at, fmt::format("'{}' answers in cpfg's frame (heading +Y), not in .lsys's", n));
     if (n.find('`') != std::string::npos) cannot(at, fmt::format("the module name '{}'", n));
-  }
-
-  void cannot(Span at, const std::string& what) {
-    d_.error(at, fmt::format("cannot be written in .lsys: {}", what));
   }
 
   Diagnostics& d_;
@@ -110,6 +110,8 @@ Conversion convert_cpfg(const std::string& path, const CompileOptions& options) 
   bool right_contexts = false;
   for (const ir::Rule& r : p.productions.rules) right_contexts = right_contexts || !r.right.empty();
   for (const ast::Statement& st : parsed.file.statements) {
+    if (const auto* l = std::get_if<ast::LsystemName>(&st.body); l && l->sub)
+      obstacles.cannot(st.span, "a second L-system (cpfg's sub-L-systems)");
     if (const auto* a = std::get_if<ast::Axiom>(&st.body)) {
       obstacles.module_names(a->modules);
       for (const ast::Module& m : a->modules)

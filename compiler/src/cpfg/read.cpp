@@ -8,25 +8,6 @@ namespace lsys::cpfg {
 
 namespace {
 
-bool blank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
-}
-
-std::string_view trimmed(std::string_view s) {
-  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-// The keywords after which cpfg reads modules, not an expression: their colon does not start
-// one.
-bool symbol_keyword(std::string_view word) {
-  for (std::string_view k :
-       {"axiom", "Axiom", "ignore", "Ignore", "consider", "Consider", "lsystem", "Lsystem"})
-    if (word == k) return true;
-  return false;
-}
-
 // A keyword at the start of a line, as cpfg's scanner spells it: the first letter of each word
 // in either case, an optional single space between two words where cpfg allows one.
 struct Keyword {
@@ -95,7 +76,7 @@ class Reader {
     c.advance(first);
     const Span at = c.here();
     const std::string_view s = t.substr(first);
-    if (ended_) return after_end(c, s, at);
+    if (ended_) return after_end(text, s, at);
     if (!named_) {
       const std::size_t n = word_keyword(s, "lsystem", true);
       if (n == 0) {
@@ -107,7 +88,12 @@ class Reader {
       bool plain = !name.empty();
       for (char ch : name)
         plain = plain && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
-      if (plain) add(ast::LsystemName{name}, at);
+      if (sub_) {
+        sub_at_ = file_.statements.size();
+        add(ast::LsystemName{name, true, false}, at);
+      } else if (plain) {
+        add(ast::LsystemName{name}, at);
+      }
       return;
     }
     if (std::size_t n = end_keyword(s); n > 0) {
@@ -156,16 +142,27 @@ class Reader {
     d_.error(at, std::move(message));
   }
 
-  void after_end(Cursor& c, std::string_view s, Span at) {
-    (void)c;
+  // After 'endlsystem' only another L-system may follow: a sub-L-system, with settings of its
+  // own (cpfg ignores its derivation length and axiom).
+  void after_end(const MappedText& text, std::string_view s, Span at) {
     if (word_keyword(s, "lsystem", true) > 0) {
-      if (!reported_sub_)
-        d_.error(at, "a second L-system in the file (cpfg's sub-L-systems) is not supported yet");
-      reported_sub_ = true;
-      return;
+      named_ = axiom_ = ended_ = stochastic_ = false;
+      sub_ = true;
+      section_ = ast::Section::Productions;
+      return line(text);
     }
-    if (!reported_sub_) d_.error(at, "text after 'endlsystem'");
-    reported_sub_ = true;
+    if (!reported_after_) d_.error(at, "text after 'endlsystem'");
+    reported_after_ = true;
+  }
+
+  // A block of statements, which a sub-L-system cannot have: each of its instances would keep
+  // variables of its own.
+  bool refused_in_sub(Span at, std::string_view what) {
+    if (sub_)
+      d_.error(at, fmt::format("a sub-L-system's '{}' block is not supported (each '?(n)' "
+                               "would keep variables of its own)",
+                               what));
+    return sub_;
   }
 
   // Header statements (before the axiom); true when the line is one.
@@ -247,19 +244,25 @@ class Reader {
         {word_keyword(s, "end", true), &b.end}};
     for (const auto& [n, block] : blocks)
       if (n > 0) {
+        if (refused_in_sub(at, s.substr(0, n))) return true;
         c.advance(n);
         std::vector<ast::Code> code = c.block();
         if (end_of_line(c)) *block = std::move(code);
         return true;
       }
     if (std::size_t n = word_keyword(s, "define", true); n > 0) {
+      if (refused_in_sub(at, s.substr(0, n))) return true;
       c.advance(n);
       define_block(c);
       return true;
     }
     if (std::size_t n = keyword_length(s, kRing); n > 0) {
       c.advance(n);
-      if (end_of_line(c)) file_.blocks.ring = true;
+      if (!end_of_line(c)) return true;
+      if (sub_)
+        std::get<ast::LsystemName>(file_.statements[sub_at_].body).ring = true;
+      else
+        file_.blocks.ring = true;
       return true;
     }
     return false;
@@ -420,61 +423,12 @@ class Reader {
   ast::File file_;
   ast::Section section_ = ast::Section::Productions;
   bool named_ = false, axiom_ = false, ended_ = false, stochastic_ = false;
-  bool reported_start_ = false, reported_sub_ = false;
+  bool sub_ = false;        // in a sub-L-system (an L-system after the first)
+  std::size_t sub_at_ = 0;  // its LsystemName statement
+  bool reported_start_ = false, reported_after_ = false;
 };
 
 }  // namespace
-
-std::vector<MappedText> logical_lines(const MappedText& text) {
-  std::vector<MappedText> lines(1);
-  bool expression = false;
-  int nesting = 0, block = 0;
-  const std::string& t = text.text;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const char c = t[i];
-    MappedText& line = lines.back();
-    if (c == '\n') {
-      if (block > 0 || (i + 1 < t.size() && t[i + 1] == '\t')) {
-        line.append(' ', text.origin[i]);
-        continue;
-      }
-      lines.emplace_back();
-      expression = false;
-      nesting = 0;
-      continue;
-    }
-    line.append(c, text.origin[i]);
-    if (expression && c == '"') {
-      // A string (printf's format) runs to the next quote on its line.
-      while (i + 1 < t.size() && t[i + 1] != '\n') {
-        ++i;
-        line.append(t[i], text.origin[i]);
-        if (t[i] == '"') break;
-      }
-      continue;
-    }
-    if (!expression) {
-      if (c == '(') {
-        expression = true;
-        nesting = 1;
-      } else if (c == ':' && !symbol_keyword(trimmed(
-                                 std::string_view(line.text).substr(0, line.text.size() - 1)))) {
-        expression = true;
-        nesting = 1;
-      }
-      continue;
-    }
-    if (c == '(') ++nesting;
-    if (c == ')' && --nesting == 0) expression = false;
-    if (c == '{') ++block;
-    if (c == '}' && block > 0) --block;
-    if (c == '>' && line.text.size() >= 3 &&
-        (line.text.compare(line.text.size() - 3, 3, "-->") == 0 ||
-         line.text.compare(line.text.size() - 3, 3, "-o>") == 0))
-      expression = false;
-  }
-  return lines;
-}
 
 ast::File read(const MappedText& text, Diagnostics& diagnostics) {
   Reader reader(diagnostics);

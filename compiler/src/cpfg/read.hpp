@@ -11,11 +11,15 @@
 
 namespace lsys::cpfg {
 
+bool blank(char c);                            // a blank of cpfg's lines
+std::string_view trimmed(std::string_view s);  // without blanks at either end
+
 // The logical lines of preprocessed text: a newline followed by a tab continues the line, as
 // does any newline inside a statement block.
 std::vector<MappedText> logical_lines(const MappedText& text);
 
-// The statements of the file's first L-system.
+// The statements of the file's L-systems, each after its LsystemName (a sub-L-system's
+// marked as such).
 ast::File read(const MappedText& text, Diagnostics& diagnostics);
 
 }  // namespace lsys::cpfg

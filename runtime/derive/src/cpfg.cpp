@@ -1,13 +1,15 @@
 #include "cpfg.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <string_view>
 
 #include <fmt/format.h>
 
 #include "cpfg_files.hpp"
+#include "cpfg_lsystems.hpp"
+#include "cpfg_modules.hpp"
 #include "cpfg_random.hpp"
 #include "eval.hpp"
 #include "lsys/core/limits.hpp"
@@ -16,50 +18,7 @@ namespace lsys::derive {
 
 namespace {
 
-// A string as the scan reads and writes it: symbols, parameters, and where each module's
-// parameters start (one entry more than the modules).
-struct Modules {
-  std::vector<ir::SymbolId> sym;
-  std::vector<double> par;
-  std::vector<std::uint64_t> at{0};
-
-  std::size_t size() const { return sym.size(); }
-  const double* params(std::size_t i) const { return par.data() + at[i]; }
-  void push(ir::SymbolId s, const double* p, std::uint32_t n) {
-    sym.push_back(s);
-    par.insert(par.end(), p, p + n);
-    at.push_back(par.size());
-  }
-};
-
-Modules from_string(const ir::Program& p, const String& s) {
-  Modules m;
-  s.for_each(
-      p, [&](ir::SymbolId id, const double* params) { m.push(id, params, p.symbols[id].arity); });
-  return m;
-}
-
-template <typename Sym>
-ModuleString<Sym> module_string(const Modules& m) {
-  ModuleString<Sym> s;
-  s.symbols = Buffer<Sym>(m.size());
-  for (std::size_t i = 0; i < m.size(); ++i) s.symbols[i] = static_cast<Sym>(m.sym[i]);
-  s.params = Buffer<double>(m.par.size());
-  std::copy(m.par.begin(), m.par.end(), s.params.data());
-  s.checkpoints = Buffer<std::uint64_t>(m.size() / kCheckpoint + 1);
-  for (std::size_t i = 0; i < m.size(); i += kCheckpoint) s.checkpoints[i / kCheckpoint] = m.at[i];
-  return s;
-}
-
-String to_string(const ir::Program& p, const Modules& m) {
-  return p.symbols.size() <= 256 ? String(module_string<std::uint8_t>(m))
-                                 : String(module_string<std::uint16_t>(m));
-}
-
-// cpfg keeps every parameter of the string as a C float.
-double single(double v) {
-  return static_cast<double>(static_cast<float>(v));
-}
+using Modules = CpfgModules;
 
 class Scan {
  public:
@@ -71,7 +30,8 @@ class Scan {
         // parameter: 24 bytes, in two strings at once.
         max_modules_(std::min(o.max_modules ? o.max_modules : default_max_modules(),
                               core::items_in_memory(2, 2 * 24))),
-        files_(p.source_folder.empty() ? "." : p.source_folder, o.output_folder) {
+        files_(p.source_folder.empty() ? "." : p.source_folder, o.output_folder),
+        lsystems_(p) {
     std::uint32_t most = 0;
     for (const ir::RuleSet* set : {&p.productions, &p.decomposition, &p.interpretation})
       for (const ir::Rule& r : set->rules) most = std::max(most, r.formal_count);
@@ -112,21 +72,24 @@ class Scan {
     set(in);
     Modules out;
     out_ = &out;
+    lsystems_.restart();
     for (std::size_t i = 0; i < in.size();) {
-      const double draw = p_.stochastic ? select_.next() : 0;
+      context_ = &lsystems_.settings();
+      const double draw = context_->stochastic ? select_.next() : 0;
       std::size_t used = 0;
+      std::size_t next = i + 1;
       if (const ir::Rule* r = choose(p_.productions, i, draw, used)) {
         block(*r, r->after);
         emit_successor(*r, p_.decomposition, 0, i, used);
-        i += used;
+        next = i + used;
       } else if (decompose_original(i, used)) {
-        i += used;
+        next = i + used;
       } else if (in.sym[i] == p_.cut && p_.symbols[in.sym[i]].arity == 0) {
-        i = branch_end(i);
+        next = cut_end(i);
       } else {
         out.push(in.sym[i], in.params(i), p_.symbols[in.sym[i]].arity);
-        ++i;
       }
+      for (; i < next; ++i) lsystems_.follow(in.sym[i], in.params(i), i, step);
       check_size();
     }
     run(p_.end_each, "EndEach:");
@@ -135,17 +98,23 @@ class Scan {
   }
 
   // The homomorphism of `in`; marks as interpret()'s.
+  // Contexts are read with the first L-system's ignore: list; each module is rewritten by the
+  // L-system that the '?(n)' and '$' written before it make current. Without a homomorphism
+  // of the first L-system cpfg applies none.
   Modules interpret(const Modules& in, std::vector<std::uint64_t>* marks) {
     step_ = o_.steps + 1;
     set(in);
     Modules out;
     out_ = &out;
     std::size_t next_mark = 0;
+    lsystems_.restart();
+    context_ = &lsystems_.first();
     for (std::size_t i = 0; i < in.size();) {
       const std::uint64_t start = out.size();
       std::size_t used = 1;
-      if (const ir::Rule* r = first(p_.interpretation, i, used);
-          r != nullptr && p_.interpretation.maximum_depth > 0) {
+      if (const ir::Rule* r =
+              lsystems_.homomorphism() ? first(p_.interpretation, i, used) : nullptr;
+          r != nullptr && lsystems_.settings().depth_interpretation > 0) {
         block(*r, r->after);
         emit_successor(*r, p_.interpretation, 1, i, used);
       } else {
@@ -155,6 +124,9 @@ class Scan {
       if (marks)
         while (next_mark < marks->size() && (*marks)[next_mark] < i + used)
           (*marks)[next_mark++] = start;
+      if (lsystems_.homomorphism())
+        for (std::uint64_t k = start; k < out.size(); ++k)
+          lsystems_.follow(out.sym[k], out.params(k), k, step_);
       i += used;
     }
     return out;
@@ -176,7 +148,21 @@ class Scan {
     }
   }
 
-  // Where a cut at i stops: at the ']' that closes its branch, or the end of the string.
+  // Where a cut at i stops: at the ']' that closes its branch, at the '$' that ends the
+  // sub-L-system it is in, or at the end of the string.
+  std::size_t cut_end(std::size_t i) const {
+    int depth = 0, sub = 0;
+    for (std::size_t j = i + 1; j < in_->size(); ++j) {
+      const ir::SymbolId s = in_->sym[j];
+      if (s == p_.left_bracket) ++depth;
+      if (s == p_.right_bracket && depth-- == 0) return j;
+      if (lsystems_.starts(s)) ++sub;
+      if (lsystems_.ends(s) && sub-- == 0) return j;
+    }
+    return in_->size();
+  }
+
+  // Where the branch that holds i ends: at its ']', or the end of the string.
   std::size_t branch_end(std::size_t i) const {
     int depth = 0;
     for (std::size_t j = i + 1; j < in_->size(); ++j) {
@@ -215,13 +201,13 @@ class Scan {
       }
       for (;;) {
         // A ring L-system's string goes on at its start (once round at most).
-        if (j >= in_->size() && p_.ring && !wrapped) {
+        if (j >= in_->size() && context_->ring && !wrapped) {
           j = 0;
           wrapped = true;
         }
         if (j >= in_->size()) return false;
         const ir::SymbolId s = in_->sym[j];
-        if (p_.skipped_in_context[s]) {
+        if ((*context_->skipped)[s]) {
           ++j;
         } else if (s == p_.left_bracket && want != p_.left_bracket) {
           if (match_[j] == kNone) return false;
@@ -250,7 +236,7 @@ class Scan {
     bool wrapped = false;
     for (std::size_t k = r.left.size(); k-- > 0;) {
       for (;;) {
-        if (j == 0 && p_.ring && !wrapped) {
+        if (j == 0 && context_->ring && !wrapped) {
           j = in_->size();
           wrapped = true;
         }
@@ -258,7 +244,7 @@ class Scan {
         const ir::SymbolId s = in_->sym[j - 1];
         if (s == p_.right_bracket && match_[j - 1] != kNone) {
           j = match_[j - 1];
-        } else if (s == p_.left_bracket || p_.skipped_in_context[s]) {
+        } else if (s == p_.left_bracket || (*context_->skipped)[s]) {
           --j;
         } else {
           break;
@@ -317,19 +303,20 @@ class Scan {
   const ir::Rule* first(const ir::RuleSet& set, std::size_t i, std::size_t& used) {
     if (set.rules.empty()) return nullptr;
     for (std::uint32_t k : set.by_symbol[in_->sym[i]])
-      if (applies(set.rules[k], i, used)) return &set.rules[k];
+      if (set.rules[k].lsystem == lsystems_.current() && applies(set.rules[k], i, used))
+        return &set.rules[k];
     return nullptr;
   }
 
   // The production for position i: the first that applies, or one drawn among all that do.
   const ir::Rule* choose(const ir::RuleSet& set, std::size_t i, double draw, std::size_t& used) {
-    if (!p_.stochastic) return first(set, i, used);
+    if (!context_->stochastic) return first(set, i, used);
     candidates_.clear();
     float total = 0;
     for (std::uint32_t k : set.by_symbol[in_->sym[i]]) {
       const ir::Rule& r = set.rules[k];
       std::size_t n = 0;
-      if (!applies(r, i, n)) continue;
+      if (r.lsystem != lsystems_.current() || !applies(r, i, n)) continue;
       const float prob =
           r.probability == ir::kNoExpr ? 1.0f : static_cast<float>(eval(r, r.probability));
       total += prob;
@@ -383,9 +370,10 @@ class Scan {
     for (std::size_t k = 0; k < seq.size();) {
       const ir::Rule* chosen = nullptr;
       std::size_t n = 1;
-      if (!set.rules.empty() && depth < set.maximum_depth)
+      if (!set.rules.empty() && depth < depth_limit(set))
         for (std::uint32_t index : set.by_symbol[seq.sym[k]]) {
           const ir::Rule& r = set.rules[index];
+          if (r.lsystem != lsystems_.current()) continue;
           n = 1 + r.predecessor_rest.size();
           if (k + n > seq.size() ||
               !std::equal(r.predecessor_rest.begin(), r.predecessor_rest.end(),
@@ -416,12 +404,18 @@ class Scan {
 
   // Decomposition of a module no production rewrote; false when none applies to it.
   bool decompose_original(std::size_t i, std::size_t& used) {
-    if (p_.decomposition.rules.empty() || p_.decomposition.maximum_depth == 0) return false;
+    if (p_.decomposition.rules.empty() || depth_limit(p_.decomposition) == 0) return false;
     const ir::Rule* r = first(p_.decomposition, i, used);
     if (r == nullptr) return false;
     block(*r, r->after);
     emit_successor(*r, p_.decomposition, 1, i, used);
     return true;
+  }
+
+  // The maximum depth of `set` (the decomposition or the homomorphism) in the current L-system.
+  std::uint32_t depth_limit(const ir::RuleSet& set) const {
+    const CpfgLsystem& l = lsystems_.settings();
+    return &set == &p_.interpretation ? l.depth_interpretation : l.depth_decomposition;
   }
 
   void check_size() const {
@@ -458,6 +452,8 @@ class Scan {
   ir::SymbolId skip_branch_ = ir::kNoSymbol;
   std::vector<std::uint32_t> left_slots_;
   std::vector<Candidate> candidates_;
+  CpfgLsystems lsystems_;
+  const CpfgLsystem* context_ = nullptr;  // whose ignore: list and ring contexts follow
 };
 
 }  // namespace
@@ -469,9 +465,9 @@ Result derive_cpfg(const ir::Program& p, const Options& o) {
   Result r;
   const auto answer = [&](std::uint32_t steps_made) {
     if (!o.environment) return;
-    String shared = to_string(p, s);
+    String shared = string_of(p, s);
     o.environment(shared, steps_made);
-    s = from_string(p, shared);
+    s = modules_of(p, shared);
   };
   answer(0);
   for (std::uint32_t step = 1; step <= o.steps; ++step) {
@@ -485,7 +481,7 @@ Result derive_cpfg(const ir::Program& p, const Options& o) {
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.stats.modules = s.size();
   r.stats.steps = o.steps;
-  r.string = to_string(p, s);
+  r.string = string_of(p, s);
   scan.commit();
   return r;
 }
@@ -493,7 +489,7 @@ Result derive_cpfg(const ir::Program& p, const Options& o) {
 String interpret_cpfg(const ir::Program& p, const String& string, const Options& o,
                       std::vector<std::uint64_t>* marks) {
   Scan scan(p, o);  // never committed: the files are the derivation's, not the homomorphism's
-  return to_string(p, scan.interpret(from_string(p, string), marks));
+  return string_of(p, scan.interpret(modules_of(p, string), marks));
 }
 
 }  // namespace lsys::derive

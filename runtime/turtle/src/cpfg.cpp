@@ -57,7 +57,7 @@ CpfgAction action_of(std::string_view name) {
       {"@D", A::Scale},
       {"@Di", A::ScaleUp},
       {"@Dd", A::ScaleDown},
-      {"$", A::None},
+      {"$", A::SubEnd},
       {"'", A::None},
       {"~", A::None},
       {"?", A::None},
@@ -74,7 +74,7 @@ CpfgAction action_of(std::string_view name) {
 void Turtle::cpfg_setup() {
   const ir::CpfgView& v = p_.view;
   for (const ir::Symbol& s : p_.symbols) {
-    cpfg_actions_.push_back(action_of(s.name));
+    cpfg_actions_.push_back(s.name == "?" && s.arity >= 1 ? A::SubStart : action_of(s.name));
     surface_ids_.push_back(s.name.size() == 2 ? s.name[1] : '\0');
   }
   state_.cpfg.scale = v.scale;
@@ -238,6 +238,21 @@ void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n) 
       if (by != 0) c.scale = action == A::ScaleUp ? c.scale * by : c.scale / by;
       break;
     }
+    case A::SubStart: {  // '?(n, s)': the sub-L-system's modules drawn s times as large
+      sub_scales_.push_back(c.scale);
+      const double scale = n >= 2 ? c.scale * args[1] : c.scale;
+      if (c.scale != 0) state_.width *= scale / c.scale;
+      c.scale = scale;
+      break;
+    }
+    case A::SubEnd:
+      if (!sub_scales_.empty()) {  // cpfg ignores an unmatched '$'
+        const double scale = sub_scales_.back();
+        sub_scales_.pop_back();
+        if (c.scale != 0) state_.width *= scale / c.scale;
+        c.scale = scale;
+      }
+      break;
     case A::Shared:
     case A::None: break;
   }

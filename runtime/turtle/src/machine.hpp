@@ -81,6 +81,8 @@ enum class CpfgAction : std::uint8_t {
   Scale,
   ScaleUp,
   ScaleDown,
+  SubStart,
+  SubEnd,
 };
 
 // Turns the frame by the least rotation that takes `from` onto `to` (both unit).
@@ -160,6 +162,9 @@ class Turtle {
   std::uint64_t elements_ = 0;
   std::vector<CpfgAction> cpfg_actions_;  // per symbol, for a cpfg program
   std::vector<char> surface_ids_;         // per symbol: the X of ~X
+  // The scales to go back to at each '$' (cpfg's sub-L-systems), innermost last; brackets
+  // neither save nor restore them.
+  std::vector<double> sub_scales_;
   std::map<std::pair<std::int32_t, std::uint32_t>, std::vector<geom::Vec3>> contours_;
 };
 

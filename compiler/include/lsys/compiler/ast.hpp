@@ -104,6 +104,10 @@ struct Production {
 
 struct LsystemName {
   std::string name;
+  // cpfg: a further L-system of the file (a sub-L-system, started by '?(n)' and ended by '$')
+  // and whether it has a 'ring lsystem' line (the first L-system's is in Blocks::ring).
+  bool sub = false;
+  bool ring = false;
 };
 struct Define {
   std::string name;

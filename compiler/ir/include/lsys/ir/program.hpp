@@ -145,6 +145,9 @@ struct Rule {
   std::uint32_t before = kNoExpr, after = kNoExpr;
   std::vector<SuccessorModule> successor;
   std::uint32_t line = 0;  // source line, for messages
+  // The cpfg L-system it belongs to: 0 (the first), or 1 + its index in
+  // Program::sub_lsystems; it rewrites only the modules of that L-system.
+  std::uint32_t lsystem = 0;
 };
 
 struct RuleSet {
@@ -169,6 +172,15 @@ struct CpfgCurve {
   std::vector<std::array<double, 3>> points;
   Type type = Type::BSpline;
   std::uint32_t samples = 100;
+};
+
+// A cpfg file's L-system after the first (a sub-L-system): the modules between '?(number, s)'
+// and the matching '$' of a string are rewritten by its rules, with its own settings.
+struct SubLsystem {
+  double number = 0;
+  std::vector<bool> skipped_in_context;  // per symbol
+  std::uint32_t depth_decomposition = 1, depth_interpretation = 1;
+  bool stochastic = false, ring = false;
 };
 
 struct Program {
@@ -219,7 +231,9 @@ struct Program {
   std::string source_folder;  // a cpfg file's folder: where fopen(NAME, "r") reads
   std::vector<CpfgFunction> functions;
   std::vector<CpfgCurve> curves;
-  CpfgView view;  // what the view file and its companions tell the turtle
+  CpfgView view;      // what the view file and its companions tell the turtle
+  double number = 0;  // a cpfg file's id of its first L-system
+  std::vector<SubLsystem> sub_lsystems;
 
   SymbolId find(const std::string& symbol_name, std::uint32_t arity) const {
     for (SymbolId s = 0; s < symbols.size(); ++s)
