@@ -79,8 +79,8 @@ class Lowering {
       // stochastic. --seed seeds it as cpfg's window does.
       p_.cpfg = true;
       p_.seed = ctx_.options.seed.value_or(0);
-      for (const ast::Statement* st : ctx_.statements)
-        p_.stochastic = p_.stochastic || std::holds_alternative<ast::Seed>(st->body);
+      p_.stochastic = ctx_.stochastic;
+      p_.homomorphism_seed = ctx_.homomorphism_seed;
     }
     p_.angle = ctx_.cpfg ? p_.view.angle : ctx_.angle;
     p_.tables = ctx_.table_values;
@@ -130,8 +130,8 @@ class Lowering {
     p_.number = ctx_.number;
     for (const SubLsystem& l : ctx_.sub_lsystems)
       p_.sub_lsystems.push_back({l.number, skipped_in_context(p_, l.context_list, true),
-                                 l.depth_decomposition, l.depth_interpretation, l.stochastic,
-                                 l.ring});
+                                 l.homomorphism_seed, l.depth_decomposition, l.depth_interpretation,
+                                 l.stochastic, l.ring});
     return std::move(p_);
   }
 
@@ -382,7 +382,7 @@ class Lowering {
           push(ir::Op::FileScan, static_cast<std::uint32_t>(p_.scans.size() - 1), 0);
           return;
         }
-        if (e.text == "func") {
+        if (e.text == "func" || e.text == "tfunc") {  // see docs/cpfg.md: tfunc is func here
           emit(e.args[0], slots);
           emit(e.args[1], slots);
           push(ir::Op::Func, 0, -1);

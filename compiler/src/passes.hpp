@@ -25,11 +25,12 @@ struct ProductionRef {
 
 // A cpfg file's L-system after the first: what its own lines set.
 struct SubLsystem {
-  double number;  // cpfg's id of it: its name read as a number, as '?(n)' names it
+  double number = 0;  // cpfg's id of it: its name read as a number, as '?(n)' names it
   Span at;
   const ast::SymbolList* context_list = nullptr;
   std::uint32_t depth_interpretation = 1, depth_decomposition = 1;
   bool stochastic = false, ring = false;
+  std::optional<std::uint64_t> homomorphism_seed;
 };
 
 struct Context {
@@ -61,6 +62,10 @@ struct Context {
   Span axiom_span;
   std::uint32_t derivation_length = 0;
   std::uint64_t seed = 0;
+  // cpfg: a 'Seed:' line makes the first L-system stochastic; one in its homomorphism seeds the
+  // homomorphism's ran().
+  bool stochastic = false;
+  std::optional<std::uint64_t> homomorphism_seed;
   double angle = 90;
   std::uint32_t depth_interpretation = 1, depth_decomposition = 1;
   std::optional<std::array<double, 4>> tropism;
@@ -94,7 +99,7 @@ inline bool is_file_call(std::string_view name) {
 
 inline bool has_effect(std::string_view name) {
   return name == "rand" || name == "nrand" || name == "srand" || name == "printf" ||
-         name == "func" || name == "curveX" || name == "curveY" || name == "curveZ" ||
+         name == "func" || name == "tfunc" || name == "curveX" || name == "curveY" || name == "curveZ" ||
          name == "curveGAL" || name == "bran" || name == "biran" || is_file_call(name);
 }
 

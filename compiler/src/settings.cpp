@@ -94,8 +94,11 @@ void setting(Context&, Seen&, const ast::Statement&, const Statement&) {}
 
 void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::LsystemName& s) {
   if (s.sub) {
-    ctx.sub_lsystems.push_back(SubLsystem{lsystem_number(s.name), st.span});
-    ctx.sub_lsystems.back().ring = s.ring;
+    SubLsystem l;
+    l.number = lsystem_number(s.name);
+    l.at = st.span;
+    l.ring = s.ring;
+    ctx.sub_lsystems.push_back(l);
     const auto lsystem_at = seen.lsystem_at;
     seen = Seen{seen.define_at, seen.overrides, seen.used_override};
     seen.lsystem_at = lsystem_at;
@@ -151,10 +154,14 @@ void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::Axio
 }
 
 void setting(Context& ctx, Seen& seen, const ast::Statement& st, const ast::Seed& s) {
-  if (SubLsystem* l = sub(ctx, seen)) {  // it makes the sub-L-system stochastic, no more
-    l->stochastic = true;
+  SubLsystem* l = sub(ctx, seen);
+  if (seen.section == ast::Section::Interpretation) {  // cpfg's homomorphism's own seed
+    if (auto v = whole(ctx, s.value, "the homomorphism's seed", 0, 4294967295.0))
+      (l ? l->homomorphism_seed : ctx.homomorphism_seed) = static_cast<std::uint64_t>(*v);
     return;
   }
+  (l ? l->stochastic : ctx.stochastic) = true;
+  if (l) return;  // the first L-system's seed counts alone
   if (!once(ctx, seen.seed_at, st, "seed:")) return;
   if (auto v = whole(ctx, s.value, "the seed", 0, 9007199254740992.0))
     ctx.seed = static_cast<std::uint64_t>(*v);

@@ -96,6 +96,23 @@ TEST_CASE("bran and biran draw from the same sequence") {
   CHECK(cpfg_text(lsystem("Axiom: A(biran(2, 0.5), biran(0, 1))\n"), 0) == "A(1,0)");
 }
 
+TEST_CASE("a homomorphism's own seed: its chosen productions draw from a sequence of their own") {
+  // erand48 from (3 << 16 | 0x330E): 0.78323495, then 0.8636734 (as floats). The
+  // conditions draw from the derivation's sequence, so the two B's take the own sequence's
+  // first two values.
+  const std::string source =
+      lsystem("Axiom: AA\nhomomorphism\nseed: 3\nA : ran(1) < 2 --> B(ran(1))\n");
+  CHECK(cpfg_text(source, 0, true) == "B(0.78323495)B(0.8636734)");
+  // Without it the successor continues the derivation's: its first draw 0.17082803 went to
+  // the condition, its second is 0.749902.
+  CHECK(cpfg_text(lsystem("Axiom: A\nhomomorphism\nA : ran(1) < 2 --> B(ran(1))\n"), 0, true) ==
+        "B(0.749902)");
+}
+
+TEST_CASE("an object production ('-o>') rewrites as '-->' does") {
+  CHECK(cpfg_text(lsystem("Axiom: A\nA -o> BC\nhomomorphism\nB -o> D\n"), 1, true) == "DC");
+}
+
 TEST_CASE("decomposition applies to what each step writes, not to the axiom") {
   const std::string source = lsystem("Axiom: A\nA --> AS\ndecomposition\nS --> F[+F]\n");
   CHECK(cpfg_text(source, 0) == "A");
@@ -122,7 +139,7 @@ TEST_CASE("a bare '%' cuts the rest of its branch, and keeps the bracket that cl
   CHECK(cpfg_text(lsystem("Axiom: A[B%CD]E%F\n"), 1) == "A[B]E");
 }
 
-TEST_CASE("func reads the functions the view file names, by cpfg's bisection") {
+TEST_CASE("func and tfunc read the functions the view file names, by cpfg's bisection") {
   const auto dir = lsys::test::fresh_dir("cpfg-func");
   // Control points on y = 2x, evenly spaced: the B-spline is the line itself, and the first
   // bisection point, the parameter 0.5, lies at x = 0.5 by symmetry, so func(1, 0.5) = 1.
@@ -132,18 +149,20 @@ TEST_CASE("func reads the functions the view file names, by cpfg's bisection") {
   lsys::test::write_file(dir / "plant.v", "function: line.func\n");
   lsys::test::write_file(dir / "plant.l",
                          "Lsystem: 1\nAxiom: A(func(1, 0.5), func(1, 0.25), func(2, 0.5), "
-                         "func(1, 7))\nendlsystem\n");
+                         "func(1, 7), tfunc(1, 0.25))\nendlsystem\n");
   lsys::Compilation c = lsys::compile_file((dir / "plant.l").string());
   REQUIRE(c.program.has_value());
   lsys::derive::Options o;
   const lsys::derive::Result r = lsys::derive::derive(*c.program, o);
   std::vector<double> v;
-  r.string.for_each(*c.program, [&](lsys::ir::SymbolId, const double* p) { v.assign(p, p + 4); });
+  r.string.for_each(*c.program, [&](lsys::ir::SymbolId, const double* p) { v.assign(p, p + 5); });
   CHECK(v[0] == 1);
   // Within 0.001 of x = 0.25 on the line: y within 0.002 of 0.5.
   CHECK(std::fabs(v[1] - 0.5) <= 0.002);
   CHECK(v[2] == 0);                     // no function 2: cpfg gives 0
   CHECK(std::fabs(v[3] - 2) <= 0.002);  // x is clamped to 1
+  // tfunc reads x within the item's [start, end]: [0, 1] in cpfg's galleries, func's.
+  CHECK(v[4] == v[1]);
   std::filesystem::remove_all(dir);
 }
 

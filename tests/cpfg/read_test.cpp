@@ -61,12 +61,10 @@ TEST_CASE("cpfg's functions: degrees, rounding trunc, sign, integer %, division 
 
 TEST_CASE("what is not supported yet is refused where it is written") {
   const std::string head = "Lsystem: 1\nAxiom: A\n";
-  CHECK(first_error(head + "A --> F(tfunc(1, 2))\nendlsystem\n") ==
-        "3:9: cpfg's function 'tfunc' is not supported yet");
+  CHECK(first_error(head + "A --> F(inblob(1, 2))\nendlsystem\n") ==
+        "3:9: cpfg's function 'inblob' is not supported yet");
   CHECK(first_error("Lsystem: 1\nDefine: { external x; }\nAxiom: A\nendlsystem\n") ==
         "2:11: cpfg's 'external' (an enclosing L-system's variables) is not supported yet");
-  CHECK(first_error(head + "A -o> B\nendlsystem\n") ==
-        "3:3: cpfg's object productions ('-o>') are not supported yet");
 }
 
 TEST_CASE("cpfg's syntax errors are named at their line and column") {

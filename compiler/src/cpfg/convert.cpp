@@ -23,7 +23,8 @@ class Obstacles {
     if (e.kind == K::Variable && !is_formal(e.text, formals) && variables_.insert(e.text).second)
       cannot(e.span, fmt::format("cpfg's variable '{}'", e.text));
     if (e.kind == K::String) cannot(e.span, "a string (printf's format)");
-    if (e.kind == K::Call && (e.text == "func" || e.text == "printf" || e.text == "srand"))
+    if (e.kind == K::Call &&
+        (e.text == "func" || e.text == "tfunc" || e.text == "printf" || e.text == "srand"))
       cannot(e.span, fmt::format("cpfg's function '{}'", e.text));
     if (e.kind == K::Call && (e.text == "rand" || e.text == "nrand") && !warned_random_) {
       warned_random_ = true;
@@ -109,7 +110,15 @@ Conversion convert_cpfg(const std::string& path, const CompileOptions& options) 
   const ir::Program& p = *c.program;
   bool right_contexts = false;
   for (const ir::Rule& r : p.productions.rules) right_contexts = right_contexts || !r.right.empty();
+  ast::Section section = ast::Section::Productions;
   for (const ast::Statement& st : parsed.file.statements) {
+    if (const auto* s = std::get_if<ast::SectionStart>(&st.body)) section = s->section;
+    if (std::holds_alternative<ast::Seed>(st.body) && section == ast::Section::Interpretation)
+      obstacles.cannot(st.span, "the homomorphism's own seed");
+    else if (std::holds_alternative<ast::Seed>(st.body))
+      out.diagnostics.warning(st.span,
+                              "lsys draws its own random choices: the converted "
+                              "grammar is stochastic as this one, with other draws");
     if (const auto* l = std::get_if<ast::LsystemName>(&st.body); l && l->sub)
       obstacles.cannot(st.span, "a second L-system (cpfg's sub-L-systems)");
     if (const auto* a = std::get_if<ast::Axiom>(&st.body)) {
@@ -124,10 +133,6 @@ Conversion convert_cpfg(const std::string& path, const CompileOptions& options) 
                             "cannot be written in .lsys: this list leaves out the "
                             "brackets, so cpfg's right contexts walk through branches "
                             "(.lsys's never do)");
-    if (std::holds_alternative<ast::Seed>(st.body))
-      out.diagnostics.warning(st.span,
-                              "lsys draws its own random choices: the converted "
-                              "grammar is stochastic as this one, with other draws");
   }
   if (out.diagnostics.has_errors()) return out;
   // The angle of `+ - & ^ / \` is the view file's (45 without one): written out, since

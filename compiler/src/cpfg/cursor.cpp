@@ -62,9 +62,7 @@ constexpr double kRadiansPerDegree = 0.017453292519943295;
 constexpr double kDegreesPerRadian = 57.295779513082323;
 
 // cpfg's functions that lsys does not evaluate yet, with what they need.
-constexpr std::string_view kUnsupported[] = {"tfunc",
-
-                                             "inblob",
+constexpr std::string_view kUnsupported[] = {"inblob",
                                              "stop",
                                              "play",
                                              "Display",

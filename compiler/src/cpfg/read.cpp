@@ -177,13 +177,9 @@ class Reader {
       c.advance(n);
       ast::Expr e = c.expression("a seed");
       if (!end_of_line(c)) return true;
-      if (section_ == ast::Section::Interpretation) {
-        d_.warning(at,
-                   "the homomorphism's own seed is ignored: lsys draws every random value "
-                   "from the L-system's seed");
-        return true;
-      }
-      stochastic_ = true;
+      // In the homomorphism it seeds the homomorphism's ran(); else it makes the L-system
+      // stochastic.
+      if (section_ != ast::Section::Interpretation) stochastic_ = true;
       add(ast::Seed{std::move(e)}, at);
       return true;
     }
@@ -375,11 +371,9 @@ class Reader {
       if (!c.failed() && c.looking_at("{")) p.after = c.block();
     }
     if (c.failed()) return;
-    if (c.looking_at("-o>")) {
-      c.error(c.here(), "cpfg's object productions ('-o>') are not supported yet");
-      return;
-    }
-    if (!c.eat("-->")) {
+    // cpfg's object productions ('-o>') rewrite as '-->' does: only its rayshade output
+    // makes each predecessor's successor an object of its own.
+    if (!c.eat("-->") && !c.eat("-o>")) {
       c.error(c.here(), c.at_end() ? std::string("expected '-->' in this production")
                                    : fmt::format("unexpected '{}' in a predecessor (expected "
                                                  "'<', '>', ':' or '-->')",

@@ -109,14 +109,24 @@ class Scan {
     std::size_t next_mark = 0;
     lsystems_.restart();
     context_ = &lsystems_.first();
+    own_.clear();
+    for (std::uint32_t l = 0; l < lsystems_.count(); ++l) {
+      const std::optional<std::uint64_t> seed = lsystems_.at(l).homomorphism_seed;
+      own_.push_back(seed ? std::optional<Rand48>(Rand48{(*seed & 0xFFFFFFFF) << 16 | 0x330E})
+                          : std::nullopt);
+    }
     for (std::size_t i = 0; i < in.size();) {
       const std::uint64_t start = out.size();
       std::size_t used = 1;
       if (const ir::Rule* r =
               lsystems_.homomorphism() ? first(p_.interpretation, i, used) : nullptr;
           r != nullptr && lsystems_.settings().depth_interpretation > 0) {
+        // A homomorphism with a seed of its own draws from its own sequence once chosen.
+        Rand48* own = own_[lsystems_.current()] ? &*own_[lsystems_.current()] : nullptr;
+        if (own) std::swap(random_.r, *own);
         block(*r, r->after);
         emit_successor(*r, p_.interpretation, 1, i, used);
+        if (own) std::swap(random_.r, *own);
       } else {
         used = 1;
         out.push(in.sym[i], in.params(i), p_.symbols[in.sym[i]].arity);
@@ -453,7 +463,8 @@ class Scan {
   std::vector<std::uint32_t> left_slots_;
   std::vector<Candidate> candidates_;
   CpfgLsystems lsystems_;
-  const CpfgLsystem* context_ = nullptr;  // whose ignore: list and ring contexts follow
+  std::vector<std::optional<Rand48>> own_;  // each L-system's homomorphism's own sequence
+  const CpfgLsystem* context_ = nullptr;    // whose ignore: list and ring contexts follow
 };
 
 }  // namespace

@@ -10,10 +10,10 @@ namespace lsys::derive {
 
 CpfgLsystems::CpfgLsystems(const ir::Program& p) {
   lsystems_.push_back({p.number, &p.skipped_in_context, p.decomposition.maximum_depth,
-                       p.interpretation.maximum_depth, p.stochastic, p.ring});
+                       p.interpretation.maximum_depth, p.stochastic, p.ring, p.homomorphism_seed});
   for (const ir::SubLsystem& l : p.sub_lsystems)
     lsystems_.push_back({l.number, &l.skipped_in_context, l.depth_decomposition,
-                         l.depth_interpretation, l.stochastic, l.ring});
+                         l.depth_interpretation, l.stochastic, l.ring, l.homomorphism_seed});
   role_.assign(p.symbols.size(), Role::None);
   for (ir::SymbolId s = 0; s < p.symbols.size(); ++s) {
     if (p.symbols[s].name == "?" && p.symbols[s].arity >= 1) role_[s] = Role::Start;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "lsys/ir/program.hpp"
@@ -15,6 +16,7 @@ struct CpfgLsystem {
   const std::vector<bool>* skipped;  // by contexts, per symbol
   std::uint32_t depth_decomposition, depth_interpretation;
   bool stochastic, ring;
+  std::optional<std::uint64_t> homomorphism_seed;
 };
 
 class CpfgLsystems {
@@ -39,6 +41,8 @@ class CpfgLsystems {
   std::uint32_t current() const { return current_; }
   const CpfgLsystem& settings() const { return lsystems_[current_]; }
   const CpfgLsystem& first() const { return lsystems_[0]; }
+  std::uint32_t count() const { return static_cast<std::uint32_t>(lsystems_.size()); }
+  const CpfgLsystem& at(std::uint32_t l) const { return lsystems_[l]; }
   // Whether the first L-system has a homomorphism (without one cpfg applies none).
   bool homomorphism() const { return homomorphism_; }
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -179,6 +180,7 @@ struct CpfgCurve {
 struct SubLsystem {
   double number = 0;
   std::vector<bool> skipped_in_context;  // per symbol
+  std::optional<std::uint64_t> homomorphism_seed;
   std::uint32_t depth_decomposition = 1, depth_interpretation = 1;
   bool stochastic = false, ring = false;
 };
@@ -214,6 +216,10 @@ struct Program {
   bool cpfg = false;
   bool stochastic = false;
   bool ring = false;  // 'ring lsystem': contexts go on round the string's ends
+  // A 'Seed:' line in the homomorphism: its ran() draws from a sequence of its own, seeded
+  // so at every interpretation, once a production of it is chosen (conditions draw from the
+  // derivation's).
+  std::optional<std::uint64_t> homomorphism_seed;
   // cpfg's variables (all 0 at the start), its blocks (kNoExpr when absent), the variables
   // that hold the step number and the derivation length (kNoVariable when absent), and the
   // axiom's parameters when they read variables (one expression each, evaluated after start).
