@@ -3,6 +3,9 @@
 // the string after the homomorphism), module by module, parameters equal to 1e-4 relative
 // (1e-5 absolute); one table row per file, then the totals. cpfg's strings are one character
 // per module, so lsys's multi-character names (@Gs, ?P) are compared character by character.
+// cpfg's -homo exits at a '?' without parameters where its homomorphism applies (it takes it
+// for a sub-L-system's start and finds none): its string then ends with that '?', and the
+// homomorphism's string is counted equal up to there, apart from the exact ones.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -113,10 +116,22 @@ std::optional<std::string> read(const fs::path& p) {
   return s.str();
 }
 
+// Whether `want` is cpfg's -homo string cut where cpfg exits at a '?' of `got`: the same
+// modules up to a last '?' without parameters.
+bool cut_at_query(const std::vector<Module>& got, const std::vector<Module>& want) {
+  if (want.empty() || want.back().symbol != '?' || !want.back().params.empty() ||
+      got.size() < want.size())
+    return false;
+  const std::vector<Module> head(got.begin(),
+                                 got.begin() + static_cast<std::ptrdiff_t>(want.size()));
+  return difference(head, want).empty();
+}
+
 struct Row {
   std::string file;
   bool accepted = false;
   int equal = 0, compared = 0;
+  int cut = 0;       // homomorphism strings equal up to where cpfg exits
   std::string note;  // why it was refused, or its first difference
 };
 
@@ -153,6 +168,13 @@ Row run(const fs::path& file, const fs::path& reference) {
                                       ? ours(p, lsys::derive::interpret(p, r.string, g.derive))
                                       : ours(p, r.string);
         diff = want ? difference(got, *want) : "cpfg's string does not parse";
+        if (!diff.empty() && *kind == 'h' && want && cut_at_query(got, *want)) {
+          ++row.cut;
+          diff.clear();
+          if (row.note.empty())
+            row.note = fmt::format("h{}: equal up to the '?' where cpfg exits (module {})", k,
+                                   want->size() - 1);
+        }
       } catch (const std::exception& e) {
         diff = e.what();
       }
@@ -183,7 +205,7 @@ int main(int argc, char** argv) {
     return 74;
   }
   std::sort(files.begin(), files.end());
-  int total = 0, accepted = 0, all_equal = 0;
+  int total = 0, accepted = 0, all_equal = 0, all_cut = 0;
   std::cout << fmt::format("{:<64} {:>8} {:>7}  {}\n", "file", "accepted", "equal",
                            "first difference / why refused");
   for (const fs::path& f : files) {
@@ -192,15 +214,17 @@ int main(int argc, char** argv) {
     Row row = run(f, reference);
     ++total;
     accepted += row.accepted ? 1 : 0;
-    all_equal += row.accepted && row.equal == row.compared ? 1 : 0;
+    const bool every = row.accepted && row.equal == row.compared;
+    all_equal += every && row.cut == 0 ? 1 : 0;
+    all_cut += every && row.cut > 0 ? 1 : 0;
     std::cout << fmt::format("{:<64} {:>8} {:>7}  {}\n", row.file, row.accepted ? "yes" : "no",
                              row.accepted ? fmt::format("{}/{}", row.equal, row.compared) : "-",
                              row.note.substr(0, 160));
   }
   std::cout << fmt::format(
-      "\n{} files: {} accepted ({:.0f}%), {} equal at every step "
-      "({:.0f}%)\n",
+      "\n{} files: {} accepted ({:.0f}%), {} equal at every step ({:.0f}%), {} more equal up to "
+      "where cpfg's -homo exits\n",
       total, accepted, total ? 100.0 * accepted / total : 0, all_equal,
-      total ? 100.0 * all_equal / total : 0);
+      total ? 100.0 * all_equal / total : 0, all_cut);
   return 0;
 }

@@ -375,11 +375,20 @@ class Lowering {
         if (e.text == "fscanf") {
           emit(e.args[0], slots);
           p_.strings.push_back(e.args[1].text);
-          ir::Program::Scan scan{static_cast<std::uint32_t>(p_.strings.size() - 1), {}};
-          for (std::size_t i = 2; i < e.args.size(); ++i)
-            scan.targets.push_back(variable(e.args[i].args[0].text));
+          ir::Program::Scan scan{static_cast<std::uint32_t>(p_.strings.size() - 1), {}, {}};
+          int offsets = 0;  // an element's offset in its array, on the stack above the file
+          for (std::size_t i = 2; i < e.args.size(); ++i) {
+            const ast::Expr& target = e.args[i].args[0];
+            const bool in_array = target.kind == ast::Expr::Kind::Index;
+            if (in_array) {
+              element(target.text, target.args, slots);
+              ++offsets;
+            }
+            scan.targets.push_back(in_array ? arrays_.at(target.text).base : variable(target.text));
+            scan.element.push_back(in_array);
+          }
           p_.scans.push_back(std::move(scan));
-          push(ir::Op::FileScan, static_cast<std::uint32_t>(p_.scans.size() - 1), 0);
+          push(ir::Op::FileScan, static_cast<std::uint32_t>(p_.scans.size() - 1), -offsets);
           return;
         }
         if (e.text == "func" || e.text == "tfunc") {  // see docs/cpfg.md: tfunc is func here

@@ -73,12 +73,15 @@ void check_file_call(const ast::Expr& e, const Formals& formals, Context& ctx) {
       continue;
     }
     const bool address = a.kind == K::Unary && a.text == "&";
-    if (!address || a.args[0].kind != K::Variable)
-      ctx.diagnostics.error(a.span, address ? "fscanf reads into variables (&name); an array's "
-                                              "element is not supported yet"
-                                            : "fscanf reads into addresses of variables (&name)");
-    else if (formals.count(a.args[0].text) != 0)
+    const K what = address ? a.args[0].kind : K::Number;
+    if (what != K::Variable && what != K::Index) {
+      ctx.diagnostics.error(a.span, "fscanf reads into addresses of variables (&name, &a[i])");
+    } else if (formals.count(a.args[0].text) != 0) {
       ctx.diagnostics.error(a.span, "fscanf reads into variables, not a production's parameters");
+    } else if (what == K::Index) {
+      check_element(a.args[0].text, a.args[0].args.size(), a.args[0].span, ctx);
+      for (const ast::Expr& subscript : a.args[0].args) check(subscript, formals, ctx);
+    }
   }
 }
 

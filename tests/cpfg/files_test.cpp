@@ -76,10 +76,29 @@ TEST_CASE("a file that cannot be read opens as -1; one outside the output folder
   fs::remove_all(dir);
 }
 
+TEST_CASE("fscanf reads into arrays' elements, each subscript taken when it is called") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-files-arrays");
+  lsys::test::write_file(dir / "data.txt", "1 2 3\n4 5 6\n");
+  // Row i of the file into m[i][0..2]: m = {1, 2, 3; 4, 5, 6}; v[9] is clamped to v[1].
+  const lsys::derive::Result r =
+      derive(dir,
+             "Lsystem: 1\nDefine: {array m[2][3], v[2];}\n"
+             "Start: {f = fopen(\"data.txt\", \"r\"); i = 0;\n"
+             "\twhile (i < 2) {fscanf(f, \"%f %f %f\", &m[i][0], &m[i][1], &m[i][2]); i = i + 1;}\n"
+             "\tfclose(f); f = fopen(\"data.txt\", \"r\"); fscanf(f, \"%f\", &v[9]); fclose(f);}\n"
+             "Axiom: A(m[0][0], m[0][2], m[1][0], m[1][2], v[0], v[1])\nendlsystem\n",
+             dir);
+  std::ostringstream s;
+  lsys::Compilation c = lsys::compile_file((dir / "plant.l").string());
+  lsys::derive::write_text(s, *c.program, r.string);
+  CHECK(s.str() == "A(1, 3, 4, 6, 0, 1)\n");
+  fs::remove_all(dir);
+}
+
 TEST_CASE("fscanf reads into variables, given by address; '&' is nowhere else") {
   const std::string head = "Lsystem: 1\nStart: {f = fopen(\"d.txt\", \"r\"); ";
   CHECK(lsys::test::first_error(head + "fscanf(f, \"%f\", x);}\nAxiom: A\nendlsystem\n") ==
-        "2:50: fscanf reads into addresses of variables (&name)");
+        "2:50: fscanf reads into addresses of variables (&name, &a[i])");
   CHECK(lsys::test::first_error(head + "x = &y;}\nAxiom: A\nendlsystem\n") ==
         "2:38: '&' (an address) is only an argument of fscanf");
   CHECK(lsys::test::first_error("Lsystem: 1\nAxiom: A(fopen(\"d.txt\"))\nendlsystem\n") ==

@@ -91,13 +91,18 @@ struct CpfgRandom {
   void close(double file) {
     if (files) files->close(file);
   }
-  double scan(double file, const ir::Program::Scan& s, const std::string& format, double* vars) {
+  // fscanf into s's targets; `offsets` holds the offset of each target that is an element.
+  double scan(double file, const ir::Program::Scan& s, const std::string& format, double* vars,
+              const double* offsets) {
     if (!files) return -1;
     double values[10];
     const std::size_t n = std::min<std::size_t>(s.targets.size(), 10);
     const double read = files->scan(file, format, values, n);
-    for (std::size_t k = 0; k < n && static_cast<double>(k) < read; ++k)
-      vars[s.targets[k]] = values[k];
+    for (std::size_t k = 0, element = 0; k < n; ++k) {
+      const std::size_t at =
+          s.targets[k] + (s.element[k] ? static_cast<std::size_t>(offsets[element++]) : 0);
+      if (static_cast<double>(k) < read) vars[at] = values[k];
+    }
     return read;
   }
   // func(id, x): the function id (from 1, its integer part); 0 for an id out of range.

@@ -1,6 +1,7 @@
 // The expression evaluator: a stack machine over the Program's bytecode, no allocation.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -129,11 +130,14 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
           if (in.arg == 0) random->close(stack[sp - 1]);
         stack[sp - 1] = 0;
         break;
-      case ir::Op::FileScan:
+      case ir::Op::FileScan: {
+        const ir::Program::Scan& s = p.scans[in.arg];
+        sp -= static_cast<std::uint32_t>(std::count(s.element.begin(), s.element.end(), true));
         if constexpr (kCpfg)
-          stack[sp - 1] = random->scan(stack[sp - 1], p.scans[in.arg],
-                                       p.strings[p.scans[in.arg].format], variables);
+          stack[sp - 1] =
+              random->scan(stack[sp - 1], s, p.strings[s.format], variables, &stack[sp]);
         break;
+      }
       case ir::Op::JumpIfFalse:
         if (stack[--sp] == 0) pc = in.arg - 1;
         break;

@@ -232,6 +232,9 @@ struct Program {
   struct Scan {
     std::uint32_t format;                // into strings
     std::vector<std::uint32_t> targets;  // the variables fscanf reads into, in order
+    // Per target, whether it is an array's element: its offset from the target (the array's
+    // first variable) is on the stack, the targets' offsets in order above the file.
+    std::vector<bool> element;
   };
   std::vector<Scan> scans;
   std::string source_folder;  // a cpfg file's folder: where fopen(NAME, "r") reads
