@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "cpfg/notes.hpp"
 #include "cpfg/read.hpp"
 #include "cpfg/view.hpp"
 #include "lsys/compiler/compile.hpp"
@@ -174,6 +175,7 @@ CpfgFile read_cpfg(const std::string& path, std::string text, SourceSet& sources
   }
   cpfg::Preprocessed pre = cpfg::preprocess(id, sources, diagnostics, with_names);
   CpfgFile out{cpfg::read(pre.text, diagnostics), {}, std::move(view)};
+  cpfg::note_left_out(out.file, options.cpfg_window, diagnostics);
   for (const auto& [name, value] : options.defines)
     if (pre.defined.count(name) == 0) out.unknown_defines.push_back(name);
   return out;

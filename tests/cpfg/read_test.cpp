@@ -88,3 +88,19 @@ TEST_CASE("a probability without 'Seed:' is ignored, as cpfg does, with a warnin
   CHECK(c.diagnostics.all()[0].severity == lsys::Severity::Warning);
   CHECK(cpfg_text("Lsystem: 1\nAxiom: A\nA --> B : 0.1\nA --> C : 0.9\nendlsystem\n", 1) == "B");
 }
+
+TEST_CASE("what is read but left out is said once, at its first use") {
+  const std::string source = "Lsystem: 1\nAxiom: A?E(1)@Tx(2)\nA --> A?E(2)@L(\"x\")\nendlsystem\n";
+  lsys::Compilation c = lsys::test::compile_cpfg(source);
+  REQUIRE(c.program.has_value());
+  const std::string derived = lsys::test::diagnostics_text(c);
+  CHECK(derived.find("test.l:2:9: warning: '?E' is answered by an environment program") !=
+        std::string::npos);
+  CHECK(derived.find("test.l:3:") == std::string::npos);  // once
+  CHECK(derived.find("'@Tx'") == std::string::npos);      // not drawn, not said
+  lsys::CompileOptions window;
+  window.cpfg_window = true;
+  const std::string drawn = lsys::test::diagnostics_text(lsys::test::compile_cpfg(source, window));
+  CHECK(drawn.find("test.l:2:14: warning: cpfg's '@Tx' is not drawn by lsys") != std::string::npos);
+  CHECK(drawn.find("test.l:3:13: warning: cpfg's '@L' is not drawn by lsys") != std::string::npos);
+}

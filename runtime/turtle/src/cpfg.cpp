@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lsys/ir/cpfg_alphabet.hpp"
 #include "lsys/turtle/frame.hpp"
 #include "machine.hpp"
 
@@ -13,7 +14,7 @@ namespace lsys::turtle::detail {
 namespace {
 
 using geom::Vec3;
-using A = CpfgAction;
+using A = ir::CpfgAction;
 
 Vec3 ours(double x, double y, double z) {
   return Vec3(x, -z, y);
@@ -22,59 +23,12 @@ Vec3 ours(const ir::Point3& p) {
   return ours(p[0], p[1], p[2]);
 }
 
-CpfgAction action_of(std::string_view name) {
-  static constexpr struct {
-    std::string_view name;
-    CpfgAction action;
-  } kTable[] = {
-      {"F", A::Draw},
-      {"G", A::DrawNoVertex},
-      {"f", A::Move},
-      {"g", A::MoveNoVertex},
-      {"{", A::PolygonStart},
-      {"}", A::PolygonEnd},
-      {";", A::ColourUp},
-      {",", A::ColourDown},
-      {"!", A::WidthDown},
-      {"#", A::WidthUp},
-      {"_", A::Elasticity},
-      {"@O", A::Sphere},
-      {"@o", A::Disc},
-      {"@c", A::TurtleDisc},
-      {"@v", A::RollVertical},
-      {"@M", A::MoveTo},
-      {"@R", A::SetHeading},
-      {"@Gs", A::SplineStart},
-      {"@Gc", A::SplineNext},
-      {"@Ge", A::SplineEnd},
-      {"@Gt", A::Tangents},
-      {"@Gr", A::RadiusTangents},
-      {"@#", A::Contour},
-      {"@!", A::Sides},
-      {"@Ts", A::SetMovement},
-      {"@Ti", A::IncreaseMovement},
-      {"@Td", A::DecreaseMovement},
-      {"@D", A::Scale},
-      {"@Di", A::ScaleUp},
-      {"@Dd", A::ScaleDown},
-      {"$", A::SubEnd},
-      {"'", A::None},
-      {"~", A::None},
-      {"?", A::None},
-  };
-  for (const auto& e : kTable)
-    if (e.name == name) return e.action;
-  if (name.size() == 2 && name[0] == '~') return A::Surface;
-  if (!name.empty() && name[0] == '@') return A::None;  // textures, labels, rayshade, ...
-  return A::Shared;
-}
-
 }  // namespace
 
 void Turtle::cpfg_setup() {
   const ir::CpfgView& v = p_.view;
   for (const ir::Symbol& s : p_.symbols) {
-    cpfg_actions_.push_back(s.name == "?" && s.arity >= 1 ? A::SubStart : action_of(s.name));
+    cpfg_actions_.push_back(ir::cpfg_action(s.name, s.arity));
     surface_ids_.push_back(s.name.size() == 2 ? s.name[1] : '\0');
   }
   state_.cpfg.scale = v.scale;
@@ -99,7 +53,7 @@ void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n) 
   CpfgState& c = state_.cpfg;
   geom::Frame& f = state_.frame;
   const auto arg = [&](double fallback) { return n > 0 ? args[0] : fallback; };
-  const CpfgAction action = cpfg_actions_[sym];
+  const ir::CpfgAction action = cpfg_actions_[sym];
   switch (action) {
     case A::Draw:
     case A::DrawNoVertex:

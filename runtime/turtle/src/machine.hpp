@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "lsys/ir/cpfg_alphabet.hpp"
 #include "lsys/ir/program.hpp"
 #include "lsys/ir/turtle_alphabet.hpp"
 #include "lsys/turtle/geometry.hpp"
@@ -44,45 +45,6 @@ struct CpfgState {
   std::int32_t contour = 0;
   std::uint32_t sides = 8;
   SplinePoint spline;
-};
-
-// What a module means to cpfg's turtle where that differs from ours (or Shared).
-enum class CpfgAction : std::uint8_t {
-  Shared,
-  None,
-  Draw,
-  DrawNoVertex,
-  Move,
-  MoveNoVertex,
-  PolygonStart,
-  PolygonEnd,
-  ColourUp,
-  ColourDown,
-  WidthDown,
-  WidthUp,
-  Elasticity,
-  Surface,
-  Sphere,
-  Disc,
-  TurtleDisc,
-  RollVertical,
-  MoveTo,
-  SetHeading,
-  SplineStart,
-  SplineNext,
-  SplineEnd,
-  RadiusTangents,
-  Tangents,
-  Contour,
-  Sides,
-  SetMovement,
-  IncreaseMovement,
-  DecreaseMovement,
-  Scale,
-  ScaleUp,
-  ScaleDown,
-  SubStart,
-  SubEnd,
 };
 
 // Turns the frame by the least rotation that takes `from` onto `to` (both unit).
@@ -160,8 +122,8 @@ class Turtle {
   geom::Geometry geometry_;
   std::uint64_t max_elements_;
   std::uint64_t elements_ = 0;
-  std::vector<CpfgAction> cpfg_actions_;  // per symbol, for a cpfg program
-  std::vector<char> surface_ids_;         // per symbol: the X of ~X
+  std::vector<ir::CpfgAction> cpfg_actions_;  // per symbol, for a cpfg program
+  std::vector<char> surface_ids_;             // per symbol: the X of ~X
   // The scales to go back to at each '$' (cpfg's sub-L-systems), innermost last; brackets
   // neither save nor restore them.
   std::vector<double> sub_scales_;

@@ -39,7 +39,7 @@ void Turtle::module(ir::SymbolId sym, const double* args, std::size_t position) 
   // Not a turtle module; '%', which the rewriter acts on and the turtle passes over; or a
   // query, whose parameters are the turtle's answer, not an order to it.
   // A cpfg file's module may mean something else to cpfg's turtle (cpfg.cpp).
-  const bool cpfg_own = p_.cpfg && cpfg_actions_[sym] != CpfgAction::Shared;
+  const bool cpfg_own = p_.cpfg && cpfg_actions_[sym] != ir::CpfgAction::Shared;
   if (!cpfg_own && (symbol == nullptr || symbol->action == A::Cut || ir::is_query(symbol->action)))
     return;
   const std::uint32_t n = p_.symbols[sym].arity;
