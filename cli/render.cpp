@@ -87,6 +87,7 @@ render::Options cpfg_view(const ir::Program& p, const RenderCommand& c, render::
   if (c.view || c.azimuth || c.elevation || !(r > 0)) return o;
   o.azimuth = std::atan2(x, -y) * 180 / M_PI;
   o.elevation = std::asin(z / r) * 180 / M_PI;
+  o.roll = v.twist;
   return o;
 }
 

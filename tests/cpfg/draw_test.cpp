@@ -177,3 +177,50 @@ TEST_CASE("an animate file's frames are the derivation steps render --steps draw
   CHECK(frames("frame intervals: 1-4 step 2, 7 rotate 0 10 0\n") == F{1, 3, 7});
   fs::remove_all(dir);
 }
+
+TEST_CASE("a torque rolls the turtle about its heading, its up turning away from the torque") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-torque");
+  // cpfg's U (0,0,-1) and D = T across H times 0.5, (0.5,0,0): U x D has length 0.5, so U
+  // turns by 0.5 rad about H = +Y, away from D: (-sin 0.5, 0, -cos 0.5). Our U is cpfg's -U
+  // in our frame (x, -z, y): (sin 0.5, -cos 0.5, 0). The axis keeps its course.
+  object(dir, "torque: T: 1,0,0 E: 0.5\n", "F");
+  const lsys::geom::Geometry g = draw(dir);
+  REQUIRE(g.segments.size() == 1);
+  const lsys::geom::Vec3 up = g.segments[0].frame_start.up;
+  CHECK((up - lsys::geom::Vec3(std::sin(0.5), -std::cos(0.5), 0)).norm() < 1e-9);
+  CHECK((g.segments[0].end - lsys::geom::Vec3(0, 0, 1)).norm() < 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("twist of cylinders turns a cylinder's cross-section with the turtle's roll") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-twist");
+  lsys::test::write_file(dir / "c.con",
+                         "cver 1 1\nname: c\npoints: 4 4\ntype: closed\n1 0 0 1\n0 1 0 1\n"
+                         "-1 0 0 1\n0 -1 0 1\n");
+  const std::string view = "line style: cylinder\ncontour sides: 6\ncontour: 1 c.con\n";
+  for (const bool twist : {false, true}) {
+    CAPTURE(twist);
+    // One ring from the start to the end, the turtle rolled 90 degrees between them: the
+    // end ring's first point is the start ring's turned a quarter about the axis, or not.
+    object(dir, view + (twist ? "twist of cylinders: on\n" : ""), "@#(1) @Gs f(2) /(90) @Gc(1)");
+    const lsys::geom::Geometry g = draw(dir);
+    REQUIRE(!g.polygons.empty());
+    const auto& v = g.polygons[0].vertices;
+    const double x0 = v[0].x(), y0 = v[0].y(), x1 = v[1].x(), y1 = v[1].y();
+    CHECK(std::hypot(x1, y1) == doctest::Approx(std::hypot(x0, y0)));
+    if (twist)
+      CHECK(std::abs(x0 * x1 + y0 * y1) < 1e-9);
+    else
+      CHECK(std::hypot(x1 - x0, y1 - y0) < 1e-9);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("the view file's twist is the camera's roll, in tenths of a degree") {
+  const fs::path dir = lsys::test::fresh_dir("cpfg-camera-twist");
+  object(dir, "twist: 455\n", "F");
+  lsys::Compilation c = lsys::compile_file((dir / "plant.l").string());
+  REQUIRE(c.program.has_value());
+  CHECK(c.program->view.twist == doctest::Approx(45.5));
+  fs::remove_all(dir);
+}

@@ -205,6 +205,17 @@ TEST_CASE("render: front, side and top views are framed and oriented") {
     CHECK(lsys::render::render_mesh(m, o).rgb ==
           lsys::render::render_mesh(m, options(View::Top)).rgb);
   }
+  SUBCASE("a roll of 90 turns the front view anticlockwise: +Z right, +X down") {
+    Options o = options(View::Front);
+    o.roll = 90;
+    Image img = lsys::render::render_mesh(m, o);
+    // Extents Z 1 across, X 3 down: 60 px a unit; 60 x 180 px: x 70..130, y 10..190.
+    check_box(foreground(img), 70, 10, 129, 189);
+    // Tower: x 2..3 -> rows 130..190, z 0.5..1 -> columns 100..130; slab z 0..0.5.
+    CHECK(bluish(at(img, 115, 160)));
+    CHECK(is_white(at(img, 115, 40)));
+    CHECK(reddish(at(img, 85, 40)));
+  }
   SUBCASE("iso frames a full box centred") {
     Mesh box;
     add_box(box, {0, 0, 0}, {3, 2, 1}, kRed);

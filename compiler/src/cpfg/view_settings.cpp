@@ -36,7 +36,7 @@ std::string movement(const std::string& text, bool torque, ir::CpfgView& v) {
   const std::vector<std::string> w = words(spaced);
   ir::CpfgMovement m;
   m.torque = torque;
-  double intensity = 1;
+  std::optional<double> intensity;
   bool direction = false;
   for (std::size_t i = 0; i < w.size(); ++i) {
     const char field = w[i][0];
@@ -51,7 +51,7 @@ std::string movement(const std::string& text, bool torque, ir::CpfgView& v) {
         m.direction = {values[0], values[1], values[2]};
         direction = true;
         break;
-      case 'I': intensity = std::clamp(values[0], -1.0, 1.0); break;
+      case 'I': intensity = values[0]; break;
       case 'A': m.angle = values[0]; break;
       case 'E': m.elasticity = values[0]; break;
       case 'S': m.step = values[0]; break;
@@ -60,7 +60,10 @@ std::string movement(const std::string& text, bool torque, ir::CpfgView& v) {
   }
   const double n = std::hypot(m.direction[0], m.direction[1], m.direction[2]);
   if (!direction || n == 0) return "no direction 'T: x y z'";
-  for (double& c : m.direction) c = c / n * intensity;
+  // cpfg's length of it: 1/|T|, times the intensity clamped to [-1, 1] where one is given.
+  const double scale = intensity ? std::clamp(*intensity / n, -1.0, 1.0) : 1 / n;
+  if (scale == 0) return "an intensity of 0";
+  for (double& c : m.direction) c *= scale;
   if (v.movements.size() == 10) return "more than 10 tropisms and torques";
   v.movements.push_back(m);
   return "";
@@ -108,6 +111,12 @@ std::string read_view_setting(const std::string& label, const std::string& value
     (label == "viewpoint:"              ? v.viewpoint
      : label == "view reference point:" ? v.target
                                         : v.tropism) = *p;
+  } else if (label == "twist of cylinders:") {
+    if (w.empty() || (w[0] != "on" && w[0] != "off")) return "'twist of cylinders:' is on or off";
+    v.twist_cylinders = w[0] == "on";
+  } else if (label == "twist:") {
+    if (!need(1).empty()) return need(1);
+    v.twist = std::trunc(n[0]) * 0.1;  // cpfg reads a whole number of tenths of a degree
   } else if (label == "initial elasticity:" || label == "elasticity increment:") {
     if (!need(1).empty()) return need(1);
     (label == "initial elasticity:" ? v.elasticity : v.elasticity_step) = n[0];

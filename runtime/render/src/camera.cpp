@@ -68,7 +68,14 @@ Axes axes_of(const Options& o) {
   // counter-clockwise about +Z moves it toward +X.
   Vec3 back{std::sin(a) * std::cos(e), -std::cos(a) * std::cos(e), std::sin(e)};
   Vec3 right{std::cos(a), std::sin(a), 0};
-  return {back, right, cross(back, right)};
+  Vec3 up = cross(back, right);
+  // Rolled: right and up turned about back (toward the eye), anticlockwise on the screen.
+  const double c = std::cos(o.roll * kDegree), s = std::sin(o.roll * kDegree);
+  const Vec3 rolled_right{c * right[0] + s * up[0], c * right[1] + s * up[1],
+                          c * right[2] + s * up[2]};
+  const Vec3 rolled_up{c * up[0] - s * right[0], c * up[1] - s * right[1],
+                       c * up[2] - s * right[2]};
+  return {back, rolled_right, rolled_up};
 }
 
 Vec3 half_extent(const Bounds& b) {

@@ -208,6 +208,7 @@ void Turtle::cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n) 
       }
       break;
     case A::Shared:
+    case A::Bookkeeping:
     case A::None: break;
   }
 }
@@ -220,7 +221,7 @@ void Turtle::cpfg_tropisms() {
   Vec3 toward = Vec3::Zero();
   for (std::size_t i = 0; i < movements.size() && i < kMaxMovements; ++i) {
     const double e = state_.cpfg.movements[i];
-    if (e == 0 || movements[i].torque) continue;
+    if (e == 0 || movements[i].torque) continue;  // torques: cpfg_torques()
     const Vec3 t = ours(movements[i].direction);
     const double gamma = movements[i].angle * M_PI / 180;
     Vec3 across = f.heading - t * f.heading.dot(t) / std::max(t.squaredNorm(), 1e-300);
@@ -229,9 +230,35 @@ void Turtle::cpfg_tropisms() {
   }
   const Vec3 axis = f.heading.cross(toward);
   const double len = axis.norm();
-  if (len < 1e-6) return;
-  const Eigen::AngleAxisd r(std::min(len, 1.0), axis / len);
-  f.heading = r * f.heading;
+  if (len >= 1e-6) {
+    const Eigen::AngleAxisd r(std::min(len, 1.0), axis / len);
+    f.heading = r * f.heading;
+    f.left = r * f.left;
+    f.up = r * f.up;
+  }
+  cpfg_torques();
+}
+
+// The view file's torques, after its tropisms: the turtle rolls about its heading by
+// |U' x D| radians (at most 1), where U' is cpfg's up (our -U) and D the sum V of the torques'
+// directions times their elasticities, made perpendicular to H (D = (V/|V| - (H.V/|V|) H)|V|);
+// as cpfg's code turns it, U' turns away from D.
+void Turtle::cpfg_torques() {
+  const auto& movements = p_.view.movements;
+  geom::Frame& f = state_.frame;
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t i = 0; i < movements.size() && i < kMaxMovements; ++i)
+    if (movements[i].torque) sum += state_.cpfg.movements[i] * ours(movements[i].direction);
+  const double length = sum.norm();
+  if (length == 0) return;
+  const Vec3 v = sum / length;
+  const Vec3 across = f.heading.cross(v);
+  if (across.squaredNorm() <= 1e-8) return;  // the heading along the torque
+  const Vec3 d = across.cross(f.heading) * length;
+  const Vec3 axis = (-f.up).cross(d);
+  const double len = axis.norm();
+  if (len < 1e-7) return;
+  const Eigen::AngleAxisd r(-std::min(len, 1.0), axis / len);
   f.left = r * f.left;
   f.up = r * f.up;
 }

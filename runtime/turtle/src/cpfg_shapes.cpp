@@ -212,15 +212,32 @@ void Turtle::cpfg_spline_point(double rings, bool last) {
   std::int32_t tube = from.tube;
   const std::vector<Vec3>& c1 = cpfg_contour(from.contour, c.sides);
   const std::vector<Vec3>& c2 = cpfg_contour(c.contour, c.sides);
-  geom::Frame frame = from.frame;
-  carry(frame, frame.heading, tangent(0));
+  // The frame at each ring: the first point's carried along the axis, turned about the
+  // heading at an even rate to the second point's roll when the view file asks for twist.
+  std::vector<geom::Frame> frames;
+  geom::Frame carried = from.frame;
+  carry(carried, carried.heading, tangent(0));
+  for (int i = 0; i <= n; ++i) {
+    carry(carried, carried.heading, tangent(radius_at(double(i) / n).first));
+    frames.push_back(carried);
+  }
+  double roll = 0;
+  if (p_.view.twist_cylinders) {
+    const geom::Frame& end = frames.back();
+    roll = std::atan2(end.left.cross(state_.frame.left).dot(end.heading),
+                      end.left.dot(state_.frame.left));
+  }
   std::vector<Vec3> previous;
   Vec3 previous_centre = p1;
   for (int i = 0; i <= n; ++i) {
     const auto [t, radius] = radius_at(double(i) / n);
     const Vec3 centre = at(t);
-    const Vec3 h = tangent(t);
-    carry(frame, frame.heading, h);
+    geom::Frame frame = frames[static_cast<std::size_t>(i)];
+    if (roll != 0) {
+      const Eigen::AngleAxisd turn(roll * i / n, frame.heading);
+      frame.left = turn * frame.left;
+      frame.up = turn * frame.up;
+    }
     if (round) {
       if (i > 0 && keeps_) {
         const bool lateral = state_.in_new_branch && tube != geom::kNone;

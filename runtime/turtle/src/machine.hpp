@@ -101,6 +101,7 @@ class Turtle {
   void cpfg_module(ir::SymbolId sym, const double* args, std::uint32_t n);
   geom::Color cpfg_colour(std::int64_t index) const;
   void cpfg_tropisms();
+  void cpfg_torques();
   void cpfg_bend();
   void add_polygon(geom::Polygon p);
   void quad(const geom::Vec3& a, const geom::Vec3& b, const geom::Vec3& c, const geom::Vec3& d);

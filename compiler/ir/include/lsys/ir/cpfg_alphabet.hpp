@@ -45,6 +45,9 @@ enum class CpfgAction : std::uint8_t {
   ScaleDown,
   SubStart,
   SubEnd,
+  // cpfg's bookkeeping of the frame its tropisms start from (@Tf, @Tp), which lsys's turtle
+  // does not need: no effect, and none left out.
+  Bookkeeping,
 };
 
 inline CpfgAction cpfg_action(std::string_view name, std::uint32_t arity) {
@@ -84,6 +87,8 @@ inline CpfgAction cpfg_action(std::string_view name, std::uint32_t arity) {
       {"@D", A::Scale},
       {"@Di", A::ScaleUp},
       {"@Dd", A::ScaleDown},
+      {"@Tf", A::Bookkeeping},
+      {"@Tp", A::Bookkeeping},
       {"$", A::SubEnd},
       {"'", A::None},
       {"~", A::None},

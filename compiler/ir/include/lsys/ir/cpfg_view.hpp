@@ -45,6 +45,9 @@ struct CpfgView {
   std::int32_t colour = 128, colour_step = 1;  // `initial color:`, `color increment:`
   double width = 1, width_step = 0;            // `initial line width:`, `line width increment:`
   CpfgLineStyle line_style = CpfgLineStyle::Pixel;
+  // `twist of cylinders: on`: a generalized cylinder's cross-section turns with the turtle's
+  // roll from one of its points to the next (off: carried along the axis without turning).
+  bool twist_cylinders = false;
   double scale = 1;  // `initial scale:`
   // The old tropism: `tropism direction:`, `initial elasticity:`, `elasticity increment:`.
   Point3 tropism{0, 1, 0};
@@ -59,6 +62,8 @@ struct CpfgView {
   std::vector<std::array<float, 3>> colours;
   std::array<float, 3> background{0, 0, 0};
   Point3 viewpoint{0, 0, 1}, target{0, 0, 0};  // `viewpoint:`, `view reference point:`
+  double twist = 0;  // `twist:` (tenths of a degree), in degrees: the camera's up turned
+                     // counter-clockwise on the screen
   bool has_view_file = false;
   // The animate file's frames, the derivation steps `render --steps` draws; empty without one.
   std::vector<std::uint32_t> frames;

@@ -29,6 +29,7 @@ struct Options {
   // Override the view's angles (degrees): azimuth around Z from the front (-Y) direction,
   // elevation above the horizontal.
   std::optional<double> azimuth, elevation;
+  double roll = 0;  // the camera turned about its axis: up goes this many degrees anticlockwise
   Projection projection = Projection::Orthographic;
   std::array<float, 3> background{1, 1, 1};
   int supersample = 2;   // render at N times the size and average down
