@@ -119,6 +119,13 @@ TEST_CASE("decomposition applies to what each step writes, not to the axiom") {
   CHECK(cpfg_text(source, 1) == "AF[+F]");
 }
 
+TEST_CASE("a decomposition goes as deep as cpfg allows, thousands of levels") {
+  // X(n) writes A and X(n-1), which decomposes again: 3000 levels below the step.
+  const std::string source = lsystem(
+      "Axiom: S\nS --> X(3000)\ndecomposition\nmaximum depth: 15000\nX(n) : n > 0 --> AX(n-1)\n");
+  CHECK(cpfg_text(source, 1) == std::string(3000, 'A') + "X(0)");
+}
+
 TEST_CASE("the homomorphism goes as deep as 'maximum depth:' allows") {
   const std::string body = "Axiom: A\nA --> A\nhomomorphism\n";
   CHECK(cpfg_text(lsystem(body + "A --> B\nB --> C\n"), 0, true) == "B");

@@ -85,7 +85,7 @@ class Scan {
       } else if (decompose_original(i, used)) {
         next = i + used;
       } else if (in.sym[i] == p_.cut && p_.symbols[in.sym[i]].arity == 0) {
-        next = cut_end(i);
+        next = lsystems_.cut_end(in, i, p_.left_bracket, p_.right_bracket);
       } else {
         out.push(in.sym[i], in.params(i), p_.symbols[in.sym[i]].arity);
       }
@@ -145,41 +145,7 @@ class Scan {
  private:
   void set(const Modules& in) {
     in_ = &in;
-    // The bracket that matches each bracket of the string, for skipping branches.
-    match_.assign(in.size(), kNone);
-    std::vector<std::size_t> open;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-      if (in.sym[i] == p_.left_bracket) open.push_back(i);
-      if (in.sym[i] == p_.right_bracket && !open.empty()) {
-        match_[i] = open.back();
-        match_[open.back()] = i;
-        open.pop_back();
-      }
-    }
-  }
-
-  // Where a cut at i stops: at the ']' that closes its branch, at the '$' that ends the
-  // sub-L-system it is in, or at the end of the string.
-  std::size_t cut_end(std::size_t i) const {
-    int depth = 0, sub = 0;
-    for (std::size_t j = i + 1; j < in_->size(); ++j) {
-      const ir::SymbolId s = in_->sym[j];
-      if (s == p_.left_bracket) ++depth;
-      if (s == p_.right_bracket && depth-- == 0) return j;
-      if (lsystems_.starts(s)) ++sub;
-      if (lsystems_.ends(s) && sub-- == 0) return j;
-    }
-    return in_->size();
-  }
-
-  // Where the branch that holds i ends: at its ']', or the end of the string.
-  std::size_t branch_end(std::size_t i) const {
-    int depth = 0;
-    for (std::size_t j = i + 1; j < in_->size(); ++j) {
-      if (in_->sym[j] == p_.left_bracket) ++depth;
-      if (in_->sym[j] == p_.right_bracket && depth-- == 0) return j;
-    }
-    return in_->size();
+    match_ = matching_brackets(in, p_.left_bracket, p_.right_bracket);
   }
 
   void bind(std::uint32_t slot, std::size_t i) {
@@ -206,7 +172,7 @@ class Scan {
     for (ir::SymbolId want : r.right) {
       // cpfg's '=' in a right context: on to the end of the current branch.
       if (want == skip_branch_) {
-        j = branch_end(j == 0 ? 0 : j - 1);
+        j = branch_end(*in_, j == 0 ? 0 : j - 1, p_.left_bracket, p_.right_bracket);
         continue;
       }
       for (;;) {
@@ -220,7 +186,7 @@ class Scan {
         if ((*context_->skipped)[s]) {
           ++j;
         } else if (s == p_.left_bracket && want != p_.left_bracket) {
-          if (match_[j] == kNone) return false;
+          if (match_[j] == kNoMatch) return false;
           j = match_[j] + 1;
         } else {
           break;
@@ -252,7 +218,7 @@ class Scan {
         }
         if (j == 0) return false;
         const ir::SymbolId s = in_->sym[j - 1];
-        if (s == p_.right_bracket && match_[j - 1] != kNone) {
+        if (s == p_.right_bracket && match_[j - 1] != kNoMatch) {
           j = match_[j - 1];
         } else if (s == p_.left_bracket || (*context_->skipped)[s]) {
           --j;
@@ -348,6 +314,11 @@ class Scan {
   // `depth`; the rewritten modules lie at [i, i + used) of the old string.
   void emit_successor(const ir::Rule& r, const ir::RuleSet& set, std::uint32_t depth, std::size_t i,
                       std::size_t used) {
+    rewrite(set, successor(r), depth, i, used);
+  }
+
+  // The successor of `r` (its formals bound), its parameters evaluated.
+  Modules successor(const ir::Rule& r) {
     Modules modules;
     std::vector<double> params;
     for (const ir::SuccessorModule& m : r.successor) {
@@ -363,36 +334,46 @@ class Scan {
       }
       modules.push(m.symbol, params.data(), static_cast<std::uint32_t>(params.size()));
     }
-    rewrite(set, modules, depth, i, used);
+    return modules;
   }
 
   // Modules written at `depth` of `set`'s rewriting: each run of them that the strict
   // predecessor of a rule of `set` matches (contexts in the old string around [i, i + used))
   // rewritten again while the depth stays under the set's maximum, the others written as they
-  // are.
-  void rewrite(const ir::RuleSet& set, const Modules& seq, std::uint32_t depth, std::size_t i,
+  // are. The runs being rewritten are kept on a stack of their own, innermost last, so that a
+  // decomposition as deep as cpfg allows (a 'maximum depth:' of thousands) does not outgrow
+  // the call stack.
+  void rewrite(const ir::RuleSet& set, Modules seq, std::uint32_t depth, std::size_t i,
                std::size_t used) {
-    if (depth > kMaxNesting)
-      throw DerivationError(
-          fmt::format("derivation step {}: the decomposition or homomorphism "
-                      "nests deeper than {} levels (lower its 'maximum depth:')",
-                      step_, kMaxNesting));
-    for (std::size_t k = 0; k < seq.size();) {
+    struct Level {
+      Modules seq;
+      std::size_t next;  // the module to rewrite next
+      std::uint32_t depth;
+    };
+    std::vector<Level> levels;
+    levels.push_back({std::move(seq), 0, depth});
+    while (!levels.empty()) {
+      Level& level = levels.back();
+      const Modules& s = level.seq;
+      const std::size_t k = level.next;
+      if (k >= s.size()) {
+        levels.pop_back();
+        continue;
+      }
       const ir::Rule* chosen = nullptr;
       std::size_t n = 1;
-      if (!set.rules.empty() && depth < depth_limit(set))
-        for (std::uint32_t index : set.by_symbol[seq.sym[k]]) {
+      if (!set.rules.empty() && level.depth < depth_limit(set))
+        for (std::uint32_t index : set.by_symbol[s.sym[k]]) {
           const ir::Rule& r = set.rules[index];
           if (r.lsystem != lsystems_.current()) continue;
           n = 1 + r.predecessor_rest.size();
-          if (k + n > seq.size() ||
-              !std::equal(r.predecessor_rest.begin(), r.predecessor_rest.end(),
-                          seq.sym.begin() + static_cast<std::ptrdiff_t>(k + 1)))
+          if (k + n > s.size() || !std::equal(r.predecessor_rest.begin(), r.predecessor_rest.end(),
+                                              s.sym.begin() + static_cast<std::ptrdiff_t>(k + 1)))
             continue;
           std::uint32_t slot = arity_sum(p_, r.left);
           for (std::size_t m = k; m < k + n; ++m) {
-            std::copy(seq.params(m), seq.params(m + 1), formals_.begin() + slot);
-            slot += p_.symbols[seq.sym[m]].arity;
+            std::copy(s.params(m), s.params(m + 1), formals_.begin() + slot);
+            slot += p_.symbols[s.sym[m]].arity;
           }
           if (!right(r, i + used, slot) || !left(r, i)) continue;
           block(r, r.before);
@@ -401,14 +382,16 @@ class Scan {
           break;
         }
       if (chosen == nullptr) {
-        out_->push(seq.sym[k], seq.params(k), p_.symbols[seq.sym[k]].arity);
+        out_->push(s.sym[k], s.params(k), p_.symbols[s.sym[k]].arity);
         check_size();
-        ++k;
+        ++level.next;
         continue;
       }
+      level.next += n;
+      const std::uint32_t inner = level.depth + 1;
       block(*chosen, chosen->after);
-      emit_successor(*chosen, set, depth + 1, i, used);
-      k += n;
+      Modules written = successor(*chosen);
+      levels.push_back({std::move(written), 0, inner});  // `level` is not used past here
     }
   }
 
@@ -435,9 +418,6 @@ class Scan {
           "--max-modules)",
           step_, max_modules_));
   }
-
-  // Past this the recursion of rewrite() would outgrow the stack.
-  static constexpr std::uint32_t kMaxNesting = 1000;
 
   struct Candidate {
     const ir::Rule* rule;

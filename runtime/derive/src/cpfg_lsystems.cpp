@@ -22,6 +22,19 @@ CpfgLsystems::CpfgLsystems(const ir::Program& p) {
   for (const ir::Rule& r : p.interpretation.rules) homomorphism_ = homomorphism_ || r.lsystem == 0;
 }
 
+std::size_t CpfgLsystems::cut_end(const CpfgModules& m, std::size_t i, ir::SymbolId left,
+                                  ir::SymbolId right) const {
+  int depth = 0, sub = 0;
+  for (std::size_t j = i + 1; j < m.size(); ++j) {
+    const ir::SymbolId s = m.sym[j];
+    if (s == left) ++depth;
+    if (s == right && depth-- == 0) return j;
+    if (role_[s] == Role::Start) ++sub;
+    if (role_[s] == Role::End && sub-- == 0) return j;
+  }
+  return m.size();
+}
+
 void CpfgLsystems::follow(ir::SymbolId symbol, const double* params, std::uint64_t position,
                           std::uint32_t step) {
   if (role_[symbol] == Role::End && !entered_.empty()) {

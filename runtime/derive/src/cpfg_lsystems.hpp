@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "cpfg_modules.hpp"
 #include "lsys/ir/program.hpp"
 
 namespace lsys::derive {
@@ -36,8 +37,10 @@ class CpfgLsystems {
   void follow(ir::SymbolId symbol, const double* params, std::uint64_t position,
               std::uint32_t step);
 
-  bool starts(ir::SymbolId s) const { return role_[s] == Role::Start; }
-  bool ends(ir::SymbolId s) const { return role_[s] == Role::End; }
+  // Where a cut at i of `m` stops: at the ']' that closes its branch, at the '$' that ends the
+  // sub-L-system it is in, or at the end of the string.
+  std::size_t cut_end(const CpfgModules& m, std::size_t i, ir::SymbolId left,
+                      ir::SymbolId right) const;
   std::uint32_t current() const { return current_; }
   const CpfgLsystem& settings() const { return lsystems_[current_]; }
   const CpfgLsystem& first() const { return lsystems_[0]; }

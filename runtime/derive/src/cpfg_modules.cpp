@@ -20,6 +20,30 @@ ModuleString<Sym> module_string(const CpfgModules& m) {
 
 }  // namespace
 
+std::vector<std::size_t> matching_brackets(const CpfgModules& m, ir::SymbolId left,
+                                           ir::SymbolId right) {
+  std::vector<std::size_t> match(m.size(), kNoMatch);
+  std::vector<std::size_t> open;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    if (m.sym[i] == left) open.push_back(i);
+    if (m.sym[i] == right && !open.empty()) {
+      match[i] = open.back();
+      match[open.back()] = i;
+      open.pop_back();
+    }
+  }
+  return match;
+}
+
+std::size_t branch_end(const CpfgModules& m, std::size_t i, ir::SymbolId left, ir::SymbolId right) {
+  int depth = 0;
+  for (std::size_t j = i + 1; j < m.size(); ++j) {
+    if (m.sym[j] == left) ++depth;
+    if (m.sym[j] == right && depth-- == 0) return j;
+  }
+  return m.size();
+}
+
 CpfgModules modules_of(const ir::Program& p, const String& s) {
   CpfgModules m;
   s.for_each(

@@ -30,6 +30,14 @@ inline double single(double v) {
   return static_cast<double>(static_cast<float>(v));
 }
 
+// The index of the bracket that matches each bracket of `m` (kNoMatch elsewhere and for an
+// unmatched one), for skipping branches.
+constexpr std::size_t kNoMatch = static_cast<std::size_t>(-1);
+std::vector<std::size_t> matching_brackets(const CpfgModules& m, ir::SymbolId left,
+                                           ir::SymbolId right);
+// Where the branch that holds i ends: at its ']', or the end of the string.
+std::size_t branch_end(const CpfgModules& m, std::size_t i, ir::SymbolId left, ir::SymbolId right);
+
 CpfgModules modules_of(const ir::Program& p, const String& s);
 String string_of(const ir::Program& p, const CpfgModules& m);
 
