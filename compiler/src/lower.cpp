@@ -81,6 +81,7 @@ class Lowering {
       p_.seed = ctx_.options.seed.value_or(0);
       p_.stochastic = ctx_.stochastic;
       p_.homomorphism_seed = ctx_.homomorphism_seed;
+      p_.cpfg_window = ctx_.options.cpfg_window;
     }
     p_.angle = ctx_.cpfg ? p_.view.angle : ctx_.angle;
     p_.tables = ctx_.table_values;
@@ -389,6 +390,11 @@ class Lowering {
           }
           p_.scans.push_back(std::move(scan));
           push(ir::Op::FileScan, static_cast<std::uint32_t>(p_.scans.size() - 1), -offsets);
+          return;
+        }
+        if (e.text == "stop") {
+          emit(e.args[0], slots);
+          push(ir::Op::Stop, 0, 0);
           return;
         }
         if (e.text == "func" || e.text == "tfunc") {  // see docs/cpfg.md: tfunc is func here

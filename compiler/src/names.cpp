@@ -130,7 +130,7 @@ void check(const ast::Expr& e, const Formals& formals, Context& ctx) {
         break;
       }
       if (e.text == "rand" || e.text == "nrand" || (ctx.cpfg && has_effect(e.text))) {
-        arity = e.text == "srand" || e.text == "curveGAL" ? 1 : 2;
+        arity = e.text == "srand" || e.text == "curveGAL" || e.text == "stop" ? 1 : 2;
       } else if (const FunctionInfo* f = find_function(e.text)) {
         arity = f->arity;
       } else {

@@ -99,8 +99,9 @@ inline bool is_file_call(std::string_view name) {
 
 inline bool has_effect(std::string_view name) {
   return name == "rand" || name == "nrand" || name == "srand" || name == "printf" ||
-         name == "func" || name == "tfunc" || name == "curveX" || name == "curveY" || name == "curveZ" ||
-         name == "curveGAL" || name == "bran" || name == "biran" || is_file_call(name);
+         name == "func" || name == "tfunc" || name == "curveX" || name == "curveY" ||
+         name == "curveZ" || name == "curveGAL" || name == "bran" || name == "biran" ||
+         name == "stop" || is_file_call(name);
 }
 
 // Evaluates a constant expression over the defines and tables; reports unknown names and

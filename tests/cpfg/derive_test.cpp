@@ -119,6 +119,18 @@ TEST_CASE("decomposition applies to what each step writes, not to the axiom") {
   CHECK(cpfg_text(source, 1) == "AF[+F]");
 }
 
+TEST_CASE("stop() ends the derivation after its step where cpfg's window draws, not under -g") {
+  // Step 2 rewrites A(1), whose block calls stop(1): the window stops with A(2); cpfg -g goes
+  // on to the derivation length; a stop in Start: stops nothing.
+  const std::string source = lsystem(
+      "derivation length: 5\nStart: {stop(1);}\nAxiom: A(0)\n"
+      "A(n) : {if (n == 1) {stop(1);}} 1 --> A(n+1)\n");
+  lsys::CompileOptions window;
+  window.cpfg_window = true;
+  CHECK(cpfg_text(source, -1, false, window) == "A(2)");
+  CHECK(cpfg_text(source) == "A(5)");
+}
+
 TEST_CASE("a decomposition goes as deep as cpfg allows, thousands of levels") {
   // X(n) writes A and X(n-1), which decomposes again: 3000 levels below the step.
   const std::string source = lsystem(

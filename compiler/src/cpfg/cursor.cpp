@@ -63,7 +63,6 @@ constexpr double kDegreesPerRadian = 57.295779513082323;
 
 // cpfg's functions that lsys does not evaluate yet, with what they need.
 constexpr std::string_view kUnsupported[] = {"inblob",
-                                             "stop",
                                              "play",
                                              "Display",
                                              "SetDerivationLength",

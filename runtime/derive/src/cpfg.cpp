@@ -44,7 +44,11 @@ class Scan {
     if (p.length_variable != ir::kNoExpr) vars_[p.length_variable] = p.derivation_length;
     run(p.arrays, "Define:");
     run(p.start, "Start:");
+    random_.stopped = false;  // cpfg's stop() in Start: stops nothing
   }
+
+  // Whether stop() was called where it ends the derivation (cpfg's window).
+  bool stopped() const { return p_.cpfg_window && random_.stopped; }
 
   void commit() { files_.commit(); }  // writes the files the derivation wrote
 
@@ -461,17 +465,18 @@ Result derive_cpfg(const ir::Program& p, const Options& o) {
     s = modules_of(p, shared);
   };
   answer(0);
-  for (std::uint32_t step = 1; step <= o.steps; ++step) {
-    s = scan.step(s, step);
-    answer(step);
+  std::uint32_t made = 0;
+  while (made < o.steps && !scan.stopped()) {
+    s = scan.step(s, ++made);
+    answer(made);
     r.stats.peak_bytes = std::max<std::uint64_t>(
         r.stats.peak_bytes, s.sym.capacity() * sizeof(ir::SymbolId) +
                                 s.par.capacity() * sizeof(double) + s.at.capacity() * 8);
-    if (o.progress) o.progress(step, s.size());
+    if (o.progress) o.progress(made, s.size());
   }
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.stats.modules = s.size();
-  r.stats.steps = o.steps;
+  r.stats.steps = made;
   r.string = string_of(p, s);
   scan.commit();
   return r;

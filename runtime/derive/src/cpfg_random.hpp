@@ -80,6 +80,7 @@ struct CpfgRandom {
   static void print(const std::string& format, const double* values, std::uint32_t n) {
     std::fputs(cpfg_format(format, values, n).c_str(), stderr);
   }
+  bool stopped = false;  // stop() was called
   // cpfg's files (cpfg_files.hpp), when the derivation has them.
   CpfgFiles* files = nullptr;
   double open(const std::string& name, const std::string& mode) {

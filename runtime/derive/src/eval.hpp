@@ -138,6 +138,9 @@ double evaluate(const ir::Program& p, const ir::Expr& x, const double* formals, 
               random->scan(stack[sp - 1], s, p.strings[s.format], variables, &stack[sp]);
         break;
       }
+      case ir::Op::Stop:
+        if constexpr (kCpfg) random->stopped = true;
+        break;
       case ir::Op::JumpIfFalse:
         if (stack[--sp] == 0) pc = in.arg - 1;
         break;

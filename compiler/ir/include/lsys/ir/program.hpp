@@ -66,6 +66,9 @@ enum class Op : std::uint8_t {
   FilePrint,
   FileClose,
   FileScan,
+  // cpfg's stop(x): x stays on the stack; where cpfg's window draws (cpfg_window), the
+  // derivation ends after the step that called it (cpfg -g goes on).
+  Stop,
 };
 
 enum class Function : std::uint8_t {
@@ -240,8 +243,9 @@ struct Program {
   std::string source_folder;  // a cpfg file's folder: where fopen(NAME, "r") reads
   std::vector<CpfgFunction> functions;
   std::vector<CpfgCurve> curves;
-  CpfgView view;      // what the view file and its companions tell the turtle
-  double number = 0;  // a cpfg file's id of its first L-system
+  CpfgView view;             // what the view file and its companions tell the turtle
+  bool cpfg_window = false;  // compiled as cpfg's window reads the file (CompileOptions)
+  double number = 0;         // a cpfg file's id of its first L-system
   std::vector<SubLsystem> sub_lsystems;
 
   SymbolId find(const std::string& symbol_name, std::uint32_t arity) const {
