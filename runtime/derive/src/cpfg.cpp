@@ -266,9 +266,8 @@ class Scan {
     }
   }
 
-  // Whether `r` applies at i (its contexts at `left_at` and `right_at` in the old string); its
-  // formals are bound then. `module` is the module to match instead of the string's (a module
-  // being decomposed), or kNone.
+  // Whether `r` applies at i of the old string (its predecessor, contexts, pre-condition block
+  // and condition), with the modules it covers in `used`; its formals are bound then.
   bool applies(const ir::Rule& r, std::size_t i, std::size_t& used) {
     const std::uint32_t pred_slot = arity_sum(p_, r.left);
     used = strict(r, i, pred_slot);
@@ -393,6 +392,11 @@ class Scan {
       }
       level.next += n;
       const std::uint32_t inner = level.depth + 1;
+      if (levels.size() >= kMaxNesting)
+        throw DerivationError(
+            fmt::format("derivation step {}: the decomposition or homomorphism nests deeper than "
+                        "{} levels (lower its 'maximum depth:')",
+                        step_, kMaxNesting));
       block(*chosen, chosen->after);
       Modules written = successor(*chosen);
       levels.push_back({std::move(written), 0, inner});  // `level` is not used past here
@@ -423,13 +427,16 @@ class Scan {
           step_, max_modules_));
   }
 
+  // Deeper than this, a decomposition or homomorphism is taken to run away (cpfg's own
+  // examples go a few thousand levels deep).
+  static constexpr std::size_t kMaxNesting = 100000;
+
   struct Candidate {
     const ir::Rule* rule;
     float probability;
     std::size_t used;
     std::vector<double> formals;
   };
-  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
   const ir::Program& p_;
   const Options& o_;
