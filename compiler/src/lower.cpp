@@ -15,6 +15,23 @@ namespace {
 
 using Slots = std::map<std::string, std::uint32_t, std::less<>>;
 
+// cpfg's calls that evaluate their arguments and then act: the instruction, its argument and
+// whether it draws (docs/cpfg.md; tfunc is func over cpfg's galleries' range).
+struct Effect {
+  std::string_view name;
+  ir::Op op;
+  std::uint32_t arg;
+  bool draws;
+};
+constexpr Effect kEffects[] = {
+    {"func", ir::Op::Func, 0, false},        {"tfunc", ir::Op::Func, 0, false},
+    {"bran", ir::Op::Draw, 0, true},         {"biran", ir::Op::Draw, 1, true},
+    {"curveX", ir::Op::Curve, 0, false},     {"curveY", ir::Op::Curve, 1, false},
+    {"curveZ", ir::Op::Curve, 2, false},     {"curveGAL", ir::Op::Curve, 3, false},
+    {"srand", ir::Op::SRand, 0, true},       {"stop", ir::Op::Stop, 0, false},
+    {"fclose", ir::Op::FileClose, 0, false}, {"fflush", ir::Op::FileClose, 1, false},
+};
+
 class Lowering {
  public:
   explicit Lowering(const Context& ctx) : ctx_(ctx) {}
@@ -368,11 +385,6 @@ class Lowering {
                -static_cast<int>(n));
           return;
         }
-        if (e.text == "fclose" || e.text == "fflush") {
-          emit(e.args[0], slots);
-          push(ir::Op::FileClose, e.text == "fflush" ? 1 : 0, 0);
-          return;
-        }
         if (e.text == "fscanf") {
           emit(e.args[0], slots);
           p_.strings.push_back(e.args[1].text);
@@ -392,39 +404,13 @@ class Lowering {
           push(ir::Op::FileScan, static_cast<std::uint32_t>(p_.scans.size() - 1), -offsets);
           return;
         }
-        if (e.text == "stop") {
-          emit(e.args[0], slots);
-          push(ir::Op::Stop, 0, 0);
-          return;
-        }
-        if (e.text == "func" || e.text == "tfunc") {  // see docs/cpfg.md: tfunc is func here
-          emit(e.args[0], slots);
-          emit(e.args[1], slots);
-          push(ir::Op::Func, 0, -1);
-          return;
-        }
-        if (e.text == "bran" || e.text == "biran") {
-          emit(e.args[0], slots);
-          emit(e.args[1], slots);
-          random_ = true;
-          push(ir::Op::Draw, e.text == "bran" ? 0 : 1, -1);
-          return;
-        }
-        if (e.text.rfind("curve", 0) == 0) {
-          for (const ast::Expr& a : e.args) emit(a, slots);
-          const std::uint32_t which = e.text == "curveX"   ? 0
-                                      : e.text == "curveY" ? 1
-                                      : e.text == "curveZ" ? 2
-                                                           : 3;
-          push(ir::Op::Curve, which, which == 3 ? 0 : -1);
-          return;
-        }
-        if (e.text == "srand") {
-          emit(e.args[0], slots);
-          random_ = true;
-          push(ir::Op::SRand, 0, 0);
-          return;
-        }
+        for (const Effect& f : kEffects)
+          if (e.text == f.name) {
+            for (const ast::Expr& a : e.args) emit(a, slots);
+            random_ = random_ || f.draws;
+            push(f.op, f.arg, 1 - static_cast<int>(e.args.size()));
+            return;
+          }
         for (const ast::Expr& a : e.args) emit(a, slots);
         int effect = 1 - static_cast<int>(e.args.size());
         if (e.text == "rand" || e.text == "nrand") {
