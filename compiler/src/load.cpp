@@ -164,14 +164,15 @@ struct CpfgFile {
 CpfgFile read_cpfg(const std::string& path, std::string text, SourceSet& sources,
                    Diagnostics& diagnostics, const CompileOptions& options) {
   const std::uint32_t id = sources.add(path, std::move(text));
-  cpfg::PreprocessOptions o{options.defines, options.library_paths};
+  cpfg::PreprocessOptions o{options.defines, options.library_paths, {}};
   cpfg::ViewData view = cpfg::read_companions(path, sources, diagnostics, o);
   cpfg::PreprocessOptions with_names = o;
   for (std::size_t i = 0; options.cpfg_window && i < view.gallery_names.size(); ++i) {
     const std::string& name = view.gallery_names[i];
     const bool given = std::any_of(o.defines.begin(), o.defines.end(),
                                    [&](const auto& d) { return d.first == name; });
-    if (!name.empty() && !given) with_names.defines.emplace_back(name, static_cast<double>(i + 1));
+    if (!name.empty() && !given)
+      with_names.predefined.emplace_back(name, static_cast<double>(i + 1));
   }
   cpfg::Preprocessed pre = cpfg::preprocess(id, sources, diagnostics, with_names);
   CpfgFile out{cpfg::read(pre.text, diagnostics), {}, std::move(view)};

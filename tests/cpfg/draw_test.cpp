@@ -145,15 +145,26 @@ TEST_CASE("a gallery's names are function ids where cpfg's window draws, 0 under
                          "funcgalleryver 1 1\nitems: 1\nfver 1 1\nname: grow\nsamples: 0\n"
                          "flip: off\npoints: 4\n0 1\n0.333333 1\n0.666667 1\n1 1\n");
   lsys::test::write_file(dir / "plant.v", "function set: one.fset\n");
-  lsys::test::write_file(dir / "plant.l", "Lsystem: 1\nAxiom: A(func(grow, 0.5))\nendlsystem\n");
-  for (const bool window : {false, true}) {
+  const auto derived = [&](const std::string& source, bool window) {
+    lsys::test::write_file(dir / "plant.l", source);
     lsys::CompileOptions options;
     options.cpfg_window = window;
     lsys::Compilation c = lsys::compile_file((dir / "plant.l").string(), options);
+    INFO(lsys::test::diagnostics_text(c));
     REQUIRE(c.program.has_value());
     std::ostringstream s;
     lsys::derive::write_text(s, *c.program, lsys::derive::derive(*c.program, {}).string);
-    CHECK(lsys::test::without_blanks(s.str()) == (window ? "A(1)" : "A(0)"));
+    return lsys::test::without_blanks(s.str());
+  };
+  for (const bool window : {false, true}) {
+    CAPTURE(window);
+    CHECK(derived("Lsystem: 1\nAxiom: A(func(grow, 0.5))\nendlsystem\n", window) ==
+          (window ? "A(1)" : "A(0)"));
+    // The names are defined as cpfg defines them for its preprocessor: a file may #undef
+    // one and make it a macro of its own.
+    CHECK(derived("#undef grow\n#define grow(x) (2 * func(1, x))\n"
+                  "Lsystem: 1\nAxiom: A(grow(0.5))\nendlsystem\n",
+                  window) == "A(2)");
   }
   fs::remove_all(dir);
 }

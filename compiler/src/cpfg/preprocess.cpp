@@ -93,6 +93,8 @@ class Preprocessor {
  public:
   Preprocessor(SourceSet& sources, Diagnostics& d, const PreprocessOptions& options)
       : sources_(sources), d_(d), options_(options) {
+    for (const auto& [name, value] : options.predefined)
+      macros_[name] = Macro{false, {}, fmt::format("{}", value), false};
     for (const auto& [name, value] : options.defines)
       macros_[name] = Macro{false, {}, fmt::format("{}", value), true};
   }

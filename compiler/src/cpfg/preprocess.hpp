@@ -34,6 +34,9 @@ struct PreprocessOptions {
   std::vector<std::pair<std::string, double>> defines;
   // Searched by `#include` after the including file's folder.
   std::vector<std::string> include_paths;
+  // NAME=VALUE that cpfg itself passes to its preprocessor (a function gallery's item names,
+  // where its window reads them): defined before the file, which may #undef or redefine them.
+  std::vector<std::pair<std::string, double>> predefined;
 };
 
 struct Preprocessed {
