@@ -103,4 +103,9 @@ TEST_CASE("what is read but left out is said once, at its first use") {
   const std::string drawn = lsys::test::diagnostics_text(lsys::test::compile_cpfg(source, window));
   CHECK(drawn.find("test.l:2:14: warning: cpfg's '@Tx' is not drawn by lsys") != std::string::npos);
   CHECK(drawn.find("test.l:3:13: warning: cpfg's '@L' is not drawn by lsys") != std::string::npos);
+  // '{(0)' is a polygon; '{(4)' one of cpfg's spline curves, left out.
+  const std::string curves = "Lsystem: 1\nAxiom: {(0)f}(0){(4)f}(4)\nendlsystem\n";
+  const std::string said = lsys::test::diagnostics_text(lsys::test::compile_cpfg(curves, window));
+  CHECK(said.find("test.l:2:17: warning: cpfg's spline curves") != std::string::npos);
+  CHECK(said.find("test.l:2:8:") == std::string::npos);
 }

@@ -21,6 +21,16 @@ class Notes {
 
  private:
   void module(const ast::Module& m) {
+    // '{(n)' for n other than 0 starts one of cpfg's spline curves, not a polygon.
+    const bool curve = m.name == "{" && !m.args.empty() &&
+                       !(m.args[0].kind == ast::Expr::Kind::Number && m.args[0].number == 0);
+    if (curve) {
+      if (drawn_ && said_.insert("{(n)").second)
+        d_.warning(m.span,
+                   "cpfg's spline curves ('{(n)' for n from 1 to 4, through the points "
+                   "of F and f) are not drawn by lsys");
+      return;
+    }
     if (!said_.insert(m.name).second) return;
     if (m.name == "?E") {
       d_.warning(m.span,
