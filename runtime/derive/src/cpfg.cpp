@@ -116,8 +116,7 @@ class Scan {
     own_.clear();
     for (std::uint32_t l = 0; l < lsystems_.count(); ++l) {
       const std::optional<std::uint64_t> seed = lsystems_.at(l).homomorphism_seed;
-      own_.push_back(seed ? std::optional<Rand48>(Rand48{(*seed & 0xFFFFFFFF) << 16 | 0x330E})
-                          : std::nullopt);
+      own_.push_back(seed ? std::optional<Rand48>(Rand48::seeded(*seed)) : std::nullopt);
     }
     for (std::size_t i = 0; i < in.size();) {
       const std::uint64_t start = out.size();

@@ -26,6 +26,8 @@ constexpr std::uint64_t kMask48 = (std::uint64_t{1} << 48) - 1;
 // The 48-bit linear congruential generator of drand48 and erand48.
 struct Rand48 {
   std::uint64_t x;
+  // The state srand48(seed) leaves: {0x330E, seed & 0xFFFF, (seed >> 16) & 0xFFFF}.
+  static Rand48 seeded(std::uint64_t seed) { return {(seed & 0xFFFFFFFFULL) << 16 | 0x330E}; }
   double next() {
     x = (0x5DEECE66DULL * x + 0xBULL) & kMask48;
     return std::ldexp(static_cast<double>(x), -48);
@@ -73,8 +75,7 @@ struct CpfgRandom {
 
   void seed(double value) {
     const double whole = std::isfinite(value) && std::fabs(value) < 1e18 ? value : 0;
-    const auto x = static_cast<std::uint64_t>(static_cast<std::int64_t>(whole)) & 0xFFFFFFFFULL;
-    r.x = x << 16 | 0x330E;
+    r = Rand48::seeded(static_cast<std::uint64_t>(static_cast<std::int64_t>(whole)));
     iset = 0;
   }
   static void print(const std::string& format, const double* values, std::uint32_t n) {
